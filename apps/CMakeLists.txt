@@ -1,0 +1,12 @@
+# One program, `edwards`, one source file per subcommand (cmd_<name>.cpp). Each file registers
+# its subcommand with the registry at static-initialisation time, so adding a subcommand is
+# adding a file.
+file(GLOB edwards_commands CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/edwards/cmd_*.cpp)
+add_executable(edwards edwards/main.cpp edwards/registry.cpp ${edwards_commands})
+target_include_directories(edwards PRIVATE edwards)
+target_link_libraries(edwards PRIVATE edwards_warnings CLI11::CLI11 fmt::fmt spdlog::spdlog
+  edwards::core edwards::dynamics
+  $<TARGET_NAME_IF_EXISTS:edwards::io> $<TARGET_NAME_IF_EXISTS:edwards::protocols>
+  $<TARGET_NAME_IF_EXISTS:edwards::observables> $<TARGET_NAME_IF_EXISTS:edwards::analysis>
+  $<TARGET_NAME_IF_EXISTS:edwards::ensembles>)
+set_target_properties(edwards PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -1,0 +1,23 @@
+#pragma once
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace edwards::cli {
+
+// A subcommand adds its options to the app and returns the action to run when it is chosen.
+struct subcommand {
+  std::string name;
+  int order;  // position in --help
+  std::function<std::function<int()>(CLI::App&)> attach;
+};
+
+std::vector<subcommand>& registry();
+
+struct registrar {
+  explicit registrar(subcommand s) { registry().push_back(std::move(s)); }
+};
+
+}  // namespace edwards::cli

@@ -1,0 +1,60 @@
+#pragma once
+#include <Random123/philox.h>
+
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+
+namespace edwards {
+
+// Counter-based random numbers (Random123 Philox4x64-10): a draw is a pure function of
+// (seed, step, grain, stream), so results do not depend on loop order, thread count or restarts,
+// and a checkpoint needs no generator state beyond the step counter.
+class counter_rng {
+ public:
+  explicit counter_rng(std::uint64_t seed = 0) : seed_(seed) {}
+  [[nodiscard]] std::uint64_t seed() const { return seed_; }
+
+  // Four independent uniforms in (0, 1).
+  struct four { double u[4]; };
+  [[nodiscard]] four uniform4(std::uint64_t step, std::uint64_t grain, std::uint64_t stream) const {
+    using gen = r123::Philox4x64;
+    const gen::ctr_type ctr = {{step, grain, stream, 0}};
+    const gen::key_type key = {{seed_, 0x9e3779b97f4a7c15ULL}};
+    const auto r = gen{}(ctr, key);
+    four out{};
+    for (int k = 0; k < 4; ++k) out.u[k] = to_open_unit(r.v[k]);
+    return out;
+  }
+
+  // Standard normals by Box-Muller on the four uniforms: three of them used for a 3-vector.
+  struct normals { double z[4]; };
+  [[nodiscard]] normals normal4(std::uint64_t step, std::uint64_t grain, std::uint64_t stream) const {
+    const four u = uniform4(step, grain, stream);
+    normals n{};
+    for (int k = 0; k < 4; k += 2) {
+      const double rad = std::sqrt(-2.0 * std::log(u.u[k]));
+      const double ang = 2.0 * std::numbers::pi * u.u[k + 1];
+      n.z[k] = rad * std::cos(ang);
+      n.z[k + 1] = rad * std::sin(ang);
+    }
+    return n;
+  }
+
+ private:
+  static double to_open_unit(std::uint64_t x) {
+    // 53 random bits, shifted by half a unit so 0 and 1 never occur.
+    return (static_cast<double>(x >> 11) + 0.5) * 0x1.0p-53;
+  }
+  std::uint64_t seed_;
+};
+
+// Streams in use, so different consumers never draw the same numbers.
+namespace rng_stream {
+inline constexpr std::uint64_t packing = 1;
+inline constexpr std::uint64_t langevin = 2;
+inline constexpr std::uint64_t response_signs = 3;
+inline constexpr std::uint64_t velocities = 4;
+}  // namespace rng_stream
+
+}  // namespace edwards

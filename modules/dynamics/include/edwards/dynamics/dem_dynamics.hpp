@@ -1,0 +1,96 @@
+#pragma once
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "edwards/dynamics/dynamics.hpp"
+#include "edwards/forces/force_field.hpp"
+
+namespace edwards {
+
+// Driven dissipative granular dynamics: velocity Verlet for translation and rotation in the
+// sheared cell. Forces are evaluated at the half-kicked velocities (as LAMMPS' nve/sphere), and
+// the box is advanced together with the positions so the offset matches the new positions.
+template <force_field Field>
+class dem_dynamics {
+ public:
+  dem_dynamics(particle_state s, lees_edwards_box b, Field field, double dt)
+      : state_(std::move(s)), box_(b), field_(std::move(field)), dt_(dt) {
+    if (!(dt_ > 0.0)) throw std::invalid_argument("dem_dynamics: time step dt must be > 0");
+    compute_forces();
+  }
+
+  void step() {
+    const double h = 0.5 * dt_;
+    kick(h);
+    state_.x.noalias() += dt_ * state_.v;
+    box_.advance(dt_);
+    for (Eigen::Index i = 0; i < state_.n(); ++i) box_.wrap(state_.x.col(i), state_.v.col(i), state_.image.col(i));
+    ++step_;
+    time_ += dt_;
+    compute_forces();
+    kick(h);
+  }
+
+  // Sets every grain on the linear shear profile v_y = shear_rate (z - L/2) (plus nothing else).
+  void impose_streaming_profile() {
+    for (Eigen::Index i = 0; i < state_.n(); ++i) state_.v(1, i) = box_.streaming_velocity(state_.x(2, i));
+  }
+
+  [[nodiscard]] const particle_state& state() const { return state_; }
+  particle_state& state() { return state_; }
+  [[nodiscard]] const lees_edwards_box& box() const { return box_; }
+  lees_edwards_box& box() { return box_; }
+  [[nodiscard]] const Field& field() const { return field_; }
+  Field& field() { return field_; }
+  [[nodiscard]] double time() const { return time_; }
+  [[nodiscard]] std::uint64_t step_count() const { return step_; }
+  [[nodiscard]] double dt() const { return dt_; }
+  [[nodiscard]] const force_totals& totals() const { return totals_; }
+
+  // Restart support: the step counter and the time.
+  void set_clock(std::uint64_t step, double time) {
+    step_ = step;
+    time_ = time;
+  }
+
+  void set_parameter(std::string_view name, double value) {
+    if (name == "shear_rate") box_.set_shear_rate(value);
+    else if (name == "dt") {
+      if (!(value > 0.0)) throw std::invalid_argument("dem_dynamics: dt must be > 0");
+      dt_ = value;
+    } else
+      throw std::invalid_argument("dem_dynamics: unknown parameter '" + std::string(name) +
+                                  "' (accepted: shear_rate, dt)");
+  }
+  [[nodiscard]] double parameter(std::string_view name) const {
+    if (name == "shear_rate") return box_.shear_rate();
+    if (name == "dt") return dt_;
+    throw std::invalid_argument("dem_dynamics: unknown parameter '" + std::string(name) + "'");
+  }
+
+  // Recomputes forces for the current positions (after the state was edited from outside).
+  void compute_forces() {
+    state_.f.setZero();
+    state_.torque.setZero();
+    totals_ = field_.accumulate(state_, box_, dt_, step_);
+  }
+
+ private:
+  void kick(double h) {
+    for (Eigen::Index i = 0; i < state_.n(); ++i) {
+      state_.v.col(i) += (h / state_.mass[i]) * state_.f.col(i);
+      state_.w.col(i) += (h / state_.inertia[i]) * state_.torque.col(i);
+    }
+  }
+
+  particle_state state_;
+  lees_edwards_box box_;
+  Field field_;
+  double dt_;
+  std::uint64_t step_ = 0;
+  double time_ = 0.0;
+  force_totals totals_;
+};
+
+}  // namespace edwards

@@ -1,0 +1,94 @@
+#pragma once
+#include <cmath>
+
+#include "edwards/core/types.hpp"
+
+namespace edwards {
+
+// A periodic cube of side L under simple shear by Lees-Edwards boundaries: flow along y,
+// gradient along z, vorticity along x. The image across the top z face is displaced by the
+// offset D = (strain L) mod L in y and moves with +shear_rate L in y. With shear_rate = 0 and
+// strain = 0 this is an ordinary periodic cube.
+class lees_edwards_box {
+ public:
+  lees_edwards_box() = default;
+  explicit lees_edwards_box(double length, double shear_rate = 0.0, double strain = 0.0)
+      : length_(length), shear_rate_(shear_rate), strain_(strain) {}
+
+  [[nodiscard]] double length() const { return length_; }
+  [[nodiscard]] double volume() const { return length_ * length_ * length_; }
+  [[nodiscard]] double shear_rate() const { return shear_rate_; }
+  [[nodiscard]] double strain() const { return strain_; }
+  // Offset of the upper image in y, in [0, L).
+  [[nodiscard]] double offset() const {
+    const double d = std::fmod(strain_ * length_, length_);
+    return d < 0.0 ? d + length_ : d;
+  }
+  // Velocity of the upper image relative to the cell, along y.
+  [[nodiscard]] double velocity_jump() const { return shear_rate_ * length_; }
+
+  void set_length(double length) { length_ = length; }
+  void set_shear_rate(double rate) { shear_rate_ = rate; }
+  void set_strain(double strain) { strain_ = strain; }
+  void advance(double dt) { strain_ += shear_rate_ * dt; }
+
+  // Minimum-image separation of a pair (d = x_i - x_j) under any offset. `nz` receives the
+  // number of z images crossed, so the pair's relative velocity can be corrected by
+  // -nz * velocity_jump() along y.
+  [[nodiscard]] vec3 minimum_image(vec3 d, int& nz) const {
+    const double inv = 1.0 / length_;
+    const double kz = std::nearbyint(d.z() * inv);
+    d.z() -= kz * length_;
+    d.y() -= kz * offset();
+    d.y() -= std::nearbyint(d.y() * inv) * length_;
+    d.x() -= std::nearbyint(d.x() * inv) * length_;
+    nz = static_cast<int>(kz);
+    return d;
+  }
+  [[nodiscard]] vec3 minimum_image(const vec3& d) const {
+    int nz = 0;
+    return minimum_image(d, nz);
+  }
+
+  // Brings a grain back into [0, L)^3. Crossing a z face shifts y by -+D and the velocity
+  // by -+shear_rate L (the grain enters the image moving with the other boundary).
+  template <class X, class V, class I>
+  void wrap(X&& x, V&& v, I&& image) const {
+    while (x[2] >= length_) {
+      x[2] -= length_;
+      x[1] -= offset();
+      v[1] -= velocity_jump();
+      ++image[2];
+    }
+    while (x[2] < 0.0) {
+      x[2] += length_;
+      x[1] += offset();
+      v[1] += velocity_jump();
+      --image[2];
+    }
+    for (int k = 0; k < 2; ++k) {
+      const double shift = std::floor(x[k] / length_);
+      if (shift != 0.0) {
+        x[k] -= shift * length_;
+        image[k] += static_cast<int>(shift);
+      }
+      // Guard against x == L after the subtraction, by rounding.
+      if (x[k] >= length_) {
+        x[k] -= length_;
+        ++image[k];
+      }
+    }
+  }
+
+  // Streaming (affine) velocity along y at height z: shear_rate (z - L/2).
+  [[nodiscard]] double streaming_velocity(double z) const {
+    return shear_rate_ * (z - 0.5 * length_);
+  }
+
+ private:
+  double length_ = 1.0;
+  double shear_rate_ = 0.0;
+  double strain_ = 0.0;
+};
+
+}  // namespace edwards

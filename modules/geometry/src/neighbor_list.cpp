@@ -1,0 +1,124 @@
+#include "edwards/geometry/neighbor_list.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace edwards {
+
+bool neighbor_list::needs_rebuild(const coords& x, const lees_edwards_box& box) const {
+  if (row_start_.empty() || x.cols() != x_at_build_.cols() || box.length() != length_at_build_)
+    return true;
+  // A listed-out pair closes by at most 2 max|displacement| + |change of offset|; the offset
+  // term is counted twice because a grain that crossed a z face was shifted by the offset of
+  // that moment, which the minimum image below undoes with today's offset.
+  const double offset_change = std::abs(box.strain() - strain_at_build_) * box.length();
+  const double budget = skin_ - 2.0 * offset_change;
+  if (budget <= 0.0) return true;
+  const double limit = 0.25 * budget * budget;  // (budget / 2)^2
+  for (Eigen::Index i = 0; i < x.cols(); ++i) {
+    const vec3 d = box.minimum_image(vec3(x.col(i) - x_at_build_.col(i)));
+    if (d.squaredNorm() > limit) return true;
+  }
+  return false;
+}
+
+bool neighbor_list::update(const coords& x, const Eigen::ArrayXd& radius, const lees_edwards_box& box) {
+  if (!needs_rebuild(x, box)) return false;
+  build(x, radius, box);
+  return true;
+}
+
+void neighbor_list::build(const coords& x, const Eigen::ArrayXd& radius, const lees_edwards_box& box) {
+  const double reach = 2.0 * (radius.size() ? radius.maxCoeff() : 0.0) + skin_;
+  const int cells = static_cast<int>(std::floor(box.length() / reach));
+  // Three cells per side make the 27-cell stencil free of repeats; fewer means a small
+  // system, where all pairs is cheap anyway.
+  if (cells >= 3) build_cells(x, radius, box, cells);
+  else build_all_pairs(x, radius, box);
+  x_at_build_ = x;
+  strain_at_build_ = box.strain();
+  length_at_build_ = box.length();
+  ++builds_;
+}
+
+void neighbor_list::build_all_pairs(const coords& x, const Eigen::ArrayXd& radius, const lees_edwards_box& box) {
+  const auto n = x.cols();
+  row_start_.assign(static_cast<std::size_t>(n) + 1, 0);
+  neighbors_.clear();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    row_start_[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(neighbors_.size());
+    for (Eigen::Index j = i + 1; j < n; ++j) {
+      const double cut = radius[i] + radius[j] + skin_;
+      if (box.minimum_image(vec3(x.col(i) - x.col(j))).squaredNorm() < cut * cut)
+        neighbors_.push_back(static_cast<std::int32_t>(j));
+    }
+  }
+  row_start_[static_cast<std::size_t>(n)] = static_cast<std::int32_t>(neighbors_.size());
+}
+
+void neighbor_list::build_cells(const coords& x, const Eigen::ArrayXd& radius, const lees_edwards_box& box,
+                                int cells) {
+  const auto n = x.cols();
+  const double reach = 2.0 * radius.maxCoeff() + skin_;
+  const double inv_cell = cells / box.length();
+  auto cell_of = [&](double c) {
+    int k = static_cast<int>(c * inv_cell);
+    return std::clamp(k, 0, cells - 1);
+  };
+  auto index = [cells](int a, int b, int c) { return (c * cells + b) * cells + a; };
+  const auto total = static_cast<std::size_t>(cells) * cells * cells;
+  cell_head_.assign(total, -1);
+  cell_next_.assign(static_cast<std::size_t>(n), -1);
+  std::vector<std::array<int, 3>> where(static_cast<std::size_t>(n));
+  for (Eigen::Index i = n - 1; i >= 0; --i) {
+    const std::array<int, 3> c{cell_of(x(0, i)), cell_of(x(1, i)), cell_of(x(2, i))};
+    where[static_cast<std::size_t>(i)] = c;
+    auto& head = cell_head_[static_cast<std::size_t>(index(c[0], c[1], c[2]))];
+    cell_next_[static_cast<std::size_t>(i)] = head;
+    head = static_cast<std::int32_t>(i);
+  }
+  const auto wrap = [cells](int k) { return ((k % cells) + cells) % cells; };
+
+  row_start_.assign(static_cast<std::size_t>(n) + 1, 0);
+  neighbors_.clear();
+  std::vector<int> visit;
+  visit.reserve(64);
+  std::vector<std::int32_t> row;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    row_start_[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(neighbors_.size());
+    const auto& c = where[static_cast<std::size_t>(i)];
+    // The set of cells to visit: the 27 around; for the rows across a z face, the three y cells
+    // around where the sheared image of this grain's y falls (it moves with the offset).
+    visit.clear();
+    for (int dz = -1; dz <= 1; ++dz) {
+      const int zc = c[2] + dz;
+      int ylo = c[1] - 1;
+      int yhi = c[1] + 1;
+      if (zc < 0 || zc >= cells) {
+        const double y = x(1, i) + (zc >= cells ? -box.offset() : box.offset());
+        ylo = static_cast<int>(std::floor((y - reach) * inv_cell));
+        yhi = static_cast<int>(std::floor((y + reach) * inv_cell));
+      }
+      for (int yc = ylo; yc <= yhi; ++yc)
+        for (int dx = -1; dx <= 1; ++dx)
+          visit.push_back(index(wrap(c[0] + dx), wrap(yc), wrap(zc)));
+    }
+    std::sort(visit.begin(), visit.end());
+    visit.erase(std::unique(visit.begin(), visit.end()), visit.end());
+    row.clear();
+    for (int cell : visit) {
+      for (auto j = cell_head_[static_cast<std::size_t>(cell)]; j >= 0; j = cell_next_[static_cast<std::size_t>(j)]) {
+        if (j <= i) continue;
+        const double cut = radius[i] + radius[j] + skin_;
+        if (box.minimum_image(vec3(x.col(i) - x.col(j))).squaredNorm() < cut * cut) row.push_back(j);
+      }
+    }
+    // Sorted rows make the history carry-over a merge and the memory walk forward-only.
+    std::sort(row.begin(), row.end());
+    neighbors_.insert(neighbors_.end(), row.begin(), row.end());
+  }
+  row_start_[static_cast<std::size_t>(n)] = static_cast<std::int32_t>(neighbors_.size());
+}
+
+}  // namespace edwards
