@@ -1,0 +1,34 @@
+#pragma once
+#include <concepts>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "edwards/core/series.hpp"
+#include "edwards/core/state.hpp"
+#include "edwards/forces/force_field.hpp"
+#include "edwards/geometry/lees_edwards_box.hpp"
+
+namespace edwards {
+
+// What an observable is shown at each sample: the state, the box, the totals of the last force
+// evaluation (energy, virial, contacts) when the dynamics has them, and the clock.
+struct observation {
+  const particle_state& state;
+  const lees_edwards_box& box;
+  const force_totals* forces = nullptr;  // null when the dynamics computes none
+  std::uint64_t step = 0;
+  double time = 0.0;
+};
+
+// An observable reads a state and never changes it. It knows nothing of the dynamics that made
+// the state: the same one serves the sheared run, the auxiliary-model sampler or an external engine.
+template <class O>
+concept observable = requires(O& o, const O& co, const observation& obs) {
+  o.sample(obs);                                          // record one sample
+  o.reset();                                              // forget all samples
+  { co.name() } -> std::convertible_to<std::string>;
+  { co.result() } -> std::convertible_to<std::vector<series>>;  // what it measured, HDF5-writable
+};
+
+}  // namespace edwards
