@@ -7,17 +7,18 @@
 namespace edwards {
 
 bool neighbor_list::needs_rebuild(const coords& x, const lees_edwards_box& box) const {
-  if (row_start_.empty() || x.cols() != x_at_build_.cols() || box.length() != length_at_build_)
-    return true;
-  // A listed-out pair closes by at most 2 max|displacement| + |change of offset|; the offset
-  // term is counted twice because a grain that crossed a z face was shifted by the offset of
-  // that moment, which the minimum image below undoes with today's offset.
+  if (row_start_.empty() || x.cols() != x_at_build_.cols()) return true;
+  // A listed-out pair closes by at most 2 max|displacement| + |change of offset| + the affine part
+  // of a change of box size over the largest cutoff. The offset term is counted twice because a
+  // grain that crossed a z face was shifted by the offset of that moment, which the minimum image
+  // below undoes with today's offset. Displacements are taken from the rescaled build positions.
+  const double scale = box.length() / length_at_build_;
   const double offset_change = std::abs(box.strain() - strain_at_build_) * box.length();
-  const double budget = skin_ - 2.0 * offset_change;
+  const double budget = skin_ - 2.0 * offset_change - std::abs(scale - 1.0) * reach_at_build_;
   if (budget <= 0.0) return true;
   const double limit = 0.25 * budget * budget;  // (budget / 2)^2
   for (Eigen::Index i = 0; i < x.cols(); ++i) {
-    const vec3 d = box.minimum_image(vec3(x.col(i) - x_at_build_.col(i)));
+    const vec3 d = box.minimum_image(vec3(x.col(i) - scale * x_at_build_.col(i)));
     if (d.squaredNorm() > limit) return true;
   }
   return false;
@@ -39,6 +40,7 @@ void neighbor_list::build(const coords& x, const Eigen::ArrayXd& radius, const l
   x_at_build_ = x;
   strain_at_build_ = box.strain();
   length_at_build_ = box.length();
+  reach_at_build_ = reach;
   ++builds_;
 }
 

@@ -45,6 +45,7 @@ class neighbor_list {
   coords x_at_build_;
   double strain_at_build_ = 0.0;
   double length_at_build_ = 0.0;
+  double reach_at_build_ = 0.0;
   std::uint64_t builds_ = 0;
   // Scratch kept between builds to avoid reallocations.
   std::vector<std::int32_t> cell_head_, cell_next_;

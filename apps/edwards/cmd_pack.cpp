@@ -1,0 +1,41 @@
+// `edwards pack`: prepare a packing (random gas -> compression -> pressure servo -> at rest).
+#include <fmt/core.h>
+
+#include "edwards/protocols/packing.hpp"
+#include "registry.hpp"
+
+namespace {
+
+struct pack_options {
+  edwards::packing_parameters p;
+  std::string output = "packing.h5";
+};
+
+const edwards::cli::registrar pack{{"pack", 10, [](CLI::App& app) -> std::function<int()> {
+  auto opt = std::make_shared<pack_options>();
+  auto* sub = app.add_subcommand("pack", "prepare a mechanically stable binary packing at a target pressure");
+  sub->add_option("--grains", opt->p.grains, "number of grains")->capture_default_str();
+  sub->add_option("--large-fraction", opt->p.large_fraction, "number fraction of large grains")->capture_default_str();
+  sub->add_option("--pressure", opt->p.target_pressure, "target pressure, units of G (3.45e-4 = 10 MPa glass)")
+      ->capture_default_str();
+  sub->add_option("--fraction", opt->p.target_fraction, "target volume fraction instead of pressure (0: off)")
+      ->capture_default_str();
+  sub->add_option("--seed", opt->p.seed, "random seed")->capture_default_str();
+  sub->add_option("--dt", opt->p.dt, "time step (0: t_c/50 at the target pressure)")->capture_default_str();
+  sub->add_option("--max-steps", opt->p.max_steps, "give up after this many steps")->capture_default_str();
+  sub->add_option("-o,--output", opt->output, "output file (H5MD)")->capture_default_str();
+  return [opt] {
+    auto result = edwards::prepare_packing(opt->p, [](std::uint64_t step, double phi, double p) {
+      fmt::print(stderr, "pack: step {:>8}  phi {:.4f}  pressure {:.4e}\n", step, phi, p);
+    });
+    const auto& r = result.report;
+    fmt::print("packing: {} grains, phi = {:.4f}, pressure = {:.4e} (target {:.4e}), z = {:.3f}, "
+               "z without rattlers = {:.3f} ({} rattlers), max overlap {:.3e}, {} steps, dt = {:.4g}, {}\n",
+               result.state.size(), r.fraction, r.pressure, opt->p.target_pressure, r.coordination,
+               r.coordination_no_rattlers, r.rattlers, r.max_overlap, r.steps, r.dt,
+               r.converged ? "converged" : "NOT converged");
+    return r.converged ? 0 : 3;
+  };
+}}};
+
+}  // namespace

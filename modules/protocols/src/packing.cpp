@@ -1,0 +1,211 @@
+#include "edwards/protocols/packing.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include <fmt/core.h>
+
+#include "edwards/contact/contact_time.hpp"
+#include "edwards/core/rng.hpp"
+#include "edwards/dynamics/dem_dynamics.hpp"
+#include "edwards/forces/background_drag.hpp"
+#include "edwards/forces/pair_force_field.hpp"
+#include "edwards/protocols/measure.hpp"
+
+namespace edwards {
+
+namespace {
+
+void require(bool ok, const char* field, double value, const char* range) {
+  if (!ok) throw std::invalid_argument(fmt::format("pack: {} = {} is out of range; accepted: {}", field, value, range));
+}
+
+double grain_volume_sum(const particle_state& s) {
+  return (4.0 / 3.0 * std::numbers::pi * s.radius.cube()).sum();
+}
+
+// Random sequential addition of non-overlapping grains into a cube sized for the gas fraction.
+void place_random_gas(particle_state& s, lees_edwards_box& box, double fraction, std::uint64_t seed) {
+  box = lees_edwards_box(std::cbrt(grain_volume_sum(s) / fraction));
+  const counter_rng rng(seed);
+  std::uint64_t draw = 0;
+  for (Eigen::Index i = 0; i < s.n(); ++i) {
+    for (int attempt = 0;; ++attempt) {
+      if (attempt > 100000)
+        throw std::runtime_error("pack: cannot place a non-overlapping gas; lower initial_fraction");
+      const auto u = rng.uniform4(draw++, static_cast<std::uint64_t>(i), rng_stream::packing);
+      const vec3 x(u.u[0] * box.length(), u.u[1] * box.length(), u.u[2] * box.length());
+      bool free = true;
+      for (Eigen::Index j = 0; j < i && free; ++j)
+        free = box.minimum_image(vec3(x - s.x.col(j))).norm() > s.radius[i] + s.radius[j];
+      if (free) {
+        s.x.col(i) = x;
+        break;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void packing_parameters::validate() const {
+  require(grains >= 2, "grains", grains, ">= 2");
+  require(large_fraction >= 0.0 && large_fraction <= 1.0, "large_fraction", large_fraction, "[0, 1]");
+  require(!species_table.empty(), "species", 0, "at least one species");
+  require(target_pressure > 0.0 || target_fraction > 0.0, "target_pressure", target_pressure, "> 0");
+  require(target_fraction >= 0.0 && target_fraction < 0.74, "target_fraction", target_fraction, "[0, 0.74)");
+  require(initial_fraction > 0.0 && initial_fraction <= 0.4, "initial_fraction", initial_fraction, "(0, 0.4]");
+  require(dt >= 0.0, "dt", dt, ">= 0 (0: automatic)");
+  require(drag_rate >= 0.0, "drag_rate", drag_rate, ">= 0");
+  require(compression_rate > 0.0, "compression_rate", compression_rate, "> 0");
+  require(servo_gain > 0.0, "servo_gain", servo_gain, "> 0");
+  require(pressure_tolerance > 0.0 && pressure_tolerance < 1.0, "pressure_tolerance", pressure_tolerance, "(0, 1)");
+  require(kinetic_tolerance > 0.0, "kinetic_tolerance", kinetic_tolerance, "> 0");
+  require(max_steps > 0, "max_steps", static_cast<double>(max_steps), "> 0");
+  contact.validate();
+}
+
+double volume_fraction(const particle_state& s, const lees_edwards_box& box) {
+  return grain_volume_sum(s) / box.volume();
+}
+
+packing prepare_packing(const packing_parameters& p, const progress_callback& progress) {
+  p.validate();
+  contact_parameters c = p.contact;
+  c.friction = 0.0;
+
+  particle_state s;
+  s.species_table = p.species_table;
+  std::vector<int> types(static_cast<std::size_t>(p.grains));
+  const int large = static_cast<int>(std::lround(p.large_fraction * p.grains));
+  for (int i = 0; i < p.grains; ++i)
+    types[static_cast<std::size_t>(i)] = (i < large || p.species_table.size() == 1) ? 0 : 1;
+  s.resize(types);
+  lees_edwards_box box;
+  place_random_gas(s, box, p.initial_fraction, p.seed);
+
+  const double pressure_scale = p.target_fraction > 0.0 ? 1e-3 : p.target_pressure;
+  const auto tc = hertz_contact_time(s.species_table, c, pressure_scale);
+  const double dt = p.dt > 0.0 ? p.dt : default_dt_fraction * tc.contact_time;
+  check_time_step(dt, tc, pressure_scale);
+
+  return with_contact_law(c, [&](auto law) {
+    using field_t = composite_field<pair_force_field<decltype(law)>, background_drag>;
+    const double skin = 0.1 * s.max_radius();
+    dem_dynamics<field_t> md(s, box, field_t{{pair_force_field<decltype(law)>(law, skin), background_drag{p.drag_rate}}},
+                             dt);
+    auto& st = md.state();
+    std::uint64_t settled = 0;
+    bool converged = false;
+    double pressure = 0.0;
+    for (std::uint64_t step = 0; step < p.max_steps; ++step) {
+      md.step();
+      pressure = virial_pressure(st, md.box(), md.totals());
+      // Box rate: towards the target fraction at the largest rate, or a pressure servo.
+      double rate;
+      if (p.target_fraction > 0.0) {
+        const double phi = volume_fraction(st, md.box());
+        rate = std::clamp(std::log(phi / p.target_fraction) / (3.0 * dt), -p.compression_rate, p.compression_rate);
+      } else {
+        rate = std::clamp(p.servo_gain * (pressure - p.target_pressure) / p.target_pressure, -p.compression_rate,
+                          p.compression_rate);
+      }
+      const double scale = std::exp(rate * dt);
+      md.box().set_length(md.box().length() * scale);
+      st.x *= scale;
+      md.compute_forces();
+
+      const double ke = kinetic_energy(st);
+      const double target_err = p.target_fraction > 0.0
+                                    ? std::abs(volume_fraction(st, md.box()) / p.target_fraction - 1.0)
+                                    : std::abs(pressure / p.target_pressure - 1.0);
+      const bool at_rest = md.totals().energy > 0.0 && ke < p.kinetic_tolerance * md.totals().energy;
+      settled = (target_err < p.pressure_tolerance && at_rest) ? settled + 1 : 0;
+      if (progress && step % 5000 == 0) progress(step, volume_fraction(st, md.box()), pressure);
+      if (settled >= 200) {
+        converged = true;
+        break;
+      }
+    }
+    // Leave the packing exactly at rest: its residual velocities are below the tolerance anyway.
+    st.v.setZero();
+    st.w.setZero();
+    packing out{st, md.box(), measure_packing(st, md.box(), c)};
+    out.report.steps = md.step_count();
+    out.report.dt = dt;
+    out.report.converged = converged;
+    return out;
+  });
+}
+
+}  // namespace edwards
+
+namespace edwards {
+
+packing_report measure_packing(const particle_state& s, const lees_edwards_box& box, const contact_parameters& c) {
+  packing_report r;
+  particle_state copy = s;
+  contact_parameters elastic = c;
+  elastic.damping = "none";
+  elastic.friction = 0.0;
+  with_contact_law(elastic, [&](auto law) {
+    pair_force_field<decltype(law)> field(law, 0.1 * s.max_radius());
+    copy.f.setZero();
+    copy.torque.setZero();
+    const auto t = field.accumulate(copy, box, 0.0, 0);
+    r.pressure = virial_pressure(s, box, t);
+    r.energy = t.energy;
+    r.coordination = s.n() ? 2.0 * static_cast<double>(t.contacts) / static_cast<double>(s.n()) : 0.0;
+    const auto& z = field.contact_numbers();
+    // Rattlers: fewer than 4 contacts (d + 1 for frictionless spheres), removed iteratively.
+    std::vector<int> zz = z;
+    std::vector<char> rattler(zz.size(), 0);
+    const auto& start = field.list().row_start();
+    const auto& nbr = field.list().neighbors();
+    auto touching = [&](Eigen::Index i, Eigen::Index j) {
+      return box.minimum_image(vec3(s.x.col(i) - s.x.col(j))).norm() < s.radius[i] + s.radius[j];
+    };
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (Eigen::Index i = 0; i < s.n(); ++i) {
+        if (rattler[static_cast<std::size_t>(i)] || zz[static_cast<std::size_t>(i)] >= 4) continue;
+        rattler[static_cast<std::size_t>(i)] = 1;
+        changed = true;
+        for (Eigen::Index j = 0; j < s.n(); ++j) {
+          // The list is a half list: look in both rows.
+          const auto lo = std::min(i, j), hi = std::max(i, j);
+          if (lo == hi) continue;
+          bool listed = false;
+          for (auto k = start[static_cast<std::size_t>(lo)]; k < start[static_cast<std::size_t>(lo) + 1]; ++k)
+            listed = listed || nbr[static_cast<std::size_t>(k)] == hi;
+          if (listed && touching(i, j)) --zz[static_cast<std::size_t>(j)];
+        }
+      }
+    }
+    double sum = 0.0;
+    int kept = 0;
+    for (std::size_t i = 0; i < zz.size(); ++i)
+      if (!rattler[i]) {
+        sum += zz[i];
+        ++kept;
+      }
+    r.rattlers = static_cast<int>(zz.size()) - kept;
+    r.coordination_no_rattlers = kept ? sum / kept : 0.0;
+    double worst = 0.0;
+    for (Eigen::Index i = 0; i < s.n(); ++i)
+      for (auto k = start[static_cast<std::size_t>(i)]; k < start[static_cast<std::size_t>(i) + 1]; ++k) {
+        const auto j = static_cast<Eigen::Index>(nbr[static_cast<std::size_t>(k)]);
+        const double d = box.minimum_image(vec3(s.x.col(i) - s.x.col(j))).norm();
+        worst = std::max(worst, (s.radius[i] + s.radius[j] - d) / std::min(s.radius[i], s.radius[j]));
+      }
+    r.max_overlap = worst;
+    return 0;
+  });
+  r.fraction = volume_fraction(s, box);
+  r.kinetic_energy = kinetic_energy(s);
+  return r;
+}
+
+}  // namespace edwards
