@@ -1,5 +1,6 @@
 #pragma once
 #include <concepts>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -19,6 +20,9 @@ struct observation {
   const force_totals* forces = nullptr;  // null when the dynamics computes none
   std::uint64_t step = 0;
   double time = 0.0;
+  // Contacts per grain of the last force evaluation (pair_force_field::contact_numbers()),
+  // null when not at hand; observables that need them then derive them from the positions.
+  const std::vector<int>* contact_numbers = nullptr;
 };
 
 // An observable reads a state and never changes it. It knows nothing of the dynamics that made
@@ -29,6 +33,14 @@ concept observable = requires(O& o, const O& co, const observation& obs) {
   o.reset();                                              // forget all samples
   { co.name() } -> std::convertible_to<std::string>;
   { co.result() } -> std::convertible_to<std::vector<series>>;  // what it measured, HDF5-writable
+};
+
+// An observable that compares each sample with reference states taken at chosen time origins
+// t_w (MSD, response): the fluctuation-dissipation analyzer takes the origins as realisations.
+template <class O>
+concept multi_origin_observable = observable<O> && requires(O& o, const O& co, const observation& obs) {
+  o.add_origin(obs);                                          // take the current state as an origin
+  { co.origin_count() } -> std::convertible_to<std::size_t>;
 };
 
 }  // namespace edwards
