@@ -2,7 +2,10 @@ add_library(edwards_observables
   src/unwrap.cpp
   src/time_origins.cpp
   src/msd.cpp
-  src/response.cpp)
+  src/response.cpp
+  src/kinetic_temperature.cpp
+  src/energy.cpp
+  src/pressure_tensor.cpp)
 add_library(edwards::observables ALIAS edwards_observables)
 target_include_directories(edwards_observables PUBLIC include)
 target_link_libraries(edwards_observables PUBLIC edwards::forces edwards::geometry edwards::core
