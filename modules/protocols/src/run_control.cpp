@@ -1,0 +1,61 @@
+#include "edwards/protocols/run_control.hpp"
+
+#include <atomic>
+#include <csignal>
+
+#include <fmt/core.h>
+
+namespace edwards {
+
+namespace {
+std::atomic<bool> stop_flag{false};
+extern "C" void on_signal(int /*signal*/) { stop_flag.store(true); }
+}  // namespace
+
+run_control::run_control(options o, std::uint64_t first_step, std::uint64_t last_step)
+    : opt_(std::move(o)),
+      first_(first_step),
+      last_(last_step),
+      start_(clock::now()),
+      last_report_(start_),
+      last_checkpoint_(start_),
+      last_checkpoint_step_(first_step) {}
+
+bool run_control::checkpoint_due(std::uint64_t step) {
+  if (opt_.checkpoint_steps > 0 && step - last_checkpoint_step_ >= opt_.checkpoint_steps) return true;
+  if (opt_.checkpoint_seconds > 0.0 && (step & 255U) == 0 &&
+      std::chrono::duration<double>(clock::now() - last_checkpoint_).count() >= opt_.checkpoint_seconds)
+    return true;
+  return false;
+}
+
+void run_control::checkpoint_written(std::uint64_t step) {
+  last_checkpoint_step_ = step;
+  last_checkpoint_ = clock::now();
+}
+
+void run_control::report(std::uint64_t step, double strain) {
+  if (opt_.progress_seconds <= 0.0 || (step & 1023U) != 0) return;
+  const auto now = clock::now();
+  if (std::chrono::duration<double>(now - last_report_).count() < opt_.progress_seconds) return;
+  last_report_ = now;
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  const double done = static_cast<double>(step - first_);
+  const double rate = elapsed > 0.0 ? done / elapsed : 0.0;
+  const double eta = rate > 0.0 ? static_cast<double>(last_ - step) / rate : 0.0;
+  fmt::print(stderr, "{}: step {} / {} ({:.1f}%), strain {:.4f}, {:.0f} steps/s, ETA {:.0f} s\n", opt_.label, step,
+             last_, 100.0 * static_cast<double>(step) / static_cast<double>(last_ ? last_ : 1), strain, rate, eta);
+}
+
+double run_control::elapsed_seconds() const { return std::chrono::duration<double>(clock::now() - start_).count(); }
+
+bool run_control::stop_requested() { return stop_flag.load(); }
+void run_control::request_stop() { stop_flag.store(true); }
+void run_control::reset_stop() { stop_flag.store(false); }
+
+void run_control::install_signal_handlers() {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
+
+}  // namespace edwards
