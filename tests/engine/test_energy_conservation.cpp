@@ -1,5 +1,6 @@
 // With mu = 0 and no damping the granular dynamics is Hamiltonian: velocity Verlet must keep the
-// total energy (kinetic + Hertz) bounded, with no secular drift, over 10^5 steps.
+// total energy (kinetic + Hertz) bounded, with no secular drift, over 10^5 steps, and its error
+// must shrink as dt^2.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -13,7 +14,14 @@
 
 using namespace edwards;
 
-TEST_CASE("Energy is conserved to 1e-3 relative, without drift, over 1e5 steps (mu = 0, no damping)") {
+namespace {
+
+struct energy_error {
+  double worst = 0.0;  // largest |E(t) - E(0)| / E(0)
+  double drift = 0.0;  // mean error of the last tenth minus that of the first tenth
+};
+
+energy_error run(double dt, int steps) {
   const auto& pk = testing::small_packing();
   particle_state s = pk.state;
   // Thermal agitation with a kinetic energy comparable to the elastic energy, so grains rearrange.
@@ -26,29 +34,51 @@ TEST_CASE("Energy is conserved to 1e-3 relative, without drift, over 1e5 steps (
   s.v.colwise() -= s.v.rowwise().mean();  // no drift of the centre of mass
   contact_parameters p;
   p.damping = "none";
-  const auto tc = hertz_contact_time(s.species_table, p, pk.report.pressure);
-  const double dt = default_dt_fraction * tc.contact_time;
-  with_contact_law(p, [&](auto law) {
+  return with_contact_law(p, [&](auto law) {
     dem_dynamics<pair_force_field<decltype(law)>> md(s, pk.box, pair_force_field<decltype(law)>(law, 0.2), dt);
     const auto total = [&] { return kinetic_energy(md.state()) + md.totals().energy; };
     const double e0 = total();
-    double worst = 0.0, drift_early = 0.0, drift_late = 0.0;
-    constexpr int steps = 100000;
+    energy_error e;
+    double early = 0.0, late = 0.0;
     for (int k = 1; k <= steps; ++k) {
       md.step();
       const double rel = (total() - e0) / e0;
-      worst = std::max(worst, std::abs(rel));
-      if (k <= steps / 10) drift_early += rel;
-      if (k > steps - steps / 10) drift_late += rel;
+      e.worst = std::max(e.worst, std::abs(rel));
+      if (k <= steps / 10) early += rel;
+      if (k > steps - steps / 10) late += rel;
     }
-    // Velocity Verlet conserves a shadow energy; the true one oscillates with relative amplitude
-    // about (omega dt)^2 / 8 per contact, omega dt = pi / 50 at dt = t_c / 50, i.e. 5e-4. Stated
-    // bound: 1e-3 of the total at any step.
-    MESSAGE("largest relative energy error ", worst, ", drift ", (drift_late - drift_early) / (steps / 10));
-    CHECK(worst < 1e-3);
-    // No secular drift: the mean error of the last tenth is within 1e-5 of the first tenth's
-    // (an integrator with a drift, e.g. forward Euler, fails this by orders of magnitude).
-    CHECK(std::abs(drift_late - drift_early) / (steps / 10) < 1e-5);
-    return 0;
+    e.drift = (late - early) / (steps / 10);
+    return e;
   });
+}
+
+double default_dt() {
+  const auto& pk = testing::small_packing();
+  contact_parameters p;
+  return default_dt_fraction * hertz_contact_time(pk.state.species_table, p, pk.report.pressure).contact_time;
+}
+
+}  // namespace
+
+TEST_CASE("Energy is conserved to 1e-3 relative, without drift, over 1e5 steps (mu = 0, no damping)") {
+  const auto e = run(default_dt(), 100000);
+  MESSAGE("largest relative energy error ", e.worst, ", drift ", e.drift);
+  // Velocity Verlet conserves a shadow energy; the true one oscillates with relative amplitude
+  // about (omega dt)^2 / 8 per contact, omega dt = pi / 50 at dt = t_c / 50, i.e. 5e-4.
+  // Stated bound: 1e-3 of the total at any step.
+  CHECK(e.worst < 1e-3);
+  // No secular drift: a drifting integrator's error grows steadily past its oscillation, so the
+  // shift between the first and last tenth would be comparable to the largest error. Here it must
+  // stay below a quarter of it.
+  CHECK(std::abs(e.drift) < 0.25 * e.worst);
+}
+
+TEST_CASE("The energy error is second order in dt") {
+  // The same physical time at dt and dt / 2: a second-order scheme cuts the error by 4.
+  const double dt = default_dt();
+  const auto coarse = run(dt, 20000);
+  const auto fine = run(0.5 * dt, 40000);
+  MESSAGE("error at dt ", coarse.worst, ", at dt/2 ", fine.worst);
+  CHECK(fine.worst < 0.35 * coarse.worst);
+  CHECK(fine.worst > 0.15 * coarse.worst);
 }
