@@ -1,0 +1,159 @@
+#include "edwards/ensembles/auxiliary_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "edwards/ensembles/pair_jacobian.hpp"
+
+namespace edwards {
+
+namespace {
+void require(bool ok, const std::string& field, double value, const std::string& range) {
+  if (!ok)
+    throw std::invalid_argument("auxiliary_field: " + field + " = " + std::to_string(value) +
+                                " is out of range; accepted: " + range);
+}
+}  // namespace
+
+auxiliary_field::auxiliary_field(hertz_normal law, double skin, double unbalanced_tolerance)
+    : law_(law), list_(skin), tolerance_(unbalanced_tolerance) {
+  require(law.k_n > 0.0 && std::isfinite(law.k_n), "k_n", law.k_n, "finite, > 0");
+  require(skin > 0.0 && std::isfinite(skin), "skin", skin, "finite, > 0");
+  set_unbalanced_tolerance(unbalanced_tolerance);
+}
+
+auxiliary_field auxiliary_field::from_material(double shear_modulus, double poisson_ratio, double skin) {
+  require(shear_modulus > 0.0, "shear_modulus", shear_modulus, "> 0");
+  require(poisson_ratio > -1.0 && poisson_ratio < 0.5, "poisson_ratio", poisson_ratio, "(-1, 0.5)");
+  return auxiliary_field(hertz_normal::from_material(shear_modulus, poisson_ratio), skin);
+}
+
+void auxiliary_field::set_weights(double energy_weight, double block_weight) {
+  require(energy_weight >= 0.0 && std::isfinite(energy_weight), "energy_weight", energy_weight, "finite, >= 0");
+  require(block_weight >= 0.0 && std::isfinite(block_weight), "block_weight", block_weight, "finite, >= 0");
+  w_e_ = energy_weight;
+  w_b_ = block_weight;
+}
+
+void auxiliary_field::set_unbalanced_tolerance(double tolerance) {
+  require(tolerance > 0.0 && std::isfinite(tolerance), "unbalanced_tolerance", tolerance, "finite, > 0");
+  tolerance_ = tolerance;
+}
+
+double auxiliary_field::max_force_ratio() const {
+  return mean_force_ > 0.0 ? max_grain_force_ / mean_force_ : 0.0;
+}
+
+double auxiliary_field::curvature_bound(double energy_weight, double block_weight) const {
+  return energy_weight * kappa_ + block_weight * gauss_newton_bound_;
+}
+
+force_totals auxiliary_field::accumulate(particle_state& s, const lees_edwards_box& box, double /*dt*/,
+                                         std::uint64_t /*step*/) {
+  compute(s, box);
+  const auto n = s.n();
+  for (Eigen::Index a = 0; a < n; ++a) s.f.col(a) += w_e_ * grain_force_.col(a) + w_b_ * block_force_.col(a);
+  return totals_;
+}
+
+force_totals auxiliary_field::evaluate(const particle_state& s, const lees_edwards_box& box) {
+  compute(s, box);
+  return totals_;
+}
+
+void auxiliary_field::compute(const particle_state& s, const lees_edwards_box& box) {
+  list_.update(s.x, s.radius, box);
+  const auto n = s.n();
+  if (grain_force_.cols() != n) {
+    grain_force_.resize(3, n);
+    block_force_.resize(3, n);
+    stiffness_sum_.resize(n);
+    column_bound_.resize(n);
+    inv_sqrt_mass_.resize(n);
+  }
+  inv_sqrt_mass_ = s.mass.rsqrt();
+  grain_force_.setZero();
+  block_force_.setZero();
+  stiffness_sum_.setZero();
+  column_bound_.setZero();
+  z_.assign(static_cast<std::size_t>(n), 0);
+  contacts_.clear();
+  totals_ = force_totals{};
+
+  // Pass 1: contacts, F_a, E, the virial and the curvature bound.
+  const auto& nbr = list_.neighbors();
+  const auto& start = list_.row_start();
+  double force_sum = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const vec3 xi = s.x.col(i);
+    const double ri = s.radius[i];
+    const auto row_end = start[static_cast<std::size_t>(i) + 1];
+    for (auto k = start[static_cast<std::size_t>(i)]; k < row_end; ++k) {
+      const auto j = static_cast<Eigen::Index>(nbr[static_cast<std::size_t>(k)]);
+      const vec3 r = box.minimum_image(vec3(xi - s.x.col(j)));
+      const double rj = s.radius[j];
+      const double sum = ri + rj;
+      const double d2 = r.squaredNorm();
+      if (d2 >= sum * sum) continue;
+      const double d = std::sqrt(d2);
+      const vec3 unit = r / d;
+      const normal_response nr = law_.evaluate(sum - d, ri * rj / sum);
+      const vec3 fij = nr.force * unit;
+      grain_force_.col(i) += fij;
+      grain_force_.col(j) -= fij;
+      totals_.energy += nr.energy;
+      totals_.virial.noalias() += r * fij.transpose();
+      force_sum += nr.force;
+      const double f_over_d = nr.force / d;
+      contacts_.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j), unit, nr.force,
+                           nr.stiffness, f_over_d});
+      // Curvature bounds (header): s = |pair block| enters the diagonal blocks of i and j and
+      // the off-diagonal block (i, j) of K.
+      const double block = std::max(nr.stiffness, f_over_d);
+      stiffness_sum_[i] += block;
+      stiffness_sum_[j] += block;
+      column_bound_[i] += block * inv_sqrt_mass_[j];
+      column_bound_[j] += block * inv_sqrt_mass_[i];
+      ++z_[static_cast<std::size_t>(i)];
+      ++z_[static_cast<std::size_t>(j)];
+    }
+  }
+  totals_.contacts = contacts_.size();
+  // kappa: Gershgorin on M^-1/2 K M^-1/2, rows S_a / m_a + sum_b s_ab / sqrt(m_a m_b).
+  // B = M^-1/2 K: ||B||_inf = max_a 2 S_a / sqrt(m_a), ||B||_1 = max_a (S_a / sqrt(m_a) + sum_b s_ab / sqrt(m_b)).
+  kappa_ = 0.0;
+  double b_inf = 0.0, b_one = 0.0;
+  for (Eigen::Index a = 0; a < n; ++a) {
+    kappa_ = std::max(kappa_, inv_sqrt_mass_[a] * (stiffness_sum_[a] * inv_sqrt_mass_[a] + column_bound_[a]));
+    b_inf = std::max(b_inf, 2.0 * stiffness_sum_[a] * inv_sqrt_mass_[a]);
+    b_one = std::max(b_one, stiffness_sum_[a] * inv_sqrt_mass_[a] + column_bound_[a]);
+  }
+  gauss_newton_bound_ = 2.0 * b_inf * b_one;
+
+  // Pass 2: -grad E_block = -2 sum_b J_ab (F_a - F_b), antisymmetric per pair.
+  for (const auto& c : contacts_) {
+    const vec3 u = grain_force_.col(c.i) - grain_force_.col(c.j);
+    const vec3 ju = 2.0 * apply_pair_jacobian(c.n, c.stiffness, c.force_over_distance, u);
+    block_force_.col(c.i) -= ju;
+    block_force_.col(c.j) += ju;
+  }
+
+  // Diagnostics of force balance (a loop, not a temporary: no allocation per step).
+  mean_force_ = contacts_.empty() ? 0.0 : force_sum / static_cast<double>(contacts_.size());
+  const double limit = tolerance_ * mean_force_;
+  double max2 = 0.0;
+  Eigen::Index unbalanced = 0;
+  e_block_ = 0.0;
+  for (Eigen::Index a = 0; a < n; ++a) {
+    const double f2 = grain_force_.col(a).squaredNorm();
+    e_block_ += f2;
+    max2 = std::max(max2, f2);
+    if (f2 > limit * limit) ++unbalanced;
+  }
+  max_grain_force_ = std::sqrt(max2);
+  unbalanced_fraction_ = (n == 0 || contacts_.empty()) ? 0.0 : static_cast<double>(unbalanced) / static_cast<double>(n);
+}
+
+}  // namespace edwards

@@ -1,0 +1,1 @@
+edwards_test(test_auxiliary_field test_auxiliary_field.cpp LIBS edwards::ensembles)
