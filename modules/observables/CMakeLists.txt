@@ -5,7 +5,9 @@ add_library(edwards_observables
   src/response.cpp
   src/kinetic_temperature.cpp
   src/energy.cpp
-  src/pressure_tensor.cpp)
+  src/pressure_tensor.cpp
+  src/coordination.cpp
+  src/velocity_profile.cpp)
 add_library(edwards::observables ALIAS edwards_observables)
 target_include_directories(edwards_observables PUBLIC include)
 target_link_libraries(edwards_observables PUBLIC edwards::forces edwards::geometry edwards::core
