@@ -9,7 +9,8 @@
 #include "edwards/core/rng.hpp"
 #include "edwards/dynamics/dem_dynamics.hpp"
 #include "edwards/forces/pair_force_field.hpp"
-#include "edwards/protocols/measure.hpp"
+#include "edwards/observables/energy.hpp"
+#include "edwards/observables/pressure_tensor.hpp"
 #include "small_packing.hpp"
 
 using namespace edwards;
@@ -36,7 +37,7 @@ energy_error run(double dt, int steps) {
   p.damping = "none";
   return with_contact_law(p, [&](auto law) {
     dem_dynamics<pair_force_field<decltype(law)>> md(s, pk.box, pair_force_field<decltype(law)>(law, 0.2), dt);
-    const auto total = [&] { return kinetic_energy(md.state()) + md.totals().energy; };
+    const auto total = [&] { return measure_energies(md.state(), md.box(), md.totals()).kinetic + md.totals().energy; };
     const double e0 = total();
     energy_error e;
     double early = 0.0, late = 0.0;

@@ -4,7 +4,8 @@
 #include "edwards/contact/contact_time.hpp"
 #include "edwards/dynamics/dem_dynamics.hpp"
 #include "edwards/forces/pair_force_field.hpp"
-#include "edwards/protocols/measure.hpp"
+#include "edwards/observables/energy.hpp"
+#include "edwards/observables/pressure_tensor.hpp"
 #include "small_packing.hpp"
 
 using namespace edwards;
@@ -25,7 +26,7 @@ TEST_CASE("Packing reaches the target pressure, is jammed and stays there withou
     dem_dynamics<pair_force_field<decltype(law)>> md(pk.state, pk.box, pair_force_field<decltype(law)>(law, 0.1),
                                                      default_dt_fraction * tc.contact_time);
     for (int k = 0; k < 5000; ++k) md.step();
-    CHECK(virial_pressure(md.state(), md.box(), md.totals()) == doctest::Approx(target).epsilon(1e-2));
+    CHECK(measure_pressure_tensor(md.state(), md.box(), md.totals().virial).trace() / 3.0 == doctest::Approx(target).epsilon(1e-2));
     return 0;
   });
 }

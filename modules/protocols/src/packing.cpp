@@ -12,7 +12,9 @@
 #include "edwards/dynamics/dem_dynamics.hpp"
 #include "edwards/forces/background_drag.hpp"
 #include "edwards/forces/pair_force_field.hpp"
-#include "edwards/protocols/measure.hpp"
+#include "edwards/observables/coordination.hpp"
+#include "edwards/observables/energy.hpp"
+#include "edwards/observables/pressure_tensor.hpp"
 
 namespace edwards {
 
@@ -102,7 +104,7 @@ packing prepare_packing(const packing_parameters& p, const progress_callback& pr
     double pressure = 0.0;
     for (std::uint64_t step = 0; step < p.max_steps; ++step) {
       md.step();
-      pressure = virial_pressure(st, md.box(), md.totals());
+      pressure = measure_pressure_tensor(st, md.box(), md.totals().virial).trace() / 3.0;
       // Box rate: towards the target fraction at the largest rate, or a pressure servo.
       double rate;
       if (p.target_fraction > 0.0) {
@@ -117,7 +119,7 @@ packing prepare_packing(const packing_parameters& p, const progress_callback& pr
       st.x *= scale;
       md.compute_forces();
 
-      const double ke = kinetic_energy(st);
+      const double ke = measure_energies(st, md.box(), md.totals()).kinetic;
       const double target_err = p.target_fraction > 0.0
                                     ? std::abs(volume_fraction(st, md.box()) / p.target_fraction - 1.0)
                                     : std::abs(pressure / p.target_pressure - 1.0);
@@ -150,61 +152,26 @@ packing_report measure_packing(const particle_state& s, const lees_edwards_box& 
   contact_parameters elastic = c;
   elastic.damping = "none";
   elastic.friction = 0.0;
-  with_contact_law(elastic, [&](auto law) {
+  const auto totals = with_contact_law(elastic, [&](auto law) {
     pair_force_field<decltype(law)> field(law, 0.1 * s.max_radius());
     copy.f.setZero();
     copy.torque.setZero();
-    const auto t = field.accumulate(copy, box, 0.0, 0);
-    r.pressure = virial_pressure(s, box, t);
-    r.energy = t.energy;
-    r.coordination = s.n() ? 2.0 * static_cast<double>(t.contacts) / static_cast<double>(s.n()) : 0.0;
-    const auto& z = field.contact_numbers();
-    // Rattlers: fewer than 4 contacts (d + 1 for frictionless spheres), removed iteratively.
-    std::vector<int> zz = z;
-    std::vector<char> rattler(zz.size(), 0);
-    const auto& start = field.list().row_start();
-    const auto& nbr = field.list().neighbors();
-    auto touching = [&](Eigen::Index i, Eigen::Index j) {
-      return box.minimum_image(vec3(s.x.col(i) - s.x.col(j))).norm() < s.radius[i] + s.radius[j];
-    };
-    for (bool changed = true; changed;) {
-      changed = false;
-      for (Eigen::Index i = 0; i < s.n(); ++i) {
-        if (rattler[static_cast<std::size_t>(i)] || zz[static_cast<std::size_t>(i)] >= 4) continue;
-        rattler[static_cast<std::size_t>(i)] = 1;
-        changed = true;
-        for (Eigen::Index j = 0; j < s.n(); ++j) {
-          // The list is a half list: look in both rows.
-          const auto lo = std::min(i, j), hi = std::max(i, j);
-          if (lo == hi) continue;
-          bool listed = false;
-          for (auto k = start[static_cast<std::size_t>(lo)]; k < start[static_cast<std::size_t>(lo) + 1]; ++k)
-            listed = listed || nbr[static_cast<std::size_t>(k)] == hi;
-          if (listed && touching(i, j)) --zz[static_cast<std::size_t>(j)];
-        }
-      }
-    }
-    double sum = 0.0;
-    int kept = 0;
-    for (std::size_t i = 0; i < zz.size(); ++i)
-      if (!rattler[i]) {
-        sum += zz[i];
-        ++kept;
-      }
-    r.rattlers = static_cast<int>(zz.size()) - kept;
-    r.coordination_no_rattlers = kept ? sum / kept : 0.0;
-    double worst = 0.0;
-    for (Eigen::Index i = 0; i < s.n(); ++i)
-      for (auto k = start[static_cast<std::size_t>(i)]; k < start[static_cast<std::size_t>(i) + 1]; ++k) {
-        const auto j = static_cast<Eigen::Index>(nbr[static_cast<std::size_t>(k)]);
-        const double d = box.minimum_image(vec3(s.x.col(i) - s.x.col(j))).norm();
-        worst = std::max(worst, (s.radius[i] + s.radius[j] - d) / std::min(s.radius[i], s.radius[j]));
-      }
-    r.max_overlap = worst;
-    return 0;
+    return field.accumulate(copy, box, 0.0, 0);
   });
+  r.pressure = measure_pressure_tensor(s, box, totals.virial).trace() / 3.0;
+  r.energy = totals.energy;
+  const auto pairs = contact_pairs(s, box);
+  const auto z = measure_coordination(s.size(), pairs);
+  r.coordination = z.z;
+  r.coordination_no_rattlers = z.z_no_rattlers;
+  r.rattlers = static_cast<int>(z.rattlers);
+  for (const auto& pr : pairs) {
+    const double d = box.minimum_image(vec3(s.x.col(pr.i) - s.x.col(pr.j))).norm();
+    r.max_overlap = std::max(r.max_overlap, (s.radius[pr.i] + s.radius[pr.j] - d) /
+                                                std::min(s.radius[pr.i], s.radius[pr.j]));
+  }
   r.fraction = volume_fraction(s, box);
-  r.kinetic_energy = kinetic_energy(s);
+  r.kinetic_energy = measure_energies(s, box, totals).kinetic;
   return r;
 }
 
