@@ -5,3 +5,4 @@ edwards_test(test_pressure_energy test_pressure_energy.cpp LIBS edwards::observa
 edwards_test(test_coordination test_coordination.cpp LIBS edwards::observables)
 edwards_test(test_velocity_profile test_velocity_profile.cpp LIBS edwards::observables)
 edwards_test(test_observable_set test_observable_set.cpp LIBS edwards::observables)
+edwards_test(test_response_dynamics test_response_dynamics.cpp LIBS edwards::observables edwards::dynamics)
