@@ -1,0 +1,6 @@
+foreach(t test_io_snapshot test_io_lammps test_io_validation test_io_checkpoint)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp)
+    edwards_test(${t} ${t}.cpp LIBS edwards::io LABEL unit TIMEOUT 120)
+    target_compile_definitions(${t} PRIVATE EDWARDS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  endif()
+endforeach()
