@@ -106,6 +106,11 @@ TEST_CASE("Origins share one lag grid; off-grid samples are ignored, a missed po
   REQUIRE(b.cols() == 2);
   CHECK(b(0, 1) == doctest::Approx(4.0));
   CHECK(b(1, 1) == doctest::Approx(4.0));
+  const auto aligned = m.per_origin_common();
+  REQUIRE(aligned.size() == 2);
+  CHECK(aligned[0].samples() == 2);
+  CHECK(aligned[0].values.rows() == 2);
+  CHECK(aligned[1].step == std::vector<long long>{0, 2});
   const auto res = m.result();
   REQUIRE(res.size() == 3);
   CHECK(res[0].name == "msd");

@@ -77,6 +77,19 @@ std::size_t lag_table::common_lags() const {
   return static_cast<std::size_t>(n);
 }
 
+std::vector<series> lag_table::per_origin_common() const {
+  const auto lags = static_cast<Eigen::Index>(common_lags());
+  std::vector<series> out;
+  for (const auto& r : records_) {
+    series c = r;
+    c.step.resize(static_cast<std::size_t>(lags));
+    c.time.resize(static_cast<std::size_t>(lags));
+    c.values.conservativeResize(lags, Eigen::NoChange);
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
 std::vector<double> lag_table::lag_times() const {
   if (records_.empty()) return {};
   const auto& t = records_.front().time;

@@ -30,6 +30,8 @@ class msd {
   // Per origin: rows = lags (step, time = t - t_w), columns = species.
   [[nodiscard]] const std::vector<series>& per_origin() const { return table_.per_origin(); }
   [[nodiscard]] std::size_t common_lags() const { return table_.common_lags(); }
+  // per_origin() cut to the common grid (the input of fdt_data::from_series).
+  [[nodiscard]] std::vector<series> per_origin_common() const { return table_.per_origin_common(); }
   [[nodiscard]] std::vector<double> lag_times() const { return table_.lag_times(); }
   // B_s as [origin][lag] on the common grid: the realisations for the FDT analysis.
   [[nodiscard]] Eigen::MatrixXd realisations(std::size_t species) const { return table_.realisations(species); }

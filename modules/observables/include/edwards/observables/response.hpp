@@ -45,6 +45,8 @@ class response {
   [[nodiscard]] const std::vector<time_origin>& origins() const { return table_.origins(); }
   [[nodiscard]] const std::vector<series>& per_origin() const { return table_.per_origin(); }
   [[nodiscard]] std::size_t common_lags() const { return table_.common_lags(); }
+  // per_origin() cut to the common grid (the input of fdt_data::from_series).
+  [[nodiscard]] std::vector<series> per_origin_common() const { return table_.per_origin_common(); }
   [[nodiscard]] std::vector<double> lag_times() const { return table_.lag_times(); }
   [[nodiscard]] Eigen::MatrixXd realisations(std::size_t species) const { return table_.realisations(species); }
 

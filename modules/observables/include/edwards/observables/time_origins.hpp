@@ -50,6 +50,8 @@ class lag_table {
   [[nodiscard]] const std::vector<series>& per_origin() const { return records_; }
   // Lags recorded by every origin (the shortest origin's length).
   [[nodiscard]] std::size_t common_lags() const;
+  // per_origin() cut to the common grid: equal lengths, as fdt_data::from_series wants them.
+  [[nodiscard]] std::vector<series> per_origin_common() const;
   // Lag times of the common grid (those of origin 0).
   [[nodiscard]] std::vector<double> lag_times() const;
   // One species' values as a matrix [origin][lag] on the common grid.
