@@ -1,0 +1,10 @@
+# edwards_bench: speed against LAMMPS on the same packing (not a test; run bench/run.sh).
+add_library(edwards_bench_support STATIC lammps_run.cpp packing_cache.cpp)
+target_include_directories(edwards_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(edwards_bench_support PUBLIC edwards::protocols edwards::dynamics fmt::fmt
+  edwards::io PRIVATE edwards_warnings)
+
+add_executable(edwards_bench edwards_bench.cpp)
+target_link_libraries(edwards_bench PRIVATE edwards_bench_support CLI11::CLI11 edwards_warnings)
+target_compile_definitions(edwards_bench PRIVATE EDWARDS_BENCH_DECKS="${CMAKE_CURRENT_SOURCE_DIR}/lammps")
+set_target_properties(edwards_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
