@@ -1,1 +1,2 @@
 edwards_test(test_auxiliary_field test_auxiliary_field.cpp LIBS edwards::ensembles)
+edwards_test(test_auxiliary_langevin test_auxiliary_langevin.cpp LIBS edwards::ensembles)
