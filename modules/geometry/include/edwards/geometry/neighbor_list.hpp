@@ -1,5 +1,6 @@
 #pragma once
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "edwards/core/types.hpp"
@@ -34,6 +35,28 @@ class neighbor_list {
   // State needed to continue bit for bit after a restart: positions and strain at the last build.
   [[nodiscard]] const coords& positions_at_build() const { return x_at_build_; }
   [[nodiscard]] double strain_at_build() const { return strain_at_build_; }
+
+  // The whole list as a value, for checkpoints: restore(save()) continues bit for bit.
+  struct saved_state {
+    double skin = 0.2;
+    std::vector<std::int32_t> row_start, neighbors;
+    coords positions_at_build;
+    double strain_at_build = 0.0, length_at_build = 0.0, reach_at_build = 0.0;
+    std::uint64_t builds = 0;
+  };
+  [[nodiscard]] saved_state save() const {
+    return {skin_, row_start_, neighbors_, x_at_build_, strain_at_build_, length_at_build_, reach_at_build_, builds_};
+  }
+  void restore(saved_state s) {
+    skin_ = s.skin;
+    row_start_ = std::move(s.row_start);
+    neighbors_ = std::move(s.neighbors);
+    x_at_build_ = std::move(s.positions_at_build);
+    strain_at_build_ = s.strain_at_build;
+    length_at_build_ = s.length_at_build;
+    reach_at_build_ = s.reach_at_build;
+    builds_ = s.builds;
+  }
 
  private:
   void build_all_pairs(const coords& x, const Eigen::ArrayXd& radius, const lees_edwards_box& box);
