@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "edwards/ensembles/auxiliary_langevin.hpp"
+#include "edwards/ensembles/blocked_state.hpp"
 #include "relaxed_packing.hpp"
 
 using namespace edwards;
@@ -165,5 +166,8 @@ TEST_CASE("Annealing T_aux and T* to 1e-12 ends in a blocked configuration") {
     CHECK(s.e_block() < 5.0 * 1.5 * 16 * s.parameter("T_aux"));
     CHECK(s.e_block() < 1e-5 * hot);
     CHECK(s.field().contacts().size() > 3 * 16);  // still jammed: blocked with contacts, not unjammed
+    const auto report = report_blocked_state(s.field());
+    CHECK(report.blocked());
+    CHECK(report.mean_coordination_without_rattlers >= 6.0);  // frictionless: at least isostatic
   }
 }
