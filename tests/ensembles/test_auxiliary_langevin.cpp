@@ -171,3 +171,22 @@ TEST_CASE("Annealing T_aux and T* to 1e-12 ends in a blocked configuration") {
     CHECK(report.mean_coordination_without_rattlers >= 6.0);  // frictionless: at least isostatic
   }
 }
+
+TEST_CASE("Restart from (state, box, parameters, clock) continues bit for bit") {
+  // No hidden state: the noise is a function of (seed, step, id) and the contact sums run in
+  // (i, j) order whatever the neighbour list's build history.
+  auto p = testing::relaxed_packing(20, 0.68, 6, 0.3, 2000);
+  const auto par = params(1e-4, 1e-7, 0.1, 0.3);
+  auxiliary_langevin a(p.state, p.box, auxiliary_field(), par);
+  a.draw_velocities(5);
+  for (int k = 0; k < 100; ++k) a.step();
+  auxiliary_langevin b(a.state(), a.box(), auxiliary_field(), a.parameters());
+  b.set_clock(a.step_count(), a.time());
+  for (int k = 0; k < 100; ++k) {
+    a.step();
+    b.step();
+  }
+  CHECK(a.state().x == b.state().x);
+  CHECK(a.state().v == b.state().v);
+  CHECK(a.time() == b.time());
+}

@@ -46,6 +46,18 @@ namespace edwards {
 //
 // The box is taken as given (the sheared packing's cell, Lees-Edwards offset included) and frozen:
 // its shear rate is set to 0.
+//
+// Restart: there is no hidden state. A sampler built from (state(), box(), parameters()) with
+// set_clock(step_count(), time()) continues bit for bit (the contact sums run in (i, j) order
+// whatever the neighbour list's build history). Velocities are in the state.
+//
+// Annealing, for users: as T_aux -> 0 with T* >> T_aux the weight w_E = T_aux/T* of E vanishes and
+// the dynamics is damped descent of E_block alone, which has local minima with F != 0 (F along a
+// zero mode of the Hessian K of E, so grad E_block = -2 K F = 0). In tests about one anneal in five
+// of a 16-grain packing with T* held ended in one; lowering T* along (w_E -> 1) removed them all.
+// Check report_blocked_state() (blocked_state.hpp) at the end of every path. Low friction
+// (gamma ~ 0.02-0.1 in reduced units) relaxes the soft modes of E_block much faster than gamma ~ 1
+// (overdamped rate 2 lambda^2 / (gamma m) for a mode of K with eigenvalue lambda).
 struct auxiliary_langevin_parameters {
   double t_star = 1e-4;   // T*, energy units; > 0
   double t_aux = 1e-8;    // T_aux, force^2 units; > 0
