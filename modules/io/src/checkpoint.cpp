@@ -183,10 +183,12 @@ checkpoint read_checkpoint(const std::string& path, const validation_options& op
       h5::fail(f, "/neighbor_list/row_start",
                fmt::format("runs from {} to {}; accepted: from 0 to the pair count {}", nl.row_start.front(),
                            nl.row_start.back(), nl.neighbors.size()));
-    for (std::size_t i = 0; i < n; ++i) {
+    // All of row_start first: a middle entry beyond the pair count would index out of the list.
+    for (std::size_t i = 0; i < n; ++i)
       if (nl.row_start[i + 1] < nl.row_start[i])
         h5::fail(f, fmt::format("/neighbor_list/row_start[{}]", i + 1),
                  fmt::format("value {} below the previous {}; accepted: non-decreasing", nl.row_start[i + 1], nl.row_start[i]));
+    for (std::size_t i = 0; i < n; ++i) {
       for (auto k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
         const auto j = nl.neighbors[static_cast<std::size_t>(k)];
         if (j <= static_cast<std::int32_t>(i) || j >= static_cast<std::int32_t>(n))

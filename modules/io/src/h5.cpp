@@ -95,7 +95,8 @@ std::vector<std::string> read_string_buffer(hid_t obj_for_errors, const std::str
     H5Dvlen_reclaim(mem, space, H5P_DEFAULT, ptrs.data());
   } else {
     const std::size_t size = H5Tget_size(file_type);
-    if (size == 0 || size > (1 << 20)) fail(obj_for_errors, field, "unreadable string size");
+    if (size == 0 || size > (1 << 20) || size * static_cast<std::size_t>(n) > (std::size_t{1} << 28))
+      fail(obj_for_errors, field, "unreadable string size");
     handle mem(H5Tcopy(file_type), H5Tclose);
     std::vector<char> buf(size * static_cast<std::size_t>(n), '\0');
     if (read(mem.get(), buf.data()) < 0) fail(obj_for_errors, field, with_detail("cannot read strings"));

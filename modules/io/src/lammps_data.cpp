@@ -259,11 +259,9 @@ class lammps_parser {
     if (name == "Atoms") {
       if (!l.comment.empty() && l.comment != "sphere")
         fail("Atoms", fmt::format("line {}: atom style '{}'; accepted: sphere", l.number, l.comment));
-      atoms_list_.reserve(n);
       return body(k + 1, n, "Atoms", [&](const text_line& a) { atom(a); });
     }
     if (name == "Velocities") {
-      velocities_.reserve(n);
       return body(k + 1, n, "Velocities", [&](const text_line& a) {
         if (a.tokens.size() != 7)
           fail("Velocities", fmt::format("line {}: {} columns; accepted: 7 (id vx vy vz wx wy wz)", a.number, a.tokens.size()));
@@ -335,6 +333,10 @@ class lammps_parser {
       fail("xy xz yz", fmt::format("tilts xy = {}, xz = {}; accepted: 0 (only yz, the Lees-Edwards offset with flow "
                                    "along y and gradient along z, is supported)",
                                    tilt_[0], tilt_[1]));
+    if (std::abs(tilt_[2]) > 0.5 * L * (1.0 + 1e-12))
+      fail("xy xz yz", fmt::format("tilt yz = {}; accepted: |yz| <= L/2 = {} (LAMMPS's limit; a larger tilt is the "
+                                   "same cell remapped by L)",
+                                   tilt_[2], 0.5 * L));
     double offset = std::fmod(tilt_[2], L);
     if (offset < 0.0) offset += L;
     if (offset >= L) offset -= L;

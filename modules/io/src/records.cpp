@@ -64,8 +64,8 @@ void write_metadata(hid_t file, const run_metadata& m) {
   h5::write_attr(units, "time_unit_s", m.units.time_s());
 
   h5::handle params = h5::require_group(file, "/parameters");
-  for (const auto& [name, value] : m.parameters)
-    std::visit([&](const auto& v) { h5::write_attr(params, name, v); }, value);
+  for (const auto& p : m.parameters)  // no structured binding: clang 14 cannot capture one
+    std::visit([&](const auto& v) { h5::write_attr(params, p.first, v); }, p.second);
 }
 
 run_metadata read_metadata(hid_t file) {

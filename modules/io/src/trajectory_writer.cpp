@@ -30,7 +30,7 @@ Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> row_major
 }
 
 void write_attrs(hid_t obj, const attribute_list& attrs) {
-  for (const auto& [name, value] : attrs) std::visit([&](const auto& v) { h5::write_attr(obj, name, v); }, value);
+  for (const auto& a : attrs) std::visit([&](const auto& v) { h5::write_attr(obj, a.first, v); }, a.second);
 }
 
 }  // namespace

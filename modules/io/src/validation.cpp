@@ -1,5 +1,6 @@
 #include "edwards/io/validation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <unordered_set>
@@ -25,8 +26,10 @@ void check_finite(const coords& a, const std::string& src, const std::string& fi
 }
 
 void check_overlaps(const particle_state& s, const lees_edwards_box& box, const std::string& src, double max_fraction) {
-  // A list with zero skin holds exactly the touching pairs.
-  neighbor_list list(0.0);
+  // A list holds every touching pair (and a few more, checked below). The skin widens its cells
+  // so that there are at most ~8 N of them however small the grains are against the box.
+  const double cells_wanted = std::max(3.0, std::floor(std::cbrt(8.0 * static_cast<double>(s.size()))));
+  neighbor_list list(std::max(0.0, box.length() / cells_wanted - 2.0 * s.max_radius()));
   list.build(s.x, s.radius, box);
   for (Eigen::Index i = 0; i < s.n(); ++i) {
     for (auto k = list.begin(i); k < list.begin(i + 1); ++k) {

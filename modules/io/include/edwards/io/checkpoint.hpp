@@ -9,6 +9,7 @@
 #include "edwards/core/version.hpp"
 #include "edwards/geometry/lees_edwards_box.hpp"
 #include "edwards/geometry/neighbor_list.hpp"
+#include "edwards/io/io_error.hpp"
 #include "edwards/io/run_metadata.hpp"
 #include "edwards/io/validation.hpp"
 

@@ -10,6 +10,7 @@
 #include "edwards/core/series.hpp"
 #include "edwards/core/state.hpp"
 #include "edwards/geometry/lees_edwards_box.hpp"
+#include "edwards/io/io_error.hpp"
 #include "edwards/io/run_metadata.hpp"
 
 namespace edwards::io {
