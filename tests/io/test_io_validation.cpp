@@ -94,6 +94,10 @@ TEST_CASE("LAMMPS data: each bad input is refused naming its field") {
     refuse(lammps_text("", "", "", "0 10 xlo xhi\n0 10 ylo yhi\n0 10 zlo zhi\n0.5 0 0 xy xz yz\n"), "xy xz yz",
            "only yz");
   }
+  SUBCASE("a yz tilt beyond LAMMPS's L/2") {
+    refuse(lammps_text("", "", "", "0 10 xlo xhi\n0 10 ylo yhi\n0 10 zlo zhi\n0 0 7.5 xy xz yz\n"), "xy xz yz",
+           "|yz| <= L/2");
+  }
   SUBCASE("a Masses section") { refuse(lammps_text("", "", "\nMasses\n\n1 1\n2 1\n"), "Masses", "no sense"); }
   SUBCASE("a Bonds section") { refuse(lammps_text("", "", "\nBonds\n\n1 1 1 2\n"), "Bonds", "no sense"); }
   SUBCASE("bonds declared in the header") { refuse(lammps_text("4 bonds\n"), "bonds", "accepted: 0"); }
@@ -314,6 +318,11 @@ TEST_CASE("checkpoint: an inconsistent neighbour list or history is refused by n
     checkpoint c = good;
     c.neighbors.row_start.pop_back();
     refuse(c, "/neighbor_list/row_start", "N + 1 = 9");
+  }
+  SUBCASE("row starts rising past the pair count, then falling back (found by fuzzing)") {
+    checkpoint c = good;
+    c.neighbors.row_start[1] = 1000;
+    refuse(c, "/neighbor_list/row_start[2]", "non-decreasing");
   }
   SUBCASE("histories not parallel to the list") {
     checkpoint c = good;
