@@ -1,6 +1,7 @@
 // `edwards pack`: prepare a packing (random gas -> compression -> pressure servo -> at rest).
 #include <fmt/core.h>
 
+#include "edwards/io/snapshot.hpp"
 #include "edwards/protocols/packing.hpp"
 #include "registry.hpp"
 
@@ -34,6 +35,15 @@ const edwards::cli::registrar pack{{"pack", 10, [](CLI::App& app) -> std::functi
                result.state.size(), r.fraction, r.pressure, opt->p.target_pressure, r.coordination,
                r.coordination_no_rattlers, r.rattlers, r.max_overlap, r.steps, r.dt,
                r.converged ? "converged" : "NOT converged");
+    auto meta = edwards::io::run_metadata::from_command_line(edwards::cli::command_line().argc,
+                                                            edwards::cli::command_line().argv, "pack");
+    meta.seed = opt->p.seed;
+    record_packing(meta, opt->p, r);
+    edwards::io::write_snapshot(opt->output, result.state, result.box, 0, 0.0, meta);
+    fmt::print("written {}\n", opt->output);
+    if (!r.converged)
+      fmt::print(stderr, "pack: the servo did not converge within --max-steps = {}; the packing was written anyway\n",
+                 opt->p.max_steps);
     return r.converged ? 0 : 3;
   };
 }}};

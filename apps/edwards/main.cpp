@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   app.set_config("--config", "", "read options from a TOML/INI config file (keys = long option names)");
   app.allow_config_extras(false);
 
+  edwards::cli::command_line() = {argc, argv};
   auto& all = edwards::cli::registry();
   std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.order < b.order; });
   std::function<int()> action;

@@ -5,4 +5,8 @@ std::vector<subcommand>& registry() {
   static std::vector<subcommand> all;
   return all;
 }
+invocation& command_line() {
+  static invocation inv;
+  return inv;
+}
 }  // namespace edwards::cli

@@ -16,6 +16,13 @@ struct subcommand {
 
 std::vector<subcommand>& registry();
 
+// The process's argc/argv, recorded in every output file.
+struct invocation {
+  int argc = 0;
+  const char* const* argv = nullptr;
+};
+invocation& command_line();
+
 struct registrar {
   explicit registrar(subcommand s) { registry().push_back(std::move(s)); }
 };

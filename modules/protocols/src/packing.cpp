@@ -1,4 +1,5 @@
 #include "edwards/protocols/packing.hpp"
+#include "edwards/protocols/parameters.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -173,6 +174,20 @@ packing_report measure_packing(const particle_state& s, const lees_edwards_box& 
   r.fraction = volume_fraction(s, box);
   r.kinetic_energy = measure_energies(s, box, totals).kinetic;
   return r;
+}
+
+void record_packing(io::run_metadata& meta, const packing_parameters& p, const packing_report& r) {
+  meta.set("grains", static_cast<std::int64_t>(p.grains)).set("large_fraction", p.large_fraction);
+  meta.set("target_pressure", p.target_pressure).set("target_fraction", p.target_fraction);
+  meta.set("initial_fraction", p.initial_fraction).set("drag_rate", p.drag_rate);
+  meta.set("compression_rate", p.compression_rate).set("servo_gain", p.servo_gain);
+  meta.set("pressure_tolerance", p.pressure_tolerance).set("kinetic_tolerance", p.kinetic_tolerance);
+  meta.set("measured_fraction", r.fraction).set("measured_pressure", r.pressure);
+  meta.set("coordination", r.coordination).set("coordination_no_rattlers", r.coordination_no_rattlers);
+  meta.set("rattlers", static_cast<std::int64_t>(r.rattlers)).set("max_overlap", r.max_overlap);
+  meta.set("preparation_steps", static_cast<std::int64_t>(r.steps)).set("dt", r.dt);
+  meta.set("converged", static_cast<std::int64_t>(r.converged));
+  record_contact(meta, p.contact);
 }
 
 }  // namespace edwards

@@ -8,6 +8,7 @@
 #include "edwards/core/species.hpp"
 #include "edwards/core/state.hpp"
 #include "edwards/geometry/lees_edwards_box.hpp"
+#include "edwards/io/run_metadata.hpp"
 
 namespace edwards {
 
@@ -64,5 +65,8 @@ packing prepare_packing(const packing_parameters& p, const progress_callback& pr
 packing_report measure_packing(const particle_state& s, const lees_edwards_box& box, const contact_parameters& c);
 
 double volume_fraction(const particle_state& s, const lees_edwards_box& box);
+
+// Records the preparation's parameters and its measured outcome in a file's metadata.
+void record_packing(io::run_metadata& meta, const packing_parameters& p, const packing_report& r);
 
 }  // namespace edwards

@@ -1,0 +1,69 @@
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "edwards/analysis/fdt_analyzer.hpp"
+#include "edwards/contact/contact_parameters.hpp"
+#include "edwards/io/run_metadata.hpp"
+#include "edwards/io/snapshot.hpp"
+#include "edwards/protocols/run_control.hpp"
+
+namespace edwards {
+
+// The Einstein-relation experiment (paper Figs. 1 and 2, PHYSICS.md section 5).
+//
+// Protocol. The packing is sheared for a transient; then, for each of `origins` time origins t_w
+// taken along one unperturbed sheared trajectory, the state at t_w is copied into one branch per
+// force amplitude f. In a branch the force f eps_i along x (eps_i = +-1, balanced per species)
+// acts from t_w on, and the branch records B_s(t - t_w) and chi_s(t - t_w) on `lags` lags up to
+// `window_strain` / rate. The unperturbed trajectory then advances by the same window to the next
+// origin, so origins are independent states of the unperturbed dynamics and no branch feeds a
+// perturbed state into the next.
+//
+// Twin runs (`twin`): the unperturbed trajectory records B and, with each force's signs, the
+// displacement <eps_i (x_i - x_i(t_w))> / f of the unforced grains; chi is then the perturbed
+// minus the unperturbed value. Both runs start from the same state with the same (deterministic)
+// dynamics, so the difference removes the zero-mean noise of the direct estimator until chaos
+// decorrelates the twins; it changes nothing in expectation.
+struct fdt_parameters {
+  contact_parameters contact{};
+  double shear_rate = 1e-4;
+  double dt = 0.0;
+  double transient_strain = 1.0;     // "a transient of order 1 / gammadot"
+  std::size_t origins = 30;          // the paper's 30 "temporal realizations"
+  double window_strain = 1.0;        // duration of each origin's measurement, in strain
+  std::size_t lags = 100;            // samples per window
+  std::vector<double> forces = {1.7e-5, 2.6e-5};
+  bool twin = false;
+  std::uint64_t seed = 1;            // signs eps_i
+  fdt_options analysis{};
+  std::string output = "fdt.h5";
+  run_control::options control{};
+
+  void validate() const;
+};
+
+struct fdt_force_result {
+  double force = 0.0;
+  fdt_result fdt;
+};
+
+struct fdt_summary {
+  std::vector<std::string> species;
+  std::vector<fdt_force_result> per_force;
+  std::vector<double> kinetic_temperature_x;      // per species, over the unperturbed trajectory
+  std::vector<double> kinetic_temperature_3d;
+  double energy_mean = 0.0, energy_sd = 0.0;      // elastic energy during shear (unperturbed)
+  double pressure = 0.0;
+  std::uint64_t steps_total = 0;
+  double dt = 0.0;
+  double seconds = 0.0;
+  bool interrupted = false;
+};
+
+fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io::run_metadata meta);
+
+std::string format_summary(const fdt_summary& s);
+
+}  // namespace edwards
