@@ -1,5 +1,6 @@
 #pragma once
 #include <string>
+#include <vector>
 
 namespace edwards::cli {
 
@@ -7,5 +8,8 @@ namespace edwards::cli {
 // through scripts/python.sh, which finds a python3 with h5py). Returns false, with a note on
 // stderr, when that is not possible; the data file is complete either way.
 bool draw_figures(const std::string& kind, const std::string& h5_path);
+
+// Runs scripts/<name>.py with the given arguments the same way.
+bool run_script(const std::string& name, const std::vector<std::string>& args);
 
 }  // namespace edwards::cli

@@ -178,6 +178,12 @@ fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io
           out.set_attribute(group, "T_dyn", comp.temperature.value);
           out.set_attribute(group, "T_dyn_error", comp.temperature.error);
         }
+        out.set_attribute(fmt::format("/results/f{}", j), "force", c.force);
+        if (result.components.size() >= 2) {
+          const auto r = result.temperature_ratio(result.components[0].name, result.components[1].name);
+          out.set_attribute(fmt::format("/results/f{}", j), "species_ratio", r.value);
+          out.set_attribute(fmt::format("/results/f{}", j), "species_ratio_error", r.error);
+        }
         sum.per_force.push_back({c.force, std::move(result)});
       }
     }
@@ -192,6 +198,18 @@ fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io
     std::tie(sum.energy_mean, sum.energy_sd) = column_mean(en, column_index(en, "E"), 0.0);
     const auto& pt = find_series(bg, "pressure_tensor");
     sum.pressure = column_mean(pt, column_index(pt, "pressure"), 0.0).first;
+    for (std::size_t a = 0; a + 1 < sum.per_force.size(); ++a)
+      for (const auto& comp : sum.per_force[a].fdt.components) {
+        const auto cmp = compare_temperatures(comp, sum.per_force[a + 1].fdt.component(comp.name));
+        const auto group = fmt::format("/results/force_ratio_f{}_f{}/{}", a, a + 1, comp.name);
+        out.set_attribute(group, "ratio", cmp.ratio.value);
+        out.set_attribute(group, "ratio_error", cmp.ratio.error);
+        out.set_attribute(group, "z", cmp.difference.z);
+      }
+    for (std::size_t sp = 0; sp < sum.species.size(); ++sp) {
+      out.set_attribute("/results/kinetic/" + sum.species[sp], "T_kin_x", sum.kinetic_temperature_x[sp]);
+      out.set_attribute("/results/kinetic/" + sum.species[sp], "T_kin_3d", sum.kinetic_temperature_3d[sp]);
+    }
     out.set_attribute("/results", "energy_mean", sum.energy_mean);
     out.set_attribute("/results", "energy_sd", sum.energy_sd);
     out.set_attribute("/results", "pressure", sum.pressure);

@@ -1,0 +1,138 @@
+// `edwards reproduce`: the whole of Makse & Kurchan (2002) from built-in defaults: packing,
+// frictionless shear with two forces, frictional shear, Edwards annealing, figures, report.
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+
+#include <fmt/core.h>
+#include <fmt/ranges.h>
+
+#include "edwards/core/version.hpp"
+#include "edwards/io/snapshot.hpp"
+#include "edwards/protocols/packing.hpp"
+#include "figures.hpp"
+#include "registry.hpp"
+#include "subprocess.hpp"
+
+namespace {
+
+struct reproduce_options {
+  bool quick = false;
+  std::string dir = ".";
+  std::uint64_t seed = 1;
+  int jobs = 2;
+  int grains = 200;
+};
+
+// Stage lengths. Full: the paper's 30 origins, windows of one strain unit. Quick: enough to see
+// every figure and table filled in under two minutes; its error bars are wide by design.
+struct stage_plan {
+  int origins, lags;
+  double window, transient;
+  std::string anneal_scale;
+};
+
+stage_plan plan(bool quick) {
+  if (quick) return {6, 50, 0.3, 0.2, "0.15"};
+  return {30, 100, 1.0, 1.0, "1"};
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> std::function<int()> {
+  auto opt = std::make_shared<reproduce_options>();
+  auto* sub = app.add_subcommand("reproduce", "run the paper's whole experiment and write a report with figures");
+  sub->add_flag("--quick", opt->quick, "short stages (under 2 minutes on 2 cores): a smoke run of everything");
+  sub->add_option("-d,--output-dir", opt->dir, "directory for every stage's file, the figures and the report")
+      ->capture_default_str();
+  sub->add_option("--seed", opt->seed, "seed of the packing and of the response signs")->capture_default_str();
+  sub->add_option("-j,--jobs", opt->jobs, "stages run in parallel (independent ones)")->capture_default_str()
+      ->check(CLI::Range(1, 64));
+  sub->add_option("--grains", opt->grains, "grains in the packing")->capture_default_str()->check(CLI::Range(8, 100000));
+  return [opt] {
+    namespace fs = std::filesystem;
+    fs::create_directories(opt->dir);
+    const auto at = [&](const std::string& name) { return (fs::path(opt->dir) / name).string(); };
+    const auto p = plan(opt->quick);
+    const auto total0 = std::chrono::steady_clock::now();
+    std::vector<std::pair<std::string, double>> timings;
+
+    // 1. Packing, in-process.
+    auto t0 = std::chrono::steady_clock::now();
+    edwards::packing_parameters pp;
+    pp.grains = opt->grains;
+    pp.seed = opt->seed;
+    fmt::print(stderr, "reproduce: 1/4 packing ({} grains at {:.3g} G)\n", pp.grains, pp.target_pressure);
+    const auto pk = edwards::prepare_packing(pp);
+    auto meta = edwards::io::run_metadata::from_command_line(edwards::cli::command_line().argc,
+                                                            edwards::cli::command_line().argv, "pack");
+    meta.seed = opt->seed;
+    edwards::record_packing(meta, pp, pk.report);
+    edwards::io::write_snapshot(at("packing.h5"), pk.state, pk.box, 0, 0.0, meta);
+    timings.emplace_back("packing", seconds_since(t0));
+
+    // 2 and 3. The two shear experiments, in parallel.
+    const auto fdt_args = [&](const std::string& out) {
+      return std::vector<std::string>{"fdt", "-i", at("packing.h5"), "-o", at(out), "--origins", std::to_string(p.origins),
+                                      "--lags", std::to_string(p.lags), "--window-strain", fmt::format("{}", p.window),
+                                      "--transient-strain", fmt::format("{}", p.transient), "--twin", "--seed",
+                                      std::to_string(opt->seed), "--progress-seconds", "30"};
+    };
+    std::vector<edwards::cli::child> shear(2);
+    shear[0].args = fdt_args("fdt_frictionless.h5");
+    for (const char* a : {"--mu", "0", "-f", "1.7e-5", "2.6e-5"}) shear[0].args.emplace_back(a);
+    shear[0].log = at("fdt_frictionless.log");
+    shear[1].args = fdt_args("fdt_frictional.h5");
+    for (const char* a : {"--mu", "0.3", "-f", "6e-5"}) shear[1].args.emplace_back(a);
+    shear[1].log = at("fdt_frictional.log");
+    fmt::print(stderr, "reproduce: 2-3/4 frictionless and frictional shear ({} origins, window {} strain), logs in {}\n",
+               p.origins, p.window, opt->dir);
+    t0 = std::chrono::steady_clock::now();
+    std::vector<double> shear_seconds(2, 0.0);
+    {
+      const auto codes = edwards::cli::run_all(shear, opt->jobs);
+      for (std::size_t k = 0; k < codes.size(); ++k)
+        if (codes[k] != 0)
+          throw std::runtime_error(fmt::format("stage `edwards {}` failed with exit code {}; see {}",
+                                               fmt::join(shear[k].args, " "), codes[k], shear[k].log));
+    }
+    timings.emplace_back("shear (frictionless and frictional, in parallel)", seconds_since(t0));
+
+    // 4. Edwards annealing at the frictionless packing's volume, T* endpoints from its T_dyn.
+    t0 = std::chrono::steady_clock::now();
+    fmt::print(stderr, "reproduce: 4/4 Edwards annealing\n");
+    std::vector<edwards::cli::child> anneal(1);
+    anneal[0].args = {"anneal", "-i", at("fdt_frictionless.h5"), "-o", at("anneal.h5"), "--scale", p.anneal_scale,
+                      "--seed", std::to_string(opt->seed)};
+    anneal[0].log = at("anneal.log");
+    if (const int rc = edwards::cli::run_all(anneal, 1)[0]; rc != 0)
+      throw std::runtime_error(fmt::format("stage `edwards {}` failed with exit code {}; see {}",
+                                           fmt::join(anneal[0].args, " "), rc, anneal[0].log));
+    timings.emplace_back("Edwards annealing", seconds_since(t0));
+
+    // Figures and report, from the files alone.
+    t0 = std::chrono::steady_clock::now();
+    edwards::cli::draw_figures("fdt", at("fdt_frictionless.h5"));
+    edwards::cli::draw_figures("fdt", at("fdt_frictional.h5"));
+    edwards::cli::draw_figures("anneal", at("anneal.h5"));
+    timings.emplace_back("figures", seconds_since(t0));
+    timings.emplace_back("total", seconds_since(total0));
+    {
+      std::ofstream js(at("timings.json"));
+      js << "{\n  \"code_version\": \"" << edwards::code_version << "\",\n  \"quick\": " << (opt->quick ? "true" : "false")
+         << ",\n  \"seed\": " << opt->seed << ",\n  \"stages\": [\n";
+      for (std::size_t k = 0; k < timings.size(); ++k)
+        js << fmt::format("    {{\"stage\": \"{}\", \"seconds\": {:.2f}}}{}\n", timings[k].first, timings[k].second,
+                          k + 1 < timings.size() ? "," : "");
+      js << "  ]\n}\n";
+    }
+    const bool ok = edwards::cli::run_script("report", {opt->dir});
+    for (const auto& [stage, s] : timings) fmt::print("  {:<50} {:8.1f} s\n", stage, s);
+    fmt::print("report: {} and {}\n", at("report.md"), at("report.html"));
+    return ok ? 0 : 4;
+  };
+}}};
+
+}  // namespace

@@ -1,0 +1,62 @@
+#include "subprocess.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+extern char** environ;
+
+namespace edwards::cli {
+
+void start(child& c) {
+  std::vector<std::string> argv_s{"edwards"};
+  argv_s.insert(argv_s.end(), c.args.begin(), c.args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (!c.log.empty()) {
+    posix_spawn_file_actions_addopen(&actions, 1, c.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  }
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, "/proc/self/exe", &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw std::runtime_error(std::string("cannot start a child process: ") + std::strerror(rc));
+  c.pid = pid;
+}
+
+int wait(child& c) {
+  int status = 0;
+  while (waitpid(c.pid, &status, 0) < 0)
+    if (errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+  c.pid = -1;
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return 1;
+}
+
+std::vector<int> run_all(std::vector<child>& children, int parallel) {
+  std::vector<int> codes(children.size(), 0);
+  std::size_t next = 0;
+  std::vector<std::size_t> running;
+  while (next < children.size() || !running.empty()) {
+    while (next < children.size() && static_cast<int>(running.size()) < parallel) {
+      start(children[next]);
+      running.push_back(next++);
+    }
+    // Wait for the oldest: stages are of similar length, and order keeps the logic simple.
+    const std::size_t k = running.front();
+    running.erase(running.begin());
+    codes[k] = wait(children[k]);
+  }
+  return codes;
+}
+
+}  // namespace edwards::cli

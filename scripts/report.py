@@ -1,0 +1,157 @@
+#!/usr/bin/env python3
+"""Writes report.md and report.html for an `edwards reproduce` output directory.
+
+Every number comes from the stages' HDF5 files (their /results attributes); the paper's values
+are the only constants here. Usage: scripts/python.sh scripts/report.py OUTPUT_DIR
+"""
+import base64
+import html
+import json
+import os
+import sys
+
+import h5py
+import numpy as np
+
+PAPER = {
+    "T_dyn_frictionless": "2.8e-5 (both species, both f)",
+    "T_dyn_frictional": "1.2e-4 (both species)",
+    "E_shear": "8.4e-4",
+    "T_kin": "about 100 times smaller than T_dyn, species dependent",
+    "T_Edw": "equal to T_dyn",
+    "z": "about 7",
+    "pressure": "about 10 MPa",
+}
+G_PA = 29e9  # glass, the unit of pressure
+
+
+def attrs(path, group):
+    """Attributes of a group as a dict, {} if the file or group is missing."""
+    if not os.path.exists(path):
+        return {}
+    with h5py.File(path, "r") as f:
+        if group not in f:
+            return {}
+        return {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f[group].attrs.items()}
+
+
+def groups(path, group):
+    if not os.path.exists(path):
+        return []
+    with h5py.File(path, "r") as f:
+        return list(f[group].keys()) if group in f else []
+
+
+def num(x, digits=3):
+    try:
+        return f"{float(x):.{digits}e}"
+    except (TypeError, ValueError):
+        return str(x)
+
+
+def fdt_rows(path, label, paper):
+    rows = []
+    res = groups(path, "results")
+    forces = sorted(g for g in res if g.startswith("f") and g[1:].isdigit())
+    kinetic = {sp: attrs(path, f"results/kinetic/{sp}") for sp in groups(path, "results/kinetic")}
+    for fg in forces:
+        fa = attrs(path, f"results/{fg}")
+        f = fa.get("force", "?")
+        for sp in groups(path, f"results/{fg}"):
+            a = attrs(path, f"results/{fg}/{sp}")
+            rows.append((f"{label}: T_dyn, {sp} grains, f = {float(f):.2g}", num(a.get("T_dyn")),
+                         num(a.get("T_dyn_error"), 1), paper))
+        if "species_ratio" in fa:
+            rows.append((f"{label}: T_dyn(large) / T_dyn(small), f = {float(f):.2g}", f"{fa['species_ratio']:.3f}",
+                         f"{fa['species_ratio_error']:.3f}", "1"))
+    for g in groups(path, "results"):
+        if g.startswith("force_ratio"):
+            for sp in groups(path, f"results/{g}"):
+                a = attrs(path, f"results/{g}/{sp}")
+                rows.append((f"{label}: T_dyn(f_a) / T_dyn(f_b), {sp} grains ({g[12:]})", f"{a['ratio']:.3f}",
+                             f"{a['ratio_error']:.3f}", "1"))
+    for sp, a in kinetic.items():
+        rows.append((f"{label}: T_kin (x), {sp} grains", num(a.get("T_kin_x")), "", PAPER["T_kin"]))
+    r = attrs(path, "results")
+    if r:
+        rows.append((f"{label}: <E> during shear", num(r.get("energy_mean")), f"sd {num(r.get('energy_sd'), 1)}",
+                     PAPER["E_shear"]))
+        rows.append((f"{label}: pressure during shear (MPa)", f"{float(r.get('pressure', 0)) * G_PA / 1e6:.2f}", "", ""))
+    return rows
+
+
+def anneal_rows(path):
+    rows = []
+    for g in sorted(groups(path, "results")):
+        a = attrs(path, f"results/{g}")
+        for k, v in a.items():
+            if isinstance(v, (int, float, np.floating, np.integer)):
+                rows.append((f"Edwards: {g} {k}", num(v), "", PAPER["T_Edw"] if "T_Edw" in k else ""))
+    a = attrs(path, "results")
+    for k, v in a.items():
+        if isinstance(v, (int, float, np.floating, np.integer)):
+            rows.append((f"Edwards: {k}", num(v), "", PAPER["T_Edw"] if "T_Edw" in k else ""))
+    return rows
+
+
+def parameters(path):
+    a = attrs(path, "parameters")
+    return ", ".join(f"{k} = {v}" for k, v in a.items() if k != "species")
+
+
+def main(out):
+    timings = json.load(open(os.path.join(out, "timings.json"))) if os.path.exists(os.path.join(out, "timings.json")) else {}
+    pk = attrs(os.path.join(out, "packing.h5"), "parameters")
+    rows = []
+    if pk:
+        rows.append(("packing: volume fraction", f"{pk.get('measured_fraction', 0):.4f}", "", "above 0.64"))
+        rows.append(("packing: pressure (MPa, glass)", f"{pk.get('measured_pressure', 0) * G_PA / 1e6:.2f}", "",
+                     PAPER["pressure"]))
+        rows.append(("packing: coordination z / without rattlers",
+                     f"{pk.get('coordination', 0):.2f} / {pk.get('coordination_no_rattlers', 0):.2f}", "", PAPER["z"]))
+    rows += fdt_rows(os.path.join(out, "fdt_frictionless.h5"), "frictionless", PAPER["T_dyn_frictionless"])
+    rows += fdt_rows(os.path.join(out, "fdt_frictional.h5"), "frictional (mu = 0.3)", PAPER["T_dyn_frictional"])
+    rows += anneal_rows(os.path.join(out, "anneal.h5"))
+
+    figures = sorted(f for f in os.listdir(out) if f.endswith(".png"))
+    files = ["packing.h5", "fdt_frictionless.h5", "fdt_frictional.h5", "anneal.h5"]
+    version = attrs(os.path.join(out, "packing.h5"), "").get("code_version", timings.get("code_version", "?"))
+
+    md = ["# Makse & Kurchan (2002) reproduced by edwards", "",
+          f"Code version {timings.get('code_version', version)}, seed {timings.get('seed', '?')}, "
+          f"{'quick' if timings.get('quick') else 'full'} run. Every number below was read from the stage files "
+          "in this directory; errors are one standard error (jackknife over time origins).", "",
+          "| quantity | measured | error | paper |", "| --- | --- | --- | --- |"]
+    md += [f"| {q} | {v} | {e} | {p} |" for q, v, e, p in rows]
+    md += ["", "## Time per stage", "", "| stage | seconds |", "| --- | --- |"]
+    md += [f"| {s['stage']} | {s['seconds']:.1f} |" for s in timings.get("stages", [])]
+    md += ["", "## Parameters", ""]
+    for f in files:
+        if os.path.exists(os.path.join(out, f)):
+            md += [f"- `{f}`: {parameters(os.path.join(out, f))}"]
+    md += ["", "## Figures", ""] + [f"![{f}]({f})" for f in figures]
+    open(os.path.join(out, "report.md"), "w").write("\n".join(md) + "\n")
+
+    h = ["<!doctype html><html><head><meta charset='utf-8'><title>edwards report</title>",
+         "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}td,th{border:1px solid #ccc;padding:3px 8px}"
+         "table{border-collapse:collapse}img{max-width:100%}</style></head><body>",
+         "<h1>Makse &amp; Kurchan (2002) reproduced by edwards</h1>", f"<p>{html.escape(md[2])}</p>",
+         "<table><tr><th>quantity</th><th>measured</th><th>error</th><th>paper</th></tr>"]
+    h += [f"<tr><td>{html.escape(q)}</td><td>{v}</td><td>{e}</td><td>{html.escape(p)}</td></tr>" for q, v, e, p in rows]
+    h += ["</table><h2>Time per stage</h2><table>"]
+    h += [f"<tr><td>{html.escape(s['stage'])}</td><td>{s['seconds']:.1f} s</td></tr>" for s in timings.get("stages", [])]
+    h += ["</table><h2>Parameters</h2><ul>"]
+    for f in files:
+        if os.path.exists(os.path.join(out, f)):
+            h += [f"<li><code>{f}</code>: {html.escape(parameters(os.path.join(out, f)))}</li>"]
+    h += ["</ul><h2>Figures</h2>"]
+    for f in figures:
+        data = base64.b64encode(open(os.path.join(out, f), "rb").read()).decode()
+        h += [f"<h3>{f}</h3><img src='data:image/png;base64,{data}'>"]
+    h += ["</body></html>"]
+    open(os.path.join(out, "report.html"), "w").write("\n".join(h))
+    print(f"report: {len(rows)} measured numbers, {len(figures)} figures")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else ".")
