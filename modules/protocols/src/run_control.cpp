@@ -3,7 +3,8 @@
 #include <atomic>
 #include <csignal>
 
-#include <fmt/core.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
 
 namespace edwards {
 
@@ -43,7 +44,7 @@ void run_control::report(std::uint64_t step, double strain) {
   const double done = static_cast<double>(step - first_);
   const double rate = elapsed > 0.0 ? done / elapsed : 0.0;
   const double eta = rate > 0.0 ? static_cast<double>(last_ - step) / rate : 0.0;
-  fmt::print(stderr, "{}: step {} / {} ({:.1f}%), strain {:.4f}, {:.0f} steps/s, ETA {:.0f} s\n", opt_.label, step,
+  spdlog::info("{}: step {} / {} ({:.1f}%), strain {:.4f}, {:.0f} steps/s, ETA {:.0f} s", opt_.label, step,
              last_, 100.0 * static_cast<double>(step) / static_cast<double>(last_ ? last_ : 1), strain, rate, eta);
 }
 
@@ -54,6 +55,13 @@ void run_control::request_stop() { stop_flag.store(true); }
 void run_control::reset_stop() { stop_flag.store(false); }
 
 void run_control::install_signal_handlers() {
+  // Progress and notices go to stderr, so stdout keeps only results.
+  static const bool once = [] {
+    spdlog::default_logger()->sinks().clear();
+    spdlog::default_logger()->sinks().push_back(std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
+    return true;
+  }();
+  (void)once;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 }

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include <fmt/core.h>
+#include <spdlog/spdlog.h>
 
 #include "edwards/io/trajectory_writer.hpp"
 #include "edwards/observables/observable_set.hpp"
@@ -90,6 +91,8 @@ shear_summary run_shear(const io::loaded_packing& start, const shear_parameters&
         control.checkpoint_written(md.step_count());
       }
       if (run_control::stop_requested()) {
+        spdlog::warn("shear: signal received at step {}: writing the results so far to {} and stopping",
+                     md.step_count(), p.output);
         sum.interrupted = true;
         break;
       }
