@@ -1,0 +1,4 @@
+edwards_test(test_langevin_dynamics test_langevin_dynamics.cpp LIBS edwards::observables edwards::dynamics edwards::analysis)
+# The calibration of the Einstein-relation temperature: ~0.5 M steps of 128 grains (~15 s of cpu).
+edwards_test(test_fdt_calibration test_fdt_calibration.cpp LIBS edwards::observables edwards::dynamics edwards::analysis
+             LABEL integration TIMEOUT 300)
