@@ -2,3 +2,5 @@ edwards_test(test_langevin_dynamics test_langevin_dynamics.cpp LIBS edwards::obs
 # The calibration of the Einstein-relation temperature: ~0.5 M steps of 128 grains (~15 s of cpu).
 edwards_test(test_fdt_calibration test_fdt_calibration.cpp LIBS edwards::observables edwards::dynamics edwards::analysis
              LABEL integration TIMEOUT 300)
+# run_fdt on a small sheared packing, few origins: the file layout and the refusals (~seconds).
+edwards_test(test_run_fdt test_run_fdt.cpp LIBS edwards::protocols edwards::io edwards::analysis LABEL integration)
