@@ -164,8 +164,8 @@ def figure2(params, forces, kinetic, out, dpi):
         ax.set_title(rf"f = {entry['force']:.3g}: $B = a + {factor:g}\,T_{{dyn}}\,\chi$ (thick: fit window)")
         kin = ", ".join(f"{sp} {a['T_kin_x']:.2g}" for sp, a in kinetic.items() if "T_kin_x" in a)
         if kin:
-            ax.text(0.02, 0.98, rf"$T_{{kin,x}}$: {kin}", transform=ax.transAxes, va="top", fontsize=8)
-        ax.legend(fontsize=8, loc="best")
+            ax.text(0.98, 0.02, rf"$T_{{kin,x}}$: {kin}", transform=ax.transAxes, ha="right", va="bottom", fontsize=8)
+        ax.legend(fontsize=8, loc="upper left")
     fig.tight_layout()
     fig.savefig(out, dpi=dpi)
     plt.close(fig)

@@ -1,5 +1,5 @@
 edwards_test(test_langevin_dynamics test_langevin_dynamics.cpp LIBS edwards::observables edwards::dynamics edwards::analysis)
-# The calibration of the Einstein-relation temperature: ~0.5 M steps of 128 grains (~15 s of cpu).
+# The calibration of the Einstein-relation temperature: ~0.6 M steps of 128 grains (~15 s of cpu, ~30 s wall at load 10 on 2 cores).
 edwards_test(test_fdt_calibration test_fdt_calibration.cpp LIBS edwards::observables edwards::dynamics edwards::analysis
              LABEL integration TIMEOUT 300)
 # run_fdt on a small sheared packing, few origins: the file layout and the refusals (~seconds).
