@@ -147,4 +147,7 @@ class langevin_dynamics {
   force_totals totals_;
 };
 
+static_assert(dynamics<langevin_dynamics<composite_field<>>>);
+static_assert(parametrized<langevin_dynamics<composite_field<>>>);
+
 }  // namespace edwards
