@@ -1,0 +1,5 @@
+# The Edwards-temperature experiment (`edwards anneal`): analysis and option contracts (unit), and
+# a scaled-down run of the whole protocol with its output file (integration).
+edwards_test(test_anneal_analysis test_anneal_analysis.cpp LIBS edwards::protocols)
+edwards_test(test_anneal_experiment test_anneal_experiment.cpp LIBS edwards::protocols edwards::io LABEL integration
+  TIMEOUT 300)

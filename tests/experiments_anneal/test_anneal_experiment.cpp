@@ -1,0 +1,246 @@
+// A scaled-down `edwards anneal` (32 grains, short stages): the whole protocol A -> B -> paths,
+// scan, second route and quench, its output file, and its contract.
+#include <doctest/doctest.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "edwards/core/rng.hpp"
+#include "edwards/ensembles/blocked_state.hpp"
+#include "edwards/io/snapshot.hpp"
+#include "edwards/io/trajectory_writer.hpp"
+#include "edwards/protocols/anneal.hpp"
+#include "edwards/protocols/packing.hpp"
+
+using namespace edwards;
+
+namespace {
+
+class scratch_dir {
+ public:
+  scratch_dir() {
+    std::string t = (std::filesystem::temp_directory_path() / "edwards_anneal_XXXXXX").string();
+    if (!mkdtemp(t.data())) throw std::runtime_error("mkdtemp failed");
+    path_ = t;
+  }
+  ~scratch_dir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  [[nodiscard]] std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// A jammed 32-grain packing (phi = 0.70: well above jamming, so the small cell cannot unjam when
+// the Edwards measure at high T* favours open configurations).
+io::loaded_packing small_packing() {
+  packing_parameters pp;
+  pp.grains = 32;
+  pp.target_fraction = 0.70;
+  pp.seed = 3;
+  auto pk = prepare_packing(pp);
+  REQUIRE(pk.report.converged);
+  io::loaded_packing start;
+  start.state = pk.state;
+  start.box = pk.box;
+  return start;
+}
+
+// Energy samples standing in for the shear run: normal around E0 with sd E0 / 10.
+shear_reference synthetic_reference(double e0) {
+  const counter_rng rng(11);
+  std::vector<double> e;
+  for (std::uint64_t i = 0; e.size() < 400; ++i)
+    for (double z : rng.normal4(0, i, 0).z) e.push_back(e0 * (1.0 + 0.1 * z));
+  return make_shear_reference(e, {}, 10);
+}
+
+// The paper's temperatures in units of this packing: the 200-grain run at 10 MPa has
+// T_aux_A = 0.017 <f>^2 and T*_A = 7 <E>, T_dyn = 0.0125 <E>; keep those ratios. The path order
+// t_star_first lowers T* while T_aux = T_aux_A still lets the packing rearrange.
+anneal_parameters small_protocol(double f_mean, double e0, const std::string& output) {
+  anneal_parameters p;
+  const double f2 = f_mean * f_mean;
+  p.t_star_a = 7.0 * e0;
+  p.t_aux_a = 0.017 * f2;
+  p.t_star_b = 0.07 * e0;
+  p.t_aux_b = p.t_aux_a;
+  p.t_aux_final = 1e-8 * f2;
+  p.quench_temperature = 1e-8 * f2;
+  p.t_dyn = 0.0125 * e0;
+  p.path_order = "t_star_first";
+  p.equilibrate_steps = 3000;
+  p.anneal_steps = 3000;
+  p.path_steps = 12000;
+  p.quench_steps = 10000;
+  p.scan_points = 5;
+  p.scan_factor = 10.0;
+  p.output = output;
+  p.control.progress_seconds = 0.0;
+  return p;
+}
+
+}  // namespace
+
+// One run shared by the test cases below (doctest would rerun a test case per SUBCASE).
+struct experiment {
+  scratch_dir dir;
+  io::loaded_packing start = small_packing();
+  blocked_state_report initial = report_blocked_state(start.state, start.box);
+  shear_reference ref = synthetic_reference(initial.energy);
+  anneal_parameters p = small_protocol(initial.mean_contact_force, initial.energy, dir.file("anneal.h5"));
+  anneal_summary sum;
+  experiment() {
+    io::run_metadata meta;
+    meta.command_line = "test_anneal_experiment";
+    sum = run_anneal(start, ref, p, meta);
+  }
+};
+
+const experiment& shared() {
+  static const experiment e;
+  return e;
+}
+
+TEST_CASE("Scaled-down anneal runs every stage: paths 1-3, the scan and route 2") {
+  const auto& [dir, start, initial, ref, p, sum] = shared();
+  REQUIRE(initial.energy > 0.0);
+  REQUIRE_FALSE(sum.interrupted);
+  // Paths 1-3, four scan endpoints (the middle one is path 1) and route 2.
+  REQUIRE(sum.paths.size() == 8);
+  CHECK(sum.steps_total == 2 * 3000 + 7 * (12000 + 10000) + (3000 + 12000 + 10000));
+}
+
+TEST_CASE("Scaled-down anneal: every path ends blocked (max |F_a| / <f> below the bound), still jammed") {
+  const auto& [dir, start, initial, ref, p, sum] = shared();
+  (void)dir, (void)start, (void)initial;
+  {
+    for (const auto& r : sum.paths) {
+      INFO(r.name);
+      CHECK(r.report.blocked());
+      CHECK(r.report.max_force_ratio <= p.blocked_tolerance);
+      CHECK(r.report.unbalanced_fraction == 0.0);
+      CHECK(r.report.contacts > 3 * 32);
+      CHECK(r.z_score == doctest::Approx(ref.z_score(r.report.energy)));
+      CHECK(r.percentile == doctest::Approx(ref.percentile(r.report.energy)));
+    }
+  }
+}
+
+TEST_CASE("Scaled-down anneal: at fixed T_aux the sampled E increases with T* (Edwards measure exp(-E/T*))") {
+  const auto& [dir, start, initial, ref, p, sum] = shared();
+  (void)dir, (void)start, (void)initial;
+  {
+    // In equilibrium d<E>/dT* = var(E) / T*^2 > 0. The T* stage of each path (T* from T*_B to its
+    // endpoint at T_aux = T_aux_A held) ends with a sample at its last step; its E is compared
+    // across endpoints 100 apart in T*. One configuration per endpoint is a noisy estimate of <E>,
+    // so the test asks for the mean of the two lowest endpoints below that of the two highest, and
+    // for at least 2/3 of the 21 pairs of endpoints to be in order (a random order gives 1/2 +- 0.16;
+    // six seeds of this protocol gave 0.71 to 0.95). Branches share their noise (common random
+    // numbers), which keeps neighbouring endpoints comparable.
+    // Not asserted: the same order of the final, quenched E. The anneal of T_aux ends in minima of
+    // E_block with F != 0 (non-stationary points of E), and the quench from there picks one of a
+    // few nearby blocked states whatever T* was (see the experiment's summary).
+    const std::uint64_t branch_step = p.equilibrate_steps + p.anneal_steps;
+    const auto first = static_cast<long long>(branch_step + p.path_steps / 2);
+    std::vector<std::pair<double, double>> te;  // (T* endpoint, E at the end of the T* stage)
+    for (const auto& r : sum.paths) {
+      if (!r.from_branch_point) continue;
+      const auto s = io::read_series(p.output, r.name);
+      const auto it = std::find(s.step.begin(), s.step.end(), first);
+      REQUIRE(it != s.step.end());
+      const auto row = it - s.step.begin();
+      CHECK(s.values(row, 4) == doctest::Approx(r.t_star_end));  // T_star column
+      CHECK(s.values(row, 5) == doctest::Approx(p.t_aux_b));     // T_aux column
+      te.emplace_back(r.t_star_end, s.values(row, 0));
+    }
+    std::sort(te.begin(), te.end());
+    const auto n = te.size();
+    REQUIRE(n == 7);
+    CHECK(0.5 * (te[0].second + te[1].second) < 0.5 * (te[n - 1].second + te[n - 2].second));
+    int ordered = 0, pairs = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j, ++pairs) ordered += te[i].second < te[j].second ? 1 : 0;
+    CHECK(3 * ordered >= 2 * pairs);
+  }
+}
+
+TEST_CASE("Scaled-down anneal: the file holds the frames, every series, the results and every parameter") {
+  const auto& [dir, start, initial, ref, p, sum] = shared();
+  (void)dir, (void)start, (void)initial;
+  {
+    const std::string f = p.output;
+    CHECK(io::snapshot_frames(f) == 3 + static_cast<int>(sum.paths.size()));  // start, A, B, one per path
+    std::vector<std::string> names = {"trunk", "shear_energy"};
+    for (const auto& r : sum.paths) names.push_back(r.name);
+    for (const auto& name : names) {
+      INFO(name);
+      const auto s = io::read_series(f, name);
+      CHECK(s.samples() > 0);
+      if (name != "shear_energy") {
+        CHECK(s.columns == std::vector<std::string>{"E", "E_block", "unbalanced_fraction", "max_force_ratio", "T_star",
+                                                    "T_aux", "kinetic_temperature"});
+        CHECK(std::is_sorted(s.step.begin(), s.step.end()));
+      }
+    }
+    for (const auto& r : sum.paths) {
+      INFO(r.name);
+      const auto s = io::read_series(f, r.name);
+      CHECK(s.values(s.samples() - 1, 0) == doctest::Approx(r.report.energy).epsilon(1e-12));  // last = final state
+      const auto g = "/results/paths/" + r.name;
+      CHECK(std::get<double>(io::read_attribute(f, g, "E")) == r.report.energy);
+      CHECK(std::get<std::int64_t>(io::read_attribute(f, g, "blocked")) == 1);
+      const auto frame = io::read_snapshot(f, r.frame);
+      CHECK(report_blocked_state(frame.state, frame.box).energy == doctest::Approx(r.report.energy).epsilon(1e-9));
+    }
+    CHECK(io::read_dataset(f, "/results/endpoints").rows() == static_cast<Eigen::Index>(sum.paths.size()));
+    CHECK(std::get<double>(io::read_attribute(f, "/results", "energy_mean")) == ref.energy_mean.value);
+    CHECK(std::get<double>(io::read_attribute(f, "/results", "T_dyn")) == p.t_dyn);
+    (void)io::read_attribute(f, "/results/T_Edw", "T_Edw");
+    (void)io::read_attribute(f, "/results/path_independence", "z");
+    const auto m = io::read_packing(f).meta;
+    CHECK(m.subcommand == "anneal");
+    const auto num = [&](const char* key) { return std::get<double>(*m.find(key)); };
+    const auto integer = [&](const char* key) { return std::get<std::int64_t>(*m.find(key)); };
+    CHECK(num("t_star_a") == p.t_star_a);
+    CHECK(num("t_aux_a") == p.t_aux_a);
+    CHECK(num("t_star_b") == p.t_star_b);
+    CHECK(num("t_aux_b") == p.t_aux_b);
+    CHECK(num("t_aux_final") == p.t_aux_final);
+    CHECK(num("quench_temperature") == p.quench_temperature);
+    CHECK(num("t_dyn") == p.t_dyn);
+    CHECK(num("path2_factor") == p.path2_factor);
+    CHECK(num("dt") == p.dt);
+    CHECK(num("gamma") == p.gamma);
+    CHECK(num("blocked_tolerance") == p.blocked_tolerance);
+    CHECK(num("scan_factor") == p.scan_factor);
+    CHECK(integer("equilibrate_steps") == 3000);
+    CHECK(integer("path_steps") == 12000);
+    CHECK(integer("quench_steps") == 10000);
+    CHECK(integer("scan_points") == 5);
+    CHECK(integer("second_route") == 1);
+    CHECK(std::get<std::string>(*m.find("path_order")) == "t_star_first");
+    CHECK(num("endpoint_path2") == doctest::Approx(p.t_dyn / p.path2_factor));
+    CHECK(num("endpoint_scan5") == doctest::Approx(p.t_dyn * p.scan_factor));
+  }
+}
+
+TEST_CASE("run_anneal refuses a missing T_dyn and bad parameters before writing anything") {
+  scratch_dir dir;
+  const auto start = small_packing();
+  const auto ref = synthetic_reference(1e-3);  // no species: no T_dyn
+  anneal_parameters p;
+  p.output = dir.file("refused.h5");
+  CHECK_THROWS_WITH_AS((void)run_anneal(start, ref, p, {}), doctest::Contains("t_dyn"), std::invalid_argument);
+  p.t_dyn = 1e-5;
+  p.scan_points = 1;
+  CHECK_THROWS_WITH_AS((void)run_anneal(start, ref, p, {}), doctest::Contains("scan_points"), std::invalid_argument);
+  CHECK_FALSE(std::filesystem::exists(p.output));
+}
