@@ -53,8 +53,10 @@ TEST_CASE("shear reference: batch-means error of independent samples is sd / sqr
   CHECK_THROWS_WITH_AS(make_shear_reference({1.0, 2.0, 3.0}, {}, 2), doctest::Contains("batches"),
                        std::invalid_argument);
   CHECK_THROWS_WITH_AS(make_shear_reference(x, {}, 1), doctest::Contains("reference_batches"), std::invalid_argument);
-  CHECK_THROWS_WITH_AS(make_shear_reference(x, {{"large", {1.0, 0.0}}}, 10), doctest::Contains("large"),
-                       std::invalid_argument);
+  // Unusable T_dyn (no error bar, or a negative combination from a noisy run): absent, not an error.
+  CHECK(make_shear_reference(x, {{"large", {1.0, 0.0}}}, 10).t_dyn.value == 0.0);
+  CHECK(make_shear_reference(x, {{"large", {2e-6, 7e-5}}, {"small", {-4e-5, 9e-5}}}, 10).t_dyn.value == 0.0);
+  CHECK(make_shear_reference(x, {{"large", {2e-6, 7e-5}}, {"small", {-4e-5, 9e-5}}}, 10).t_dyn_species.size() == 2);
 }
 
 TEST_CASE("T_Edw on an exact line E = a + b log10 T*: the crossing and its error from <E>") {

@@ -119,8 +119,8 @@ anneal_summary run_anneal(const io::loaded_packing& start, const shear_reference
   sum.grains = start.state.size();
   sum.t_dyn = p.t_dyn > 0.0 ? estimate{p.t_dyn, 0.0} : reference.t_dyn;
   if (!(sum.t_dyn.value > 0.0))
-    throw std::invalid_argument("anneal: t_dyn = 0 and the shear reference has no T_dyn; accepted: give t_dyn > 0 "
-                                "or a reference file from `edwards fdt`");
+    throw std::invalid_argument("anneal: t_dyn = 0 and the shear reference has no usable T_dyn (none, or a "
+                                "combined value <= 0); accepted: give t_dyn > 0, or a reference file from `edwards fdt`");
   const double t_dyn = sum.t_dyn.value;
 
   // The endpoints from B: the paper's three paths, then the scan (skipping repeats of path 1).

@@ -76,17 +76,17 @@ shear_reference make_shear_reference(std::vector<double> energy,
   r.autocorrelation_samples = integrated_autocorrelation(r.energy);
 
   r.t_dyn_species = std::move(t_dyn_species);
+  // A species whose estimate has no positive error cannot be weighted; a combined value <= 0 (a
+  // noisy fdt run) is no temperature: both leave T_dyn absent, so the endpoints must be given.
   double wsum = 0.0, tsum = 0.0, esum = 0.0;
   for (const auto& [name, t] : r.t_dyn_species) {
-    if (!(t.value > 0.0) || !(t.error > 0.0))
-      throw std::invalid_argument(fmt::format("shear reference: T_dyn of species {} = {} +- {}; accepted: both > 0",
-                                              name, t.value, t.error));
+    if (!(t.error > 0.0) || !std::isfinite(t.value)) continue;
     const double w = 1.0 / (t.error * t.error);
     wsum += w;
     tsum += w * t.value;
     esum += w * t.error;
   }
-  if (wsum > 0.0) r.t_dyn = {tsum / wsum, esum / wsum};
+  if (wsum > 0.0 && tsum > 0.0) r.t_dyn = {tsum / wsum, esum / wsum};
   return r;
 }
 

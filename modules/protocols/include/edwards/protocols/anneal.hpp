@@ -31,9 +31,10 @@ namespace edwards {
 // The branches from B share the noise stream (keys (seed, step, grain)): common random numbers,
 // so endpoint differences are not differences of noise. route2 uses seed + 1.
 //
-// Scaled down. The paper ran 4e7 iterations per stage; the defaults below take about 2-3 minutes
-// of one core for 200 grains (about 1e5 steps per stage). They are far shorter than the paper's:
-// longer runs (--*-steps) are the check that the results do not depend on the annealing rate.
+// Scaled down. The paper ran 4e7 iterations per stage; the defaults below (2.4e5 steps per stage,
+// 5e4 per quench, 3.0e6 steps in all with the scan and route 2) take about 2-3 minutes of one core
+// for 200 grains (~2e4 steps/s). They are 170 times shorter than the paper's: longer runs
+// (--scale, --*-steps) are the check that the results do not depend on the annealing rate.
 struct anneal_parameters {
   double t_star_a = 3.4e-2, t_aux_a = 3e-8;    // A
   double t_star_b = 3.4e-4, t_aux_b = 3e-10;   // B
@@ -48,10 +49,10 @@ struct anneal_parameters {
   std::string path_order = "together";
   double t_star_fraction = 0.5;
 
-  std::uint64_t equilibrate_steps = 40'000;    // at A
-  std::uint64_t anneal_steps = 40'000;         // A -> B
-  std::uint64_t path_steps = 40'000;           // B -> endpoint
-  std::uint64_t quench_steps = 5'000;
+  std::uint64_t equilibrate_steps = 240'000;   // at A
+  std::uint64_t anneal_steps = 240'000;        // A -> B
+  std::uint64_t path_steps = 240'000;          // B -> endpoint
+  std::uint64_t quench_steps = 50'000;
   std::uint64_t record_every = 0;              // steps between samples; 0: about 200 per stage
 
   double dt = 0.2;                             // sampler step (clamped by the curvature bound)
@@ -96,6 +97,7 @@ struct shear_reference {
 // From energy samples (and optional per-species T_dyn): mean, sd, batch-means error, tau_int.
 // T_dyn combines the species with weights 1/error^2; its error is the same weighted mean of the
 // species' errors (exact for fully correlated errors: both species come from the same origins).
+// Species without a positive error are left out; a combined value <= 0 leaves T_dyn = 0 (absent).
 shear_reference make_shear_reference(std::vector<double> energy,
                                      std::vector<std::pair<std::string, estimate>> t_dyn_species = {},
                                      std::size_t batches = 10);
