@@ -298,15 +298,19 @@ anneal_summary run_anneal(const io::loaded_packing& start, const shear_reference
 
   // T_Edw from every endpoint reached from B.
   {
-    std::vector<double> ts, es;
+    std::vector<double> ts, es, pre;
     std::vector<std::string> names;
     for (const auto& r : sum.paths)
       if (r.from_branch_point) {
         ts.push_back(r.t_star_end);
         es.push_back(r.report.energy);
+        pre.push_back(r.energy_before_quench);
         names.push_back(r.name);
       }
-    if (ts.size() >= 2) sum.t_edw = find_edwards_temperature(ts, es, names, reference.energy_mean, sum.t_dyn);
+    if (ts.size() >= 2) {
+      sum.t_edw = find_edwards_temperature(ts, es, names, reference.energy_mean, sum.t_dyn);
+      sum.t_edw_before_quench = find_edwards_temperature(ts, pre, names, reference.energy_mean, sum.t_dyn);
+    }
     // Same-route spread: residual sd about a straight line in log T* over all endpoints from B.
     if (ts.size() >= 3) {
       std::vector<double> lx(ts.size());
@@ -395,6 +399,14 @@ anneal_summary run_anneal(const io::loaded_packing& start, const shear_reference
   std::string used;
   for (std::size_t k = 0; k < te.used.size(); ++k) used += (k ? "," : "") + te.used[k];
   out.set_attribute("/results/T_Edw", "endpoints_used", used);
+  const auto& tq = sum.t_edw_before_quench;
+  out.set_attribute("/results/T_Edw_before_quench", "found", static_cast<std::int64_t>(tq.found));
+  out.set_attribute("/results/T_Edw_before_quench", "note", tq.note);
+  out.set_attribute("/results/T_Edw_before_quench", "T_star", tq.t_edw.value);
+  out.set_attribute("/results/T_Edw_before_quench", "T_star_error", tq.t_edw.error);
+  out.set_attribute("/results/T_Edw_before_quench", "ratio_to_T_dyn", tq.ratio.value);
+  out.set_attribute("/results/T_Edw_before_quench", "ratio_to_T_dyn_error", tq.ratio.error);
+  out.set_attribute("/results/T_Edw_before_quench", "fit_slope", tq.fit.slope);
   out.set_attribute("/results", "endpoint_scatter", sum.endpoint_scatter);
   if (sum.has_route2) {
     out.set_attribute("/results/path_independence", "difference", sum.path_independence.difference);

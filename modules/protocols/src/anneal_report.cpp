@@ -46,6 +46,13 @@ std::string format_summary(const anneal_summary& s) {
                      te.error_from_fit, te.ratio.value, te.ratio.error);
   else
     t += fmt::format("  T_Edw not determined: {}\n", te.note.empty() ? "no scan" : te.note);
+  const auto& tq = s.t_edw_before_quench;
+  if (tq.t_edw.value > 0.0)
+    t += fmt::format("  diagnostic, E before the quench (not blocked states): <E> reached at T* = {:.4e} +- {:.2e} ({}), "
+                     "ratio to T_dyn {:.3f} +- {:.3f}\n",
+                     tq.t_edw.value, tq.t_edw.error, tq.note, tq.ratio.value, tq.ratio.error);
+  else if (!tq.note.empty())
+    t += fmt::format("  diagnostic, E before the quench: {}\n", tq.note);
   t += fmt::format("  scatter of final E about a line in log T* (endpoints from B): {:.3e}\n", s.endpoint_scatter);
   if (s.has_route2)
     t += fmt::format("  path independence: E(route2) - E(path1) = {:.3e} +- {:.3e} (z = {:.2f}, {})\n",

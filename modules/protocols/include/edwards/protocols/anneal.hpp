@@ -142,6 +142,9 @@ struct anneal_summary {
   blocked_state_report at_a, at_b;
   std::vector<anneal_path_result> paths;
   edwards_temperature t_edw;
+  // The same fit on E at the end of each path's T_aux ramp, before the quench: a diagnostic only,
+  // those configurations are not blocked when the ramp ends in a minimum of E_block with F != 0.
+  edwards_temperature t_edw_before_quench;
   bool has_route2 = false;
   comparison path_independence;        // route2 vs path1 final E, error = scatter about the fit
   double endpoint_scatter = 0.0;       // residual sd of final E about the fit (same-route spread)
