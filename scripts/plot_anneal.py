@@ -42,6 +42,7 @@ STYLE = {
     "path2": dict(color="tab:blue", lw=1.8, label="path 2: T* -> T_dyn / f"),
     "path3": dict(color="tab:green", lw=1.8, label="path 3: T* held"),
     "route2": dict(color="tab:purple", lw=1.4, ls="--", label="route 2: A -> T_dyn"),
+    "path1_replica": dict(color="tab:red", lw=1.0, ls=":", label="path 1, other noise"),
 }
 
 

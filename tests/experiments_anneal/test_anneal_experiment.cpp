@@ -113,9 +113,11 @@ TEST_CASE("Scaled-down anneal runs every stage: paths 1-3, the scan and route 2"
   const auto& [dir, start, initial, ref, p, sum] = shared();
   REQUIRE(initial.energy > 0.0);
   REQUIRE_FALSE(sum.interrupted);
-  // Paths 1-3, four scan endpoints (the middle one is path 1) and route 2.
-  REQUIRE(sum.paths.size() == 8);
-  CHECK(sum.steps_total == 2 * 3000 + 7 * (12000 + 10000) + (3000 + 12000 + 10000));
+  // Paths 1-3, four scan endpoints (the middle one is path 1), route 2 and the replica of path 1.
+  REQUIRE(sum.paths.size() == 9);
+  CHECK(sum.steps_total == 2 * 3000 + 8 * (12000 + 10000) + (3000 + 12000 + 10000));
+  CHECK(sum.has_route2);
+  CHECK(sum.path_independence.error > 0.0);
 }
 
 TEST_CASE("Scaled-down anneal: every path ends blocked (max |F_a| / <f> below the bound), still jammed") {
@@ -152,7 +154,7 @@ TEST_CASE("Scaled-down anneal: at fixed T_aux the sampled E increases with T* (E
     const auto first = static_cast<long long>(branch_step + p.path_steps / 2);
     std::vector<std::pair<double, double>> te;  // (T* endpoint, E at the end of the T* stage)
     for (const auto& r : sum.paths) {
-      if (!r.from_branch_point) continue;
+      if (!r.from_branch_point || r.replica) continue;
       const auto s = io::read_series(p.output, r.name);
       const auto it = std::find(s.step.begin(), s.step.end(), first);
       REQUIRE(it != s.step.end());

@@ -10,6 +10,7 @@
 #include "edwards/analysis/annealing_scheduler.hpp"
 #include "edwards/ensembles/auxiliary_langevin.hpp"
 #include "edwards/io/trajectory_writer.hpp"
+#include "anneal_detail.hpp"
 
 namespace edwards {
 
@@ -75,6 +76,34 @@ struct path_plan {
   std::string name, description;
   double t_star_end;
 };
+
+// The stages of one path from B to its endpoint, ending with the quench.
+std::vector<stage_t> path_from_b(const anneal_parameters& p, const path_plan& plan, recorder& rec) {
+  std::vector<stage_t> path;
+  if (p.path_order == "together") {
+    path.push_back(make_stage(p, "anneal_B_to_end", p.path_steps, ramp(p.t_star_b, plan.t_star_end, double(p.path_steps)),
+                              geometric_schedule(p.t_aux_b, p.t_aux_final, double(p.path_steps)), rec));
+  } else {
+    const auto first = std::clamp<std::uint64_t>(
+        static_cast<std::uint64_t>(std::llround(p.t_star_fraction * double(p.path_steps))), 1, p.path_steps - 1);
+    const auto second = p.path_steps - first;
+    path.push_back(make_stage(p, "t_star_to_end", first, ramp(p.t_star_b, plan.t_star_end, double(first)),
+                              constant_schedule(p.t_aux_b), rec));
+    path.push_back(make_stage(p, "t_aux_to_final", second, constant_schedule(plan.t_star_end),
+                              geometric_schedule(p.t_aux_b, p.t_aux_final, double(second)), rec));
+  }
+  path.push_back(make_quench(p, rec));
+  return path;
+}
+
+// A sampler continuing from `from` (state, clock, parameters) with its own noise seed.
+sampler reseeded(const sampler& from, std::uint64_t seed) {
+  auto lp = from.parameters();
+  lp.seed = seed;
+  sampler d(from.state(), from.box(), from.field(), lp);
+  d.set_clock(from.step_count(), from.time());
+  return d;
+}
 
 }  // namespace
 
@@ -172,7 +201,7 @@ anneal_summary run_anneal(const io::loaded_packing& start, const shear_reference
 
   const std::uint64_t path_total = p.path_steps + p.quench_steps;
   const std::uint64_t total = p.equilibrate_steps + p.anneal_steps + plans.size() * path_total +
-                              (p.second_route ? p.anneal_steps + path_total : 0);
+                              (p.second_route ? p.anneal_steps + 2 * path_total : 0);
   run_control::install_signal_handlers();
   run_control::options copt = p.control;
   copt.label = "anneal";
@@ -228,23 +257,7 @@ anneal_summary run_anneal(const io::loaded_packing& start, const shear_reference
   std::vector<annealing_scheduler<sampler>::path_type> paths;
   for (const auto& plan : plans) {
     recs.push_back(std::make_unique<recorder>(plan.name, plan.description + ", T_aux -> 0, quench"));
-    auto& rec = *recs.back();
-    annealing_scheduler<sampler>::path_type path;
-    if (p.path_order == "together") {
-      path.push_back(make_stage(p, "anneal_B_to_end", p.path_steps,
-                                ramp(p.t_star_b, plan.t_star_end, double(p.path_steps)),
-                                geometric_schedule(p.t_aux_b, p.t_aux_final, double(p.path_steps)), rec));
-    } else {
-      const auto first = std::clamp<std::uint64_t>(
-          static_cast<std::uint64_t>(std::llround(p.t_star_fraction * double(p.path_steps))), 1, p.path_steps - 1);
-      const auto second = p.path_steps - first;
-      path.push_back(make_stage(p, "t_star_to_end", first, ramp(p.t_star_b, plan.t_star_end, double(first)),
-                                constant_schedule(p.t_aux_b), rec));
-      path.push_back(make_stage(p, "t_aux_to_final", second, constant_schedule(plan.t_star_end),
-                                geometric_schedule(p.t_aux_b, p.t_aux_final, double(second)), rec));
-    }
-    path.push_back(make_quench(p, rec));
-    paths.push_back(std::move(path));
+    paths.push_back(path_from_b(p, plan, *recs.back()));
   }
   std::vector<sampler> finals;
   if (running) {
@@ -254,14 +267,14 @@ anneal_summary run_anneal(const io::loaded_packing& start, const shear_reference
   std::vector<sampler> all_finals = finals;
   std::vector<path_plan> all_plans(plans.begin(), plans.begin() + static_cast<std::ptrdiff_t>(finals.size()));
 
-  // Route 2: from A straight to (T_dyn, t_aux_final), same total length, independent noise.
+  // Route 2: from A straight to (T_dyn, t_aux_final), same total length, independent noise (seed
+  // + 1); and a replica of path 1 from B with independent noise (seed + 2): the spread of the final
+  // E between two runs of the same route, against which the two routes are compared.
+  std::vector<bool> fresh(all_finals.size(), false);  // not a copy of B: own clamp count
   if (p.second_route && running) {
     recs.push_back(std::make_unique<recorder>("route2", "from A straight to T* = T_dyn, T_aux -> 0, quench"));
     auto& rec = *recs.back();
-    auto lp2 = at_a.parameters();
-    lp2.seed = p.seed + 1;
-    sampler r2(at_a.state(), at_a.box(), at_a.field(), lp2);
-    r2.set_clock(at_a.step_count(), at_a.time());
+    sampler r2 = reseeded(at_a, p.seed + 1);
     const double len = double(p.anneal_steps + p.path_steps);
     const std::vector<stage_t> route = {
         make_stage(p, "anneal_A_to_end", p.anneal_steps + p.path_steps, geometric_schedule(p.t_star_a, t_dyn, len),
@@ -270,6 +283,16 @@ anneal_summary run_anneal(const io::loaded_packing& start, const shear_reference
     running = scheduler.run(r2, route);
     all_finals.push_back(r2);
     all_plans.push_back({"route2", "from A straight to T_dyn (not via B)", t_dyn});
+    fresh.push_back(true);
+  }
+  if (p.second_route && running) {
+    const path_plan replica{"path1_replica", "path 1 again from B, independent noise", t_dyn};
+    recs.push_back(std::make_unique<recorder>(replica.name, replica.description + ", T_aux -> 0, quench"));
+    sampler r1 = reseeded(trunk, p.seed + 2);
+    running = scheduler.run(r1, path_from_b(p, replica, *recs.back()));
+    all_finals.push_back(r1);
+    all_plans.push_back(replica);
+    fresh.push_back(true);
   }
   sum.interrupted = !running;
 
@@ -281,6 +304,7 @@ anneal_summary run_anneal(const io::loaded_packing& start, const shear_reference
     r.description = all_plans[k].description;
     r.t_star_end = all_plans[k].t_star_end;
     r.from_branch_point = r.name != "route2";
+    r.replica = r.name == "path1_replica";
     // E at the last step before the quench (every stage records its final step).
     const auto before = static_cast<long long>(d.step_count() - p.quench_steps);
     const auto it = std::find(rec.s.step.begin(), rec.s.step.end(), before);
@@ -289,8 +313,8 @@ anneal_summary run_anneal(const io::loaded_packing& start, const shear_reference
     r.z_score = reference.z_score(r.report.energy);
     r.percentile = reference.percentile(r.report.energy);
     r.frame = append_frame(d, r.name);
-    // Copies of B carry the trunk's count; route 2 is a fresh sampler.
-    sum.clamped_steps += d.clamped_steps() - (r.from_branch_point ? trunk.clamped_steps() : 0);
+    // Copies of B carry the trunk's count; route 2 and the replica are fresh samplers.
+    sum.clamped_steps += d.clamped_steps() - (fresh[k] ? 0 : trunk.clamped_steps());
     sum.paths.push_back(r);
   }
   for (const auto& rec : recs)
@@ -301,7 +325,7 @@ anneal_summary run_anneal(const io::loaded_packing& start, const shear_reference
     std::vector<double> ts, es, pre;
     std::vector<std::string> names;
     for (const auto& r : sum.paths)
-      if (r.from_branch_point) {
+      if (r.from_branch_point && !r.replica) {
         ts.push_back(r.t_star_end);
         es.push_back(r.report.energy);
         pre.push_back(r.energy_before_quench);
@@ -324,105 +348,19 @@ anneal_summary run_anneal(const io::loaded_packing& start, const shear_reference
       if (r.name == name) return &r;
     return nullptr;
   };
-  if (const auto *p1 = find("path1"), *r2 = find("route2"); p1 && r2) {
+  if (const auto *p1 = find("path1"), *r2 = find("route2"), *p1b = find("path1_replica"); p1 && r2 && p1b) {
+    // One replica: |E1 - E1'| / sqrt(2) estimates the sd of the final E of one run (one degree of
+    // freedom, so a rough scale); the scatter about the fit is used when it is larger.
     sum.has_route2 = true;
-    sum.path_independence =
-        compare({r2->report.energy, sum.endpoint_scatter}, {p1->report.energy, sum.endpoint_scatter});
+    sum.replica_spread = std::abs(p1->report.energy - p1b->report.energy) / std::sqrt(2.0);
+    const double sd = std::max(sum.replica_spread, sum.endpoint_scatter);
+    sum.path_independence = compare({r2->report.energy, sd}, {p1->report.energy, sd});
   }
-
-  // Results as attributes; the endpoint table as a dataset.
-  out.set_attribute("/results", "energy_mean", reference.energy_mean.value);
-  out.set_attribute("/results", "energy_mean_error", reference.energy_mean.error);
-  out.set_attribute("/results", "energy_sd", reference.energy_sd);
-  out.set_attribute("/results", "energy_samples", static_cast<std::int64_t>(reference.energy.size()));
-  out.set_attribute("/results", "energy_autocorrelation_samples", reference.autocorrelation_samples);
-  out.set_attribute("/results", "T_dyn", t_dyn);
-  out.set_attribute("/results", "T_dyn_error", sum.t_dyn.error);
-  out.set_attribute("/results", "blocked_tolerance", p.blocked_tolerance);
-  out.set_attribute("/results", "interrupted", static_cast<std::int64_t>(sum.interrupted));
-  out.set_attribute("/results", "equilibration_E_first_half", sum.energy_a_first_half.value);
-  out.set_attribute("/results", "equilibration_E_first_half_error", sum.energy_a_first_half.error);
-  out.set_attribute("/results", "equilibration_E_second_half", sum.energy_a_second_half.value);
-  out.set_attribute("/results", "equilibration_E_second_half_error", sum.energy_a_second_half.error);
-  out.set_attribute("/results", "equilibration_E_block_over_equipartition", sum.e_block_equipartition_a);
-  std::string frames;
-  for (std::size_t k = 0; k < frame_names.size(); ++k) frames += (k ? "," : "") + frame_names[k];
-  out.set_attribute("/results", "frames", frames);
-  for (const auto& [name, rep] : {std::pair{"A", sum.at_a}, std::pair{"B", sum.at_b}}) {
-    const std::string g = std::string("/results/") + name;
-    out.set_attribute(g, "E", rep.energy);
-    out.set_attribute(g, "E_block", rep.e_block);
-    out.set_attribute(g, "max_force_ratio", rep.max_force_ratio);
-    out.set_attribute(g, "unbalanced_fraction", rep.unbalanced_fraction);
-  }
-  Eigen::MatrixXd table(static_cast<Eigen::Index>(sum.paths.size()), 10);
-  std::string names;
-  for (std::size_t k = 0; k < sum.paths.size(); ++k) {
-    const auto& r = sum.paths[k];
-    const std::string g = "/results/paths/" + r.name;
-    out.set_attribute(g, "description", r.description);
-    out.set_attribute(g, "T_star_end", r.t_star_end);
-    out.set_attribute(g, "E", r.report.energy);
-    out.set_attribute(g, "E_before_quench", r.energy_before_quench);
-    out.set_attribute(g, "E_block", r.report.e_block);
-    out.set_attribute(g, "mean_contact_force", r.report.mean_contact_force);
-    out.set_attribute(g, "max_force_ratio", r.report.max_force_ratio);
-    out.set_attribute(g, "unbalanced_fraction", r.report.unbalanced_fraction);
-    out.set_attribute(g, "coordination", r.report.mean_coordination);
-    out.set_attribute(g, "coordination_without_rattlers", r.report.mean_coordination_without_rattlers);
-    out.set_attribute(g, "rattlers", static_cast<std::int64_t>(r.report.rattlers));
-    out.set_attribute(g, "blocked", static_cast<std::int64_t>(r.report.blocked()));
-    out.set_attribute(g, "z_score", r.z_score);
-    out.set_attribute(g, "percentile", r.percentile);
-    out.set_attribute(g, "frame", static_cast<std::int64_t>(r.frame));
-    out.set_attribute(g, "from_branch_point", static_cast<std::int64_t>(r.from_branch_point));
-    table.row(static_cast<Eigen::Index>(k)) << r.t_star_end, r.report.energy, r.energy_before_quench, r.report.e_block,
-        r.report.max_force_ratio, r.report.unbalanced_fraction, r.report.mean_coordination,
-        double(r.report.blocked()), r.z_score, r.percentile;
-    names += (k ? "," : "") + r.name;
-  }
-  out.write_dataset("/results/endpoints", table,
-                    {{"columns", std::string("T_star_end,E,E_before_quench,E_block,max_force_ratio,unbalanced_fraction,"
-                                             "coordination,blocked,z_score,percentile")},
-                     {"rows", names}});
-  const auto& te = sum.t_edw;
-  out.set_attribute("/results/T_Edw", "found", static_cast<std::int64_t>(te.found));
-  out.set_attribute("/results/T_Edw", "note", te.note);
-  out.set_attribute("/results/T_Edw", "T_Edw", te.t_edw.value);
-  out.set_attribute("/results/T_Edw", "T_Edw_error", te.t_edw.error);
-  out.set_attribute("/results/T_Edw", "ratio_to_T_dyn", te.ratio.value);
-  out.set_attribute("/results/T_Edw", "ratio_to_T_dyn_error", te.ratio.error);
-  out.set_attribute("/results/T_Edw", "fit_intercept", te.fit.intercept);
-  out.set_attribute("/results/T_Edw", "fit_slope", te.fit.slope);
-  out.set_attribute("/results/T_Edw", "error_log10_from_mean", te.error_from_mean);
-  out.set_attribute("/results/T_Edw", "error_log10_from_fit", te.error_from_fit);
-  std::string used;
-  for (std::size_t k = 0; k < te.used.size(); ++k) used += (k ? "," : "") + te.used[k];
-  out.set_attribute("/results/T_Edw", "endpoints_used", used);
-  const auto& tq = sum.t_edw_before_quench;
-  out.set_attribute("/results/T_Edw_before_quench", "found", static_cast<std::int64_t>(tq.found));
-  out.set_attribute("/results/T_Edw_before_quench", "note", tq.note);
-  out.set_attribute("/results/T_Edw_before_quench", "T_star", tq.t_edw.value);
-  out.set_attribute("/results/T_Edw_before_quench", "T_star_error", tq.t_edw.error);
-  out.set_attribute("/results/T_Edw_before_quench", "ratio_to_T_dyn", tq.ratio.value);
-  out.set_attribute("/results/T_Edw_before_quench", "ratio_to_T_dyn_error", tq.ratio.error);
-  out.set_attribute("/results/T_Edw_before_quench", "fit_slope", tq.fit.slope);
-  out.set_attribute("/results", "endpoint_scatter", sum.endpoint_scatter);
-  if (sum.has_route2) {
-    out.set_attribute("/results/path_independence", "difference", sum.path_independence.difference);
-    out.set_attribute("/results/path_independence", "error", sum.path_independence.error);
-    out.set_attribute("/results/path_independence", "z", sum.path_independence.z);
-    out.set_attribute("/results/path_independence", "agree", static_cast<std::int64_t>(sum.path_independence.agree));
-  }
-  // The shear distribution itself, for the figure.
-  series shear{"shear_energy", "energy", "E during shear (reference run)", {"E"}, {}, {}, {}};
-  for (std::size_t k = 0; k < reference.energy.size(); ++k)
-    shear.append(static_cast<long long>(k), static_cast<double>(k), Eigen::RowVectorXd::Constant(1, reference.energy[k]));
-  if (shear.samples() > 0) out.write_series(shear);
 
   sum.clamped_steps += trunk.clamped_steps();
   sum.steps_total = done;
   sum.seconds = control.elapsed_seconds();
+  anneal_detail::write_results(out, sum, frame_names);
   out.close();
   return sum;
 }

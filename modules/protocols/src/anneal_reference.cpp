@@ -165,8 +165,10 @@ edwards_temperature find_edwards_temperature(const std::vector<double>& t_star, 
   r.used.assign(label.begin() + static_cast<std::ptrdiff_t>(lo), label.begin() + static_cast<std::ptrdiff_t>(hi + 1));
   r.fit = fit_line(fx, fy);
   const double b = r.fit.slope;
-  if (!(b > 0.0)) {
-    r.note = fmt::format("final E does not increase with T* in the fit (slope {:.3g})", b);
+  // A slope that changes E by less than 1e-9 of <E> over the fitted range is no dependence at all
+  // (identical endpoints, e.g. branches that never left the state they shared).
+  if (!(b > 0.0) || b * (fx.back() - fx.front()) < 1e-9 * std::abs(target)) {
+    r.note = fmt::format("E does not increase with T* in the fit (slope {:.3g} per decade)", b);
     return r;
   }
   const double x0 = (target - r.fit.intercept) / b;
@@ -185,6 +187,11 @@ edwards_temperature find_edwards_temperature(const std::vector<double>& t_star, 
   r.found = bracket;
   r.note = bracket ? (fx.size() > 2 ? "interpolated" : "interpolated between two points (no fit error)")
                    : "extrapolated: <E> is outside the final E of every endpoint";
+  // With >= 3 points the slope has an error: a slope within 2 sigma of 0 makes x0 meaningless.
+  if (fx.size() > 2 && b < 2.0 * r.fit.slope_error) {
+    r.found = false;
+    r.note += fmt::format("; slope {:.3g} +- {:.2g} per decade is not significant", b, r.fit.slope_error);
+  }
   return r;
 }
 

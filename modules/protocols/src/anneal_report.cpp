@@ -55,9 +55,10 @@ std::string format_summary(const anneal_summary& s) {
     t += fmt::format("  diagnostic, E before the quench: {}\n", tq.note);
   t += fmt::format("  scatter of final E about a line in log T* (endpoints from B): {:.3e}\n", s.endpoint_scatter);
   if (s.has_route2)
-    t += fmt::format("  path independence: E(route2) - E(path1) = {:.3e} +- {:.3e} (z = {:.2f}, {})\n",
+    t += fmt::format("  path independence: E(route2) - E(path1) = {:.3e} +- {:.3e} (z = {:.2f}, {}); spread of one "
+                     "route from path1 and its replica: {:.3e}\n",
                      s.path_independence.difference, s.path_independence.error, s.path_independence.z,
-                     s.path_independence.agree ? "agree" : "differ");
+                     s.path_independence.agree ? "agree" : "differ", s.replica_spread);
   return t;
 }
 
