@@ -1,0 +1,107 @@
+#!/usr/bin/env python3
+"""Figure of an `edwards sweep` summary: temperatures against the swept parameter.
+
+  <stem>.png  left:  T_dyn per species with its jackknife error bars (one marker per force when
+                     several were used) and T_kin,x per species, against the swept parameter;
+              right: T_dyn / T_kin,x per species (the paper: about 100 for frictionless grains).
+
+The x axis is logarithmic for rate, eta-n and pressure when every value is positive and they span
+more than a factor 3; the temperature axes are logarithmic (T_kin is ~100 times below T_dyn).
+Points that failed (NaN) are left out. Everything comes from the file: /sweep/<column> datasets
+and the /sweep attributes `parameter` and `columns` written by `edwards sweep`.
+Usage: scripts/python.sh scripts/plot_sweep.py sweep.h5 [--out FILE.png] [--dpi N]
+"""
+import argparse
+import os
+import re
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import h5py  # noqa: E402
+import numpy as np  # noqa: E402
+
+LABELS = {
+    "rate": r"shear rate $\dot\gamma$",
+    "eta-n": r"viscoelastic damping $\eta_n$",
+    "pressure": "pressure (units of G)",
+    "friction": r"friction $\mu$",
+    "restitution": "coefficient of restitution e",
+}
+T_DYN = re.compile(r"^T_dyn_(.+?)(_f(\d+))?$")
+
+
+def text(v):
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
+def load(path):
+    with h5py.File(path, "r") as f:
+        g = f["sweep"]
+        parameter = text(g.attrs["parameter"])
+        names = text(g.attrs["columns"]).split()
+        cols = {n: np.asarray(g[n][()], dtype=float) for n in names}
+        forces = text(f["parameters"].attrs.get("forces", "")).split() if "parameters" in f else []
+    return parameter, cols, forces
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("file")
+    ap.add_argument("--out", help="output PNG (default: next to the file, same stem)")
+    ap.add_argument("--dpi", type=int, default=120)
+    a = ap.parse_args()
+    parameter, cols, forces = load(a.file)
+    x = cols["value"]
+    order = np.argsort(x)
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2))
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    species = []
+    for name in cols:
+        m = T_DYN.match(name)
+        if m and not name.endswith("_error") and m.group(1) not in species:
+            species.append(m.group(1))
+    markers = "osD^v"
+    for si, sp in enumerate(species):
+        c = colors[si % len(colors)]
+        dyn = [n for n in cols if T_DYN.match(n) and T_DYN.match(n).group(1) == sp and not n.endswith("_error")]
+        for fi, name in enumerate(sorted(dyn)):
+            m = T_DYN.match(name)
+            j = int(m.group(3)) if m.group(3) else 0
+            flabel = f", f = {forces[j]}" if len(dyn) > 1 and j < len(forces) else ""
+            y, e = cols[name][order], cols.get(name + "_error", np.zeros_like(x))[order]
+            left.errorbar(x[order], y, yerr=e, fmt=markers[fi % len(markers)] + "-", color=c, capsize=3,
+                          label=rf"$T_{{dyn}}$ {sp}{flabel}")
+            kin = cols.get("T_kin_x_" + sp)
+            if kin is not None and fi == 0:
+                ratio = y / kin[order]
+                right.errorbar(x[order], ratio, yerr=e / kin[order], fmt="o-", color=c, capsize=3,
+                               label=rf"$T_{{dyn}}/T_{{kin,x}}$ {sp}")
+        kin = cols.get("T_kin_x_" + sp)
+        if kin is not None:
+            left.plot(x[order], kin[order], "x--", color=c, label=rf"$T_{{kin,x}}$ {sp}")
+    positive = np.all(x > 0) and x.max() > 3 * x.min()
+    for ax in (left, right):
+        if parameter in ("rate", "eta-n", "pressure") and positive:
+            ax.set_xscale("log")
+        ax.set_xlabel(LABELS.get(parameter, parameter))
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+    temps = np.concatenate([cols[n][np.isfinite(cols[n])] for n in cols
+                            if (n.startswith("T_dyn_") or n.startswith("T_kin_")) and not n.endswith("_error")] or [[]])
+    if temps.size and np.all(temps > 0):
+        left.set_yscale("log")
+    left.set_ylabel("temperature (units of G R^3)")
+    right.set_ylabel(r"$T_{dyn} / T_{kin,x}$")
+    fig.suptitle(f"edwards sweep over {parameter}")
+    fig.tight_layout()
+    out = a.out or os.path.splitext(a.file)[0] + ".png"
+    fig.savefig(out, dpi=a.dpi)
+    print(f"written {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

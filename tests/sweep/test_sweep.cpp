@@ -1,0 +1,130 @@
+// `edwards sweep`: a tiny sweep (64 grains, two shear rates, three short origins) runs every point
+// as a child process and writes one row per point to the table and the HDF5 summary; bad options
+// are refused before any child runs, with a message naming the option or field.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <sys/wait.h>
+
+#include <fmt/core.h>
+
+#include "edwards/io/trajectory_writer.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct outcome {
+  int code;
+  std::string output;  // stdout and stderr
+};
+
+outcome run_edwards(const std::string& args, const std::string& name) {
+  fs::create_directories(SWEEP_WORK_DIR);
+  const auto log = fs::path(SWEEP_WORK_DIR) / (name + ".out");
+  const int status = std::system(fmt::format("'{}' {} > '{}' 2>&1", EDWARDS_BINARY, args, log.string()).c_str());
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+TEST_CASE("a tiny rate sweep writes every point to the table and the summary") {
+  const auto dir = fs::path(SWEEP_WORK_DIR) / "rate";
+  fs::remove_all(dir);
+  // Rates 10 and 20 times the paper's, so the short windows take few steps; twin runs, one force.
+  const auto r = run_edwards(fmt::format("sweep --parameter rate --values 1e-3 2e-3 --grains 64 --origins 3 "
+                                     "--window-strain 0.02 --transient-strain 0.01 --lags 10 -f 1e-4 --twin "
+                                     "-j 2 -d '{}' --no-figures",
+                                     dir.string()),
+                         "rate");
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  for (const char* f : {"packing.h5", "point_00.h5", "point_01.h5", "sweep.csv", "sweep.md", "sweep.h5"})
+    CHECK(fs::exists(dir / f));
+
+  const std::string h5 = (dir / "sweep.h5").string();
+  const Eigen::MatrixXd value = edwards::io::read_dataset(h5, "/sweep/value");
+  REQUIRE(value.size() == 2);
+  CHECK(value(0) == 1e-3);
+  CHECK(value(1) == 2e-3);
+  CHECK(std::get<std::string>(edwards::io::read_attribute(h5, "/sweep", "parameter")) == "rate");
+  CHECK(std::get<std::int64_t>(edwards::io::read_attribute(h5, "/sweep", "failed_points")) == 0);
+  // Every point has a finite T_dyn with an error for both species, a kinetic temperature and
+  // all its origins; its value is the one the point's own file holds.
+  for (const char* sp : {"large", "small"}) {
+    const Eigen::MatrixXd t = edwards::io::read_dataset(h5, fmt::format("/sweep/T_dyn_{}", sp));
+    const Eigen::MatrixXd e = edwards::io::read_dataset(h5, fmt::format("/sweep/T_dyn_{}_error", sp));
+    const Eigen::MatrixXd k = edwards::io::read_dataset(h5, fmt::format("/sweep/T_kin_x_{}", sp));
+    REQUIRE(t.size() == 2);
+    for (int p = 0; p < 2; ++p) {
+      CHECK(std::isfinite(t(p)));
+      CHECK(e(p) > 0.0);
+      CHECK(k(p) > 0.0);
+      const auto point = (dir / fmt::format("point_{:02d}.h5", p)).string();
+      CHECK(t(p) == std::get<double>(edwards::io::read_attribute(point, fmt::format("/results/f0/{}", sp), "T_dyn")));
+    }
+  }
+  const Eigen::MatrixXd origins = edwards::io::read_dataset(h5, "/sweep/origins");
+  CHECK(origins(0) == 3.0);
+  CHECK(origins(1) == 3.0);
+
+  // The CSV: a header and one line per point, in order; the Markdown table has both values.
+  std::istringstream csv(read_text(dir / "sweep.csv"));
+  std::string header, line;
+  std::getline(csv, header);
+  CHECK(header.rfind("value,T_dyn_large,", 0) == 0);
+  int rows = 0;
+  while (std::getline(csv, line))
+    if (!line.empty()) {
+      CHECK(std::stod(line.substr(0, line.find(','))) == doctest::Approx(value(rows)));
+      ++rows;
+    }
+  CHECK(rows == 2);
+  const auto md = read_text(dir / "sweep.md");
+  CHECK(md.find("| 0.001 |") != std::string::npos);
+  CHECK(md.find("| 0.002 |") != std::string::npos);
+}
+
+TEST_CASE("bad sweep options are refused naming the option or field") {
+  const auto dir = (fs::path(SWEEP_WORK_DIR) / "refused").string();
+  const std::string tiny = fmt::format(" --grains 64 --origins 3 -d '{}' --no-figures", dir);
+  struct refusal {
+    std::string args, name, mentions;
+  };
+  const refusal cases[] = {
+      {"sweep --parameter temperature --values 1", "unknown_parameter", "--parameter"},
+      {"sweep --parameter rate", "no_values", "--values"},
+      {"sweep --parameter rate --values 1e-4 -1e-4" + tiny, "negative_rate", "shear_rate"},
+      {"sweep --parameter eta-n --values -0.5" + tiny, "negative_eta", "eta_n"},
+      {"sweep --parameter restitution --values 0.5 1.5" + tiny, "restitution_above_one", "restitution"},
+      {"sweep --parameter friction --values -0.1" + tiny, "negative_friction", "friction"},
+      {"sweep --parameter pressure --values 0" + tiny, "zero_pressure", "target_pressure"},
+      {"sweep --parameter pressure --values 1e-4 --input some.h5" + tiny, "pressure_with_input", "--input"},
+      {"sweep --parameter rate --values 1e-4 --grains 64 --origins 1 -d '" + dir + "'", "one_origin", "origins"},
+      {"sweep --parameter rate --values 1e-4 --grains 64 --lags 2 -d '" + dir + "'", "two_lags", "lags"},
+  };
+  for (const auto& c : cases) {
+    const auto r = run_edwards(c.args, c.name);
+    INFO(c.args, "\n", r.output);
+    CHECK(r.code != 0);
+    CHECK(r.output.find(c.mentions) != std::string::npos);
+  }
+  // Refused before any child ran: no packing was prepared.
+  CHECK_FALSE(fs::exists(fs::path(dir) / "packing.h5"));
+}
