@@ -1,12 +1,13 @@
 #!/usr/bin/env python3
 """Figure of an `edwards sweep` summary: temperatures against the swept parameter.
 
-  <stem>.png  left:  T_dyn per species with its jackknife error bars (one marker per force when
-                     several were used) and T_kin,x per species, against the swept parameter;
-              right: T_dyn / T_kin,x per species (the paper: about 100 for frictionless grains).
+  <stem>.png  left:   T_dyn per species with its jackknife error bars (one marker per force when
+                      several were used), against the swept parameter;
+              middle: T_kin,x per species;
+              right:  T_dyn / T_kin,x per species (the paper: about 100 for frictionless grains).
 
 The x axis is logarithmic for rate, eta-n and pressure when every value is positive and they span
-more than a factor 3; the temperature axes are logarithmic (T_kin is ~100 times below T_dyn).
+more than a factor 3; T_kin is on a log axis, T_dyn too unless a noisy point is not positive.
 Points that failed (NaN) are left out. Everything comes from the file: /sweep/<column> datasets
 and the /sweep attributes `parameter` and `columns` written by `edwards sweep`.
 Usage: scripts/python.sh scripts/plot_sweep.py sweep.h5 [--out FILE.png] [--dpi N]
@@ -20,6 +21,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 import h5py  # noqa: E402
 import numpy as np  # noqa: E402
 
@@ -56,7 +58,8 @@ def main():
     parameter, cols, forces = load(a.file)
     x = cols["value"]
     order = np.argsort(x)
-    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2))
+    xs = x[order]
+    fig, (left, middle, right) = plt.subplots(1, 3, figsize=(14, 4.2))
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     species = []
     for name in cols:
@@ -64,37 +67,47 @@ def main():
         if m and not name.endswith("_error") and m.group(1) not in species:
             species.append(m.group(1))
     markers = "osD^v"
+    dyn_values = []
     for si, sp in enumerate(species):
         c = colors[si % len(colors)]
-        dyn = [n for n in cols if T_DYN.match(n) and T_DYN.match(n).group(1) == sp and not n.endswith("_error")]
-        for fi, name in enumerate(sorted(dyn)):
+        kin = cols.get("T_kin_x_" + sp)
+        dyn = sorted(n for n in cols if T_DYN.match(n) and T_DYN.match(n).group(1) == sp and not n.endswith("_error"))
+        for fi, name in enumerate(dyn):
             m = T_DYN.match(name)
             j = int(m.group(3)) if m.group(3) else 0
             flabel = f", f = {forces[j]}" if len(dyn) > 1 and j < len(forces) else ""
             y, e = cols[name][order], cols.get(name + "_error", np.zeros_like(x))[order]
-            left.errorbar(x[order], y, yerr=e, fmt=markers[fi % len(markers)] + "-", color=c, capsize=3,
-                          label=rf"$T_{{dyn}}$ {sp}{flabel}")
-            kin = cols.get("T_kin_x_" + sp)
-            if kin is not None and fi == 0:
-                ratio = y / kin[order]
-                right.errorbar(x[order], ratio, yerr=e / kin[order], fmt="o-", color=c, capsize=3,
-                               label=rf"$T_{{dyn}}/T_{{kin,x}}$ {sp}")
-        kin = cols.get("T_kin_x_" + sp)
+            dyn_values.append(y[np.isfinite(y)])
+            mk = markers[fi % len(markers)] + "-"
+            left.errorbar(xs, y, yerr=e, fmt=mk, color=c, capsize=3, label=rf"$T_{{dyn}}$ {sp}{flabel}")
+            if kin is not None:
+                right.errorbar(xs, y / kin[order], yerr=e / kin[order], fmt=mk, color=c, capsize=3,
+                               label=rf"{sp}{flabel}")
         if kin is not None:
-            left.plot(x[order], kin[order], "x--", color=c, label=rf"$T_{{kin,x}}$ {sp}")
-    positive = np.all(x > 0) and x.max() > 3 * x.min()
-    for ax in (left, right):
-        if parameter in ("rate", "eta-n", "pressure") and positive:
+            middle.plot(xs, kin[order], "x--", color=c, label=rf"$T_{{kin,x}}$ {sp}")
+    logx = parameter in ("rate", "eta-n", "pressure") and np.all(x > 0) and x.max() > 3 * x.min()
+    for ax in (left, middle, right):
+        if logx:
             ax.set_xscale("log")
+            ax.set_xticks(xs)
+            ax.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+            ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         ax.set_xlabel(LABELS.get(parameter, parameter))
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8)
-    temps = np.concatenate([cols[n][np.isfinite(cols[n])] for n in cols
-                            if (n.startswith("T_dyn_") or n.startswith("T_kin_")) and not n.endswith("_error")] or [[]])
-    if temps.size and np.all(temps > 0):
+    # Log temperatures unless a noisy point came out non-positive (then linear, with a zero line).
+    dyn_all = np.concatenate(dyn_values) if dyn_values else np.array([])
+    if dyn_all.size and np.all(dyn_all > 0):
         left.set_yscale("log")
-    left.set_ylabel("temperature (units of G R^3)")
+    else:
+        left.axhline(0.0, color="0.5", lw=0.8)
+    middle.set_yscale("log")
+    left.set_ylabel(r"$T_{dyn}$ (units of G R$^3$)")
+    middle.set_ylabel(r"$T_{kin,x}$ (units of G R$^3$)")
     right.set_ylabel(r"$T_{dyn} / T_{kin,x}$")
+    left.set_title("Einstein temperature (jackknife errors)", fontsize=10)
+    middle.set_title("kinetic temperature", fontsize=10)
+    right.set_title("ratio (the paper: about 100, frictionless)", fontsize=10)
     fig.suptitle(f"edwards sweep over {parameter}")
     fig.tight_layout()
     out = a.out or os.path.splitext(a.file)[0] + ".png"
