@@ -90,6 +90,11 @@ TEST_CASE("T_Edw: outside the scanned range it is flagged, with E flat it is ref
   CHECK_FALSE(outside.found);
   CHECK(outside.note.find("extrapolated") != std::string::npos);
   CHECK(outside.t_edw.value == doctest::Approx(1e-2));  // the line E = 7 + log10 T* continued to E = 5
+  // Far beyond the scanned decades (here 47 decades) a line says nothing: no value.
+  const auto far = find_edwards_temperature(t, {1.0, 2.0, 3.0}, n, {50.0, 0.1}, {1e-5, 0.0});
+  CHECK_FALSE(far.found);
+  CHECK(far.t_edw.value == 0.0);
+  CHECK(far.note.find("not determined") != std::string::npos);
   const auto flat = find_edwards_temperature(t, {2.0, 2.0, 2.0}, n, {2.5, 0.1}, {1e-5, 0.0});
   CHECK_FALSE(flat.found);
   CHECK(flat.note.find("does not increase") != std::string::npos);

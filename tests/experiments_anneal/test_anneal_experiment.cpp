@@ -113,9 +113,9 @@ TEST_CASE("Scaled-down anneal runs every stage: paths 1-3, the scan and route 2"
   const auto& [dir, start, initial, ref, p, sum] = shared();
   REQUIRE(initial.energy > 0.0);
   REQUIRE_FALSE(sum.interrupted);
-  // Paths 1-3, four scan endpoints (the middle one is path 1), route 2 and the replica of path 1.
+  // Paths 1-3, four scan endpoints (the middle one is path 1), route 2 and route 1 again from A.
   REQUIRE(sum.paths.size() == 9);
-  CHECK(sum.steps_total == 2 * 3000 + 8 * (12000 + 10000) + (3000 + 12000 + 10000));
+  CHECK(sum.steps_total == 2 * 3000 + 7 * (12000 + 10000) + 2 * (3000 + 12000 + 10000));
   CHECK(sum.has_route2);
   CHECK(sum.path_independence.error > 0.0);
 }

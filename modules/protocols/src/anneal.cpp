@@ -201,7 +201,7 @@ anneal_summary run_anneal(const io::loaded_packing& start, const shear_reference
 
   const std::uint64_t path_total = p.path_steps + p.quench_steps;
   const std::uint64_t total = p.equilibrate_steps + p.anneal_steps + plans.size() * path_total +
-                              (p.second_route ? p.anneal_steps + 2 * path_total : 0);
+                              (p.second_route ? 2 * (p.anneal_steps + path_total) : 0);
   run_control::install_signal_handlers();
   run_control::options copt = p.control;
   copt.label = "anneal";
@@ -268,8 +268,8 @@ anneal_summary run_anneal(const io::loaded_packing& start, const shear_reference
   std::vector<path_plan> all_plans(plans.begin(), plans.begin() + static_cast<std::ptrdiff_t>(finals.size()));
 
   // Route 2: from A straight to (T_dyn, t_aux_final), same total length, independent noise (seed
-  // + 1); and a replica of path 1 from B with independent noise (seed + 2): the spread of the final
-  // E between two runs of the same route, against which the two routes are compared.
+  // + 1); and route 1 (A -> B -> T_dyn) again from A with independent noise (seed + 2): the spread
+  // of the final E between two runs of the same route, against which the two routes are compared.
   std::vector<bool> fresh(all_finals.size(), false);  // not a copy of B: own clamp count
   if (p.second_route && running) {
     recs.push_back(std::make_unique<recorder>("route2", "from A straight to T* = T_dyn, T_aux -> 0, quench"));
@@ -286,10 +286,15 @@ anneal_summary run_anneal(const io::loaded_packing& start, const shear_reference
     fresh.push_back(true);
   }
   if (p.second_route && running) {
-    const path_plan replica{"path1_replica", "path 1 again from B, independent noise", t_dyn};
+    const path_plan replica{"path1_replica", "route 1 again from A (A -> B -> T_dyn), independent noise", t_dyn};
     recs.push_back(std::make_unique<recorder>(replica.name, replica.description + ", T_aux -> 0, quench"));
-    sampler r1 = reseeded(trunk, p.seed + 2);
-    running = scheduler.run(r1, path_from_b(p, replica, *recs.back()));
+    auto& rec = *recs.back();
+    sampler r1 = reseeded(at_a, p.seed + 2);
+    auto stages = path_from_b(p, replica, rec);
+    stages.insert(stages.begin(), make_stage(p, "anneal_A_to_B", p.anneal_steps,
+                                             geometric_schedule(p.t_star_a, p.t_star_b, double(p.anneal_steps)),
+                                             geometric_schedule(p.t_aux_a, p.t_aux_b, double(p.anneal_steps)), rec));
+    running = scheduler.run(r1, stages);
     all_finals.push_back(r1);
     all_plans.push_back(replica);
     fresh.push_back(true);
@@ -303,7 +308,7 @@ anneal_summary run_anneal(const io::loaded_packing& start, const shear_reference
     r.name = all_plans[k].name;
     r.description = all_plans[k].description;
     r.t_star_end = all_plans[k].t_star_end;
-    r.from_branch_point = r.name != "route2";
+    r.from_branch_point = r.name != "route2" && r.name != "path1_replica";
     r.replica = r.name == "path1_replica";
     // E at the last step before the quench (every stage records its final step).
     const auto before = static_cast<long long>(d.step_count() - p.quench_steps);

@@ -174,6 +174,12 @@ edwards_temperature find_edwards_temperature(const std::vector<double>& t_star, 
   const double x0 = (target - r.fit.intercept) / b;
   // Error of x0 = (<E> - a) / b: from <E> (independent of the fit) and from the fit's own
   // scatter (delta method with the covariance of intercept and slope; needs >= 3 points).
+  // Far beyond the fitted endpoints a straight line says nothing: no value.
+  const double beyond = x0 < fx.front() ? fx.front() - x0 : (x0 > fx.back() ? x0 - fx.back() : 0.0);
+  if (!bracket && beyond > std::max(1.0, fx.back() - fx.front())) {
+    r.note = fmt::format("not determined: the line reaches <E> {:.3g} decades beyond the endpoints", beyond);
+    return r;
+  }
   r.error_from_mean = energy_mean.error / b;
   const double var_fit = fx.size() > 2 ? (r.fit.intercept_error * r.fit.intercept_error +
                                           x0 * x0 * r.fit.slope_error * r.fit.slope_error + 2.0 * x0 * r.fit.covariance) /

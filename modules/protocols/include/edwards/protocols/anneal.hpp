@@ -23,8 +23,8 @@ namespace edwards {
 //            endpoints log-spaced around T_dyn;
 //   route2:  (second_route) from the state equilibrated at A straight to (T_dyn, t_aux_final) in
 //            one geometric stage of the same total length, with independent noise, not passing B;
-//            with it path1_replica, path 1 again from B with independent noise: the spread of one
-//            route, against which the two routes are compared;
+//            with it path1_replica, route 1 (A -> B -> T_dyn) again from A with independent noise:
+//            the spread of one route, against which the two routes are compared;
 //   quench:  every path ends with quench_steps at T* = T_aux = quench_temperature (weights w_E =
 //            w_B = 1): damped descent of E + E_block to the nearest blocked state. From a state
 //            already near-blocked this moves E only by ~ E_block / stiffness; it resolves the
@@ -117,8 +117,8 @@ struct anneal_path_result {
   blocked_state_report report;
   double z_score = 0.0, percentile = 0.0;
   int frame = -1;           // frame of the final state in the output file
-  bool from_branch_point = true;  // false for route2
-  bool replica = false;           // path1_replica (not in the T_Edw fit)
+  bool from_branch_point = true;  // false for route2 and path1_replica (not branches of the shared B)
+  bool replica = false;           // path1_replica
 };
 
 // T_Edw: the T* endpoint at which the final E equals <E> during shear, by a local straight-line
@@ -151,7 +151,7 @@ struct anneal_summary {
   bool has_route2 = false;
   comparison path_independence;        // route2 vs path1 final E; error from the spread below
   double endpoint_scatter = 0.0;       // residual sd of final E about a line in log T* (from B)
-  double replica_spread = 0.0;         // |E(path1) - E(path1_replica)| / sqrt(2): one run's sd
+  double replica_spread = 0.0;         // |E(path1) - E(path1_replica)| / sqrt(2): one run's sd from A
   std::uint64_t steps_total = 0, clamped_steps = 0;
   double seconds = 0.0;
   bool interrupted = false;
