@@ -89,6 +89,14 @@ const edwards::cli::registrar anneal{{"anneal", 40, [](CLI::App& app) -> std::fu
                                                             edwards::cli::command_line().argv, "anneal");
     meta.set("input", opt->input).set("reference_force", static_cast<std::int64_t>(opt->force_index));
     meta.set("scale", opt->scale);
+    if (opt->p.t_dyn == 0.0 && !(reference.t_dyn.value > 0.0)) {
+      // A short or noisy fdt run (e.g. `reproduce --quick`) can give no usable T_dyn. The run goes
+      // on with the paper's value, loudly, rather than failing a whole pipeline.
+      opt->p.t_dyn = 2.8e-5;
+      fmt::print(stderr, "anneal: WARNING: {} has no usable T_dyn; the endpoints use the paper's T_dyn = 2.8e-5\n",
+                 ref_path);
+      meta.set("t_dyn_fallback", "reference T_dyn unusable; paper value 2.8e-5 used");
+    }
     const auto summary = edwards::run_anneal(start, reference, opt->p, meta);
     fmt::print("{}", edwards::format_summary(summary));
     fmt::print("  output          {}\n", opt->p.output);
