@@ -63,25 +63,41 @@ const edwards::cli::registrar anneal{{"anneal", 40, [](CLI::App& app) -> std::fu
       ->capture_default_str();
   sub->add_option("--dt-safety", p.dt_safety, "step <= dt_safety / sqrt(curvature bound); 0: no clamp")
       ->capture_default_str();
-  sub->add_option("--seed", p.seed, "noise seed (route 2 uses seed + 1)")->capture_default_str();
-  sub->add_option("--shear-modulus", p.shear_modulus, "shear modulus G of the Hertz law")->capture_default_str();
-  sub->add_option("--poisson-ratio", p.poisson_ratio, "Poisson ratio of the Hertz law")->capture_default_str();
+  sub->add_option("--seed", p.seed, "noise seed (route 2 uses seed + 1, the replica of route 1 seed + 2)")
+      ->capture_default_str();
+  auto* modulus = sub->add_option("--shear-modulus", p.shear_modulus,
+                                  "shear modulus G of the Hertz law (default: the input file's, else 1)");
+  auto* poisson = sub->add_option("--poisson-ratio", p.poisson_ratio,
+                                  "Poisson ratio of the Hertz law (default: the input file's, else 0.2)");
   sub->add_option("--blocked-tolerance", p.blocked_tolerance, "blocked: max|F_a| / <f> <= this")
       ->capture_default_str();
   sub->add_flag("!--no-scan", p.scan, "skip the T* scan (T_Edw then from paths 1-3 only)");
   sub->add_option("--scan-points", p.scan_points, "T* endpoints T_dyn * factor^u, u in linspace(-1, 1)")
       ->capture_default_str();
   sub->add_option("--scan-factor", p.scan_factor, "largest scan endpoint / T_dyn")->capture_default_str();
-  sub->add_flag("!--no-second-route", p.second_route, "skip the second route A -> (T_dyn, T_aux -> 0)");
+  sub->add_flag("!--no-second-route", p.second_route,
+                "skip the second route A -> (T_dyn, T_aux -> 0) and the replica of route 1");
   sub->add_option("--progress-seconds", p.control.progress_seconds, "seconds between progress lines (0: off)")
       ->capture_default_str();
   sub->add_flag("!--no-figures", opt->figures, "do not draw the PNG figures");
-  return [opt] {
+  return [opt, modulus, poisson] {
     if (!(opt->scale > 0.0 && std::isfinite(opt->scale)))
       throw std::invalid_argument(fmt::format("anneal: scale = {} is out of range; accepted: finite, > 0", opt->scale));
     for (auto* steps : {&opt->p.equilibrate_steps, &opt->p.anneal_steps, &opt->p.path_steps, &opt->p.quench_steps})
       *steps = std::max<std::uint64_t>(2, static_cast<std::uint64_t>(std::llround(opt->scale * double(*steps))));
     const auto start = edwards::io::read_packing(opt->input);
+    // The contact law the sheared state was made with, unless given.
+    const auto recorded = [&](const char* name, double& into, const CLI::Option* given) {
+      if (given->count() > 0) return;
+      if (const auto* v = start.meta.find(name))
+        if (const auto* d = std::get_if<double>(v)) into = *d;
+    };
+    recorded("shear_modulus", opt->p.shear_modulus, modulus);
+    recorded("poisson_ratio", opt->p.poisson_ratio, poisson);
+    if (const auto* mu = start.meta.find("friction"); mu && std::holds_alternative<double>(*mu) && std::get<double>(*mu) > 0.0)
+      fmt::print(stderr, "anneal: WARNING: {} was sheared with friction mu = {}; the auxiliary model is frictionless "
+                 "(PHYSICS.md section 6), so its blocked states are not those of that shear\n",
+                 opt->input, std::get<double>(*mu));
     const std::string ref_path = opt->reference.empty() ? opt->input : opt->reference;
     const auto reference =
         edwards::read_shear_reference(ref_path, opt->p.reference_batches, opt->p.reference_skip, opt->force_index);
