@@ -63,7 +63,8 @@ def main(path):
         ends = {}
         for n in f["results/paths"].keys():
             g = f["results/paths"][n]
-            ends[n] = (attr(g, "T_star_end"), attr(g, "E"), attr(g, "blocked"), attr(g, "from_branch_point"))
+            ends[n] = (attr(g, "T_star_end"), attr(g, "E"), attr(g, "blocked"), attr(g, "from_branch_point"),
+                       attr(g, "E_before_quench"))
 
     fig, axes = plt.subplots(2, 2, figsize=(12, 8.5))
     ax_e, ax_step, ax_b, ax_u = axes[0, 0], axes[0, 1], axes[1, 0], axes[1, 1]
@@ -103,18 +104,21 @@ def main(path):
     fig, a = plt.subplots(figsize=(6.5, 4.6))
     a.axhspan(e_mean - e_sd, e_mean + e_sd, color="orange", alpha=0.3, label="shear <E> +- sd")
     a.axhline(e_mean, color="orange")
-    for n, (t, e, blocked, from_b) in sorted(ends.items(), key=lambda kv: kv[1][0]):
+    for n, (t, e, blocked, from_b, pre) in sorted(ends.items(), key=lambda kv: kv[1][0]):
         color = STYLE.get(n, {}).get("color", "k")
         marker = "o" if from_b else "s"
         a.plot([t], [e], marker, color=color, mfc=color if blocked else "none")
+        a.plot([t], [pre], "x", color=color)
         a.annotate(n, (t, e), fontsize=7, xytext=(3, 3), textcoords="offset points")
+    a.plot([], [], "kx", label="before the quench (not blocked)")
     a.axvline(t_dyn, color="tab:red", ls=":", label="T_dyn")
-    if t_edw > 0:
+    t_ends = [v[0] for v in ends.values()]
+    if t_edw > 0 and min(t_ends) / 10 < t_edw < max(t_ends) * 10:
         a.axvspan(max(t_edw - t_edw_err, t_edw * 1e-3), t_edw + t_edw_err, color="gray", alpha=0.25,
-                  label="T_Edw" + ("" if found else " (extrapolated)"))
+                  label="T_Edw" + ("" if found else " (not significant or extrapolated)"))
     a.set_xscale("log")
     a.set_xlabel("T* endpoint")
-    a.set_ylabel("final E (blocked; open marker: not blocked)")
+    a.set_ylabel("final E (dots; open: not blocked), E before the quench (x)")
     a.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(stem + "_scan.png", dpi=120)
