@@ -37,7 +37,12 @@ lammps_timing parse_loop_time(const std::string& log_text) {
   static const std::regex line(R"(Loop time of ([0-9.eE+-]+) on ([0-9]+) procs for ([0-9]+) steps with ([0-9]+) atoms)");
   std::smatch m;
   if (!std::regex_search(log_text, m, line)) throw std::runtime_error("LAMMPS log has no 'Loop time' line");
-  return {std::stod(m[1].str()), std::stol(m[3].str()), std::stol(m[4].str())};
+  lammps_timing t{std::stod(m[1].str()), 1.0, std::stol(m[3].str()), std::stol(m[4].str())};
+  static const std::regex cpu(R"(([0-9.]+)% CPU use)");
+  std::smatch c;
+  const std::string after = m.suffix().str();
+  if (std::regex_search(after, c, cpu)) t.cpu_fraction = std::stod(c[1].str()) / 100.0;
+  return t;
 }
 
 bool lammps_available(const std::string& lmp) {

@@ -15,6 +15,7 @@ struct lammps_run {
 
 struct lammps_timing {
   double loop_seconds = 0.0;  // LAMMPS' own "Loop time", setup excluded
+  double cpu_fraction = 1.0;  // its "% CPU use" over the loop: below 1 when the machine is busy
   long steps = 0;
   long atoms = 0;
 };

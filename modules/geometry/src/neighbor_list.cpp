@@ -7,7 +7,14 @@
 namespace edwards {
 
 bool neighbor_list::needs_rebuild(const coords& x, const lees_edwards_box& box) const {
+  std::vector<std::uint8_t> moved;
+  return needs_rebuild(x, box, moved);
+}
+
+bool neighbor_list::needs_rebuild(const coords& x, const lees_edwards_box& box, std::vector<std::uint8_t>& moved) const {
   if (row_start_.empty() || x.cols() != x_at_build_.cols()) return true;
+  // The offset wrapped around L: the listed image shifts of pairs across the z faces changed.
+  if (std::abs(box.offset() - offset_at_build_) > 0.5 * box.length()) return true;
   // A listed-out pair closes by at most 2 max|displacement| + |change of offset| + the affine part
   // of a change of box size over the largest cutoff. The offset term is counted twice because a
   // grain that crossed a z face was shifted by the offset of that moment, which the minimum image
@@ -17,8 +24,16 @@ bool neighbor_list::needs_rebuild(const coords& x, const lees_edwards_box& box) 
   const double budget = skin_ - 2.0 * offset_change - std::abs(scale - 1.0) * reach_at_build_;
   if (budget <= 0.0) return true;
   const double limit = 0.25 * budget * budget;  // (budget / 2)^2
+  const double half = 0.5 * box.length();
+  moved.assign(static_cast<std::size_t>(x.cols()), 0);
   for (Eigen::Index i = 0; i < x.cols(); ++i) {
-    const vec3 d = box.minimum_image(vec3(x.col(i) - scale * x_at_build_.col(i)));
+    vec3 d = x.col(i) - scale * x_at_build_.col(i);
+    // Displacements within the skin are their own minimum image; anything beyond half the box is
+    // a wrap across a face since the build.
+    if (!(std::abs(d.x()) < half && std::abs(d.y()) < half && std::abs(d.z()) < half)) {
+      moved[static_cast<std::size_t>(i)] = 1;
+      d = box.minimum_image(d);
+    }
     if (d.squaredNorm() > limit) return true;
   }
   return false;
@@ -42,6 +57,34 @@ void neighbor_list::build(const coords& x, const Eigen::ArrayXd& radius, const l
   length_at_build_ = box.length();
   reach_at_build_ = reach;
   ++builds_;
+  compute_image_codes(box);
+}
+
+void neighbor_list::compute_image_codes(const lees_edwards_box& box) {
+  offset_at_build_ = box.offset();
+  image_code_.assign(neighbors_.size(), no_shift);
+  // Far from the half-box rounding points by more than the skin, so the codes stay exact.
+  images_fixed_ = box.length() > 2.0 * (reach_at_build_ + skin_) && x_at_build_.cols() + 1 == static_cast<Eigen::Index>(row_start_.size());
+  if (!images_fixed_) return;
+  const double length = box.length();
+  const double inv = 1.0 / length;
+  for (std::size_t i = 0; i + 1 < row_start_.size(); ++i) {
+    for (auto k = row_start_[i]; k < row_start_[i + 1]; ++k) {
+      const auto j = static_cast<Eigen::Index>(neighbors_[static_cast<std::size_t>(k)]);
+      // The same arithmetic as lees_edwards_box::minimum_image.
+      vec3 d = x_at_build_.col(static_cast<Eigen::Index>(i)) - x_at_build_.col(j);
+      const double kz = lees_edwards_box::round_nearest(d.z() * inv);
+      d.y() -= kz * box.offset();
+      const double ky = lees_edwards_box::round_nearest(d.y() * inv);
+      const double kx = lees_edwards_box::round_nearest(d.x() * inv);
+      if (std::abs(kx) > 1.0 || std::abs(ky) > 2.0 || std::abs(kz) > 1.0) {
+        images_fixed_ = false;  // grains outside the cell: leave it to minimum_image
+        return;
+      }
+      image_code_[static_cast<std::size_t>(k)] =
+          static_cast<std::uint8_t>((kx + 1.0) + 3.0 * (ky + 2.0) + 15.0 * (kz + 1.0));
+    }
+  }
 }
 
 void neighbor_list::build_all_pairs(const coords& x, const Eigen::ArrayXd& radius, const lees_edwards_box& box) {

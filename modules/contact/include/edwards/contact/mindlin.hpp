@@ -40,30 +40,43 @@ struct mindlin_coulomb {
     return {4.0 * shear_modulus / (2.0 - poisson_ratio), friction};
   }
 
+  // Written on scalars (the same operations in the same order as the vector form): inlined in
+  // the pair loop, Eigen's two-wide packets fit 3-vectors badly.
   [[nodiscard]] vec3 force(const contact_geometry& g, const normal_response& nr, double fn_total,
                            double gamma_t, history& h) const {
-    rotate_into_tangent_plane(h.xi, g.n);
-    h.xi += g.v_t * g.dt;
+    double xi[3] = {h.xi[0], h.xi[1], h.xi[2]};
+    rotate_into_tangent_plane(xi, g.n.data());
+    const double vt[3] = {g.v_t[0], g.v_t[1], g.v_t[2]};
+    for (int k = 0; k < 3; ++k) xi[k] += vt[k] * g.dt;
     const double kt = k_t * nr.a;
-    vec3 ft = -kt * h.xi - gamma_t * g.v_t;
+    double ft[3];
+    for (int k = 0; k < 3; ++k) ft[k] = -kt * xi[k] - gamma_t * vt[k];
     const double cap = mu * std::abs(fn_total);
-    const double ft2 = ft.squaredNorm();
+    const double ft2 = ft[0] * ft[0] + ft[1] * ft[1] + ft[2] * ft[2];
     if (ft2 > cap * cap) {
       const double scale = ft2 > 0.0 ? cap / std::sqrt(ft2) : 0.0;
-      ft *= scale;
-      h.xi = kt > 0.0 ? vec3(-(ft + gamma_t * g.v_t) / kt) : vec3::Zero();
+      for (int k = 0; k < 3; ++k) {
+        ft[k] *= scale;
+        xi[k] = kt > 0.0 ? -(ft[k] + gamma_t * vt[k]) / kt : 0.0;
+      }
     }
-    return ft;
+    h.xi = vec3(xi[0], xi[1], xi[2]);
+    return vec3(ft[0], ft[1], ft[2]);
   }
 
   // Removes the normal component of xi and restores its length.
-  static void rotate_into_tangent_plane(vec3& xi, const vec3& n) {
-    const double before = xi.squaredNorm();
+  static void rotate_into_tangent_plane(double* xi, const double* n) {
+    const double before = xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2];
     if (before == 0.0) return;
-    xi -= n.dot(xi) * n;
-    const double after = xi.squaredNorm();
-    if (after > 0.0) xi *= std::sqrt(before / after);
+    const double dn = n[0] * xi[0] + n[1] * xi[1] + n[2] * xi[2];
+    for (int k = 0; k < 3; ++k) xi[k] -= dn * n[k];
+    const double after = xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2];
+    if (after > 0.0) {
+      const double q = std::sqrt(before / after);
+      for (int k = 0; k < 3; ++k) xi[k] *= q;
+    }
   }
+  static void rotate_into_tangent_plane(vec3& xi, const vec3& n) { rotate_into_tangent_plane(xi.data(), n.data()); }
 };
 
 }  // namespace edwards

@@ -33,75 +33,186 @@ class pair_force_field {
   }
   neighbor_list& mutable_list() { return list_; }
 
+  // The loop is written on scalars rather than Eigen 3-vectors: SSE2 packets of two fit a
+  // 3-vector badly, and the shuffles cost more than the arithmetic they vectorise.
   force_totals accumulate(particle_state& s, const lees_edwards_box& box, double dt, std::uint64_t /*step*/) {
     refresh_list(s, box);
     force_totals out;
     const auto n = s.n();
     z_.assign(static_cast<std::size_t>(n), 0);
-    const auto& nbr = list_.neighbors();
-    const auto& start = list_.row_start();
+    const std::int32_t* nbr = list_.neighbors().data();
+    const std::int32_t* start = list_.row_start().data();
+    const std::uint8_t* code = list_.image_codes().data();
+    const bool images_fixed = list_.images_fixed() && moved_.size() == static_cast<std::size_t>(n);
+    const std::uint8_t* moved = moved_.data();
+    const double length = box.length();
+    const double offset = box.offset();
     const double jump = box.velocity_jump();
+    const bool by_species = pair_table(s);
+    const std::size_t types = s.species_table.size();
+    const int* type = s.type.data();
+    const double* x = s.x.data();
+    const double* v = s.v.data();
+    const double* w = s.w.data();
+    const double* radius = s.radius.data();
+    const double* mass = s.mass.data();
+    double* f = s.f.data();
+    double* torque = s.torque.data();
+    int* z = z_.data();
+    double energy = 0.0;
+    double vir[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};  // row-major r (x) F
+    std::size_t contacts = 0;
     for (Eigen::Index i = 0; i < n; ++i) {
-      const vec3 xi = s.x.col(i);
-      const vec3 vi = s.v.col(i);
-      const vec3 wi = s.w.col(i);
-      const double ri = s.radius[i];
-      const double mi = s.mass[i];
-      vec3 fi = vec3::Zero();
-      vec3 ti = vec3::Zero();
-      const auto row_end = start[static_cast<std::size_t>(i) + 1];
-      for (auto k = start[static_cast<std::size_t>(i)]; k < row_end; ++k) {
-        const auto j = static_cast<Eigen::Index>(nbr[static_cast<std::size_t>(k)]);
-        int nz = 0;
-        const vec3 r = box.minimum_image(vec3(xi - s.x.col(j)), nz);
-        const double rj = s.radius[j];
+      const double* xi = x + 3 * i;
+      const double* vi = v + 3 * i;
+      const double* wi = w + 3 * i;
+      const double ri = radius[i];
+      const double mi = mass[i];
+      const std::size_t ti_row = by_species ? static_cast<std::size_t>(type[i]) * types : 0;
+      const bool i_fixed = images_fixed && !moved[i];
+      double fi[3] = {0, 0, 0}, ti[3] = {0, 0, 0};
+      const auto row_end = start[i + 1];
+      for (auto k = start[i]; k < row_end; ++k) {
+        const Eigen::Index j = nbr[k];
+        const double* xj = x + 3 * j;
+        double r[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
+        double kz = 0.0;
+        if (i_fixed && !moved[j]) {
+          // The image found at the build, applied with the arithmetic of minimum_image.
+          const auto c = code[k];
+          if (c != neighbor_list::no_shift) {
+            const double kx = static_cast<double>(c % 3) - 1.0;
+            const double ky = static_cast<double>((c / 3) % 5) - 2.0;
+            kz = static_cast<double>(c / 15) - 1.0;
+            r[2] -= kz * length;
+            r[1] -= kz * offset;
+            r[1] -= ky * length;
+            r[0] -= kx * length;
+          }
+        } else {
+          int nz = 0;
+          const vec3 m = box.minimum_image(vec3(r[0], r[1], r[2]), nz);
+          r[0] = m.x();
+          r[1] = m.y();
+          r[2] = m.z();
+          kz = nz;
+        }
+        const double rj = radius[j];
         const double sum = ri + rj;
-        const double d2 = r.squaredNorm();
+        const double d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
         if (d2 >= sum * sum) {
           if constexpr (Law::has_history) history_[static_cast<std::size_t>(k)] = history{};
           continue;
         }
         const double d = std::sqrt(d2);
+        const double nx = r[0] / d, ny = r[1] / d, nz = r[2] / d;
         contact_geometry g;
-        g.n = r / d;
+        g.n = vec3(nx, ny, nz);
         g.delta = sum - d;
         g.r_i = ri;
         g.r_j = rj;
-        g.r_eff = ri * rj / sum;
-        const double mj = s.mass[j];
-        g.m_eff = mi * mj / (mi + mj);
-        vec3 vij = vi - s.v.col(j);
-        vij.y() -= nz * jump;
-        g.v_n = vij.dot(g.n);
-        g.v_t = vij - g.v_n * g.n - (ri * wi + rj * s.w.col(j)).cross(g.n);
+        if (by_species) {
+          const auto p = ti_row + static_cast<std::size_t>(type[j]);
+          g.r_eff = r_eff_[p];
+          g.m_eff = m_eff_[p];
+        } else {
+          g.r_eff = ri * rj / sum;
+          const double mj = mass[j];
+          g.m_eff = mi * mj / (mi + mj);
+        }
+        const double* vj = v + 3 * j;
+        const double* wj = w + 3 * j;
+        const double ux = vi[0] - vj[0];
+        const double uy = vi[1] - vj[1] - kz * jump;
+        const double uz = vi[2] - vj[2];
+        const double vn = ux * nx + uy * ny + uz * nz;
+        // v_t = u - v_n n - (R_i w_i + R_j w_j) x n
+        const double ax = ri * wi[0] + rj * wj[0];
+        const double ay = ri * wi[1] + rj * wj[1];
+        const double az = ri * wi[2] + rj * wj[2];
+        g.v_n = vn;
+        g.v_t = vec3(ux - vn * nx - (ay * nz - az * ny), uy - vn * ny - (az * nx - ax * nz),
+                     uz - vn * nz - (ax * ny - ay * nx));
         g.dt = dt;
         history dummy{};
         history& h = Law::has_history ? history_[static_cast<std::size_t>(k)] : dummy;
         const contact_force c = law_.evaluate(g, h);
-        fi += c.force;
-        s.f.col(j) -= c.force;
-        const vec3 nxt = g.n.cross(c.tangential);
-        ti -= ri * nxt;
-        s.torque.col(j) -= rj * nxt;
-        out.energy += c.energy;
-        out.virial.noalias() += r * c.force.transpose();
-        ++out.contacts;
-        ++z_[static_cast<std::size_t>(i)];
-        ++z_[static_cast<std::size_t>(j)];
+        const double fx = c.force.x(), fy = c.force.y(), fz = c.force.z();
+        fi[0] += fx;
+        fi[1] += fy;
+        fi[2] += fz;
+        double* fj = f + 3 * j;
+        fj[0] -= fx;
+        fj[1] -= fy;
+        fj[2] -= fz;
+        if constexpr (Law::has_history) {
+          // Torques -R n x F_t on both grains.
+          const double tx = c.tangential.x(), ty = c.tangential.y(), tz = c.tangential.z();
+          const double cx = ny * tz - nz * ty, cy = nz * tx - nx * tz, cz = nx * ty - ny * tx;
+          ti[0] -= ri * cx;
+          ti[1] -= ri * cy;
+          ti[2] -= ri * cz;
+          double* tj = torque + 3 * j;
+          tj[0] -= rj * cx;
+          tj[1] -= rj * cy;
+          tj[2] -= rj * cz;
+        }
+        energy += c.energy;
+        vir[0] += r[0] * fx;
+        vir[1] += r[0] * fy;
+        vir[2] += r[0] * fz;
+        vir[3] += r[1] * fx;
+        vir[4] += r[1] * fy;
+        vir[5] += r[1] * fz;
+        vir[6] += r[2] * fx;
+        vir[7] += r[2] * fy;
+        vir[8] += r[2] * fz;
+        ++contacts;
+        ++z[i];
+        ++z[j];
       }
-      s.f.col(i) += fi;
-      s.torque.col(i) += ti;
+      double* fo = f + 3 * i;
+      double* to = torque + 3 * i;
+      for (int a = 0; a < 3; ++a) {
+        fo[a] += fi[a];
+        to[a] += ti[a];
+      }
     }
+    out.energy = energy;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) out.virial(a, b) = vir[3 * a + b];
+    out.contacts = contacts;
     return out;
   }
 
  private:
+  // Per species pair: R_eff and m_eff, as the loop would compute them from the grains' own radii
+  // and masses (bit for bit), when those are their species' values. False if they are not.
+  bool pair_table(const particle_state& s) {
+    const auto& t = s.species_table;
+    const std::size_t types = t.size();
+    for (Eigen::Index i = 0; i < s.n(); ++i) {
+      const auto ti = static_cast<std::size_t>(s.type[static_cast<std::size_t>(i)]);
+      if (ti >= types || s.radius[i] != t[ti].radius || s.mass[i] != t[ti].mass) return false;
+    }
+    r_eff_.resize(types * types);
+    m_eff_.resize(types * types);
+    for (std::size_t a = 0; a < types; ++a)
+      for (std::size_t b = 0; b < types; ++b) {
+        const double ri = t[a].radius, rj = t[b].radius, mi = t[a].mass, mj = t[b].mass;
+        r_eff_[a * types + b] = ri * rj / (ri + rj);
+        m_eff_[a * types + b] = mi * mj / (mi + mj);
+      }
+    return true;
+  }
+
   // Rebuilds the list when needed, carrying each surviving pair's history over.
   void refresh_list(const particle_state& s, const lees_edwards_box& box) {
-    if (!list_.needs_rebuild(s.x, box)) {
+    if (!list_.needs_rebuild(s.x, box, moved_)) {
       if (history_.size() != list_.pair_count()) history_.assign(list_.pair_count(), history{});
       return;
     }
+    moved_.assign(static_cast<std::size_t>(s.n()), 0);
     if constexpr (!Law::has_history) {
       list_.build(s.x, s.radius, box);
     } else {
@@ -130,6 +241,8 @@ class pair_force_field {
   neighbor_list list_;
   std::vector<history> history_;
   std::vector<int> z_;
+  std::vector<std::uint8_t> moved_;  // grains wrapped since the list was built
+  std::vector<double> r_eff_, m_eff_;
 };
 
 }  // namespace edwards

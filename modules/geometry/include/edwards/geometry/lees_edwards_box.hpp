@@ -13,35 +13,43 @@ class lees_edwards_box {
  public:
   lees_edwards_box() = default;
   explicit lees_edwards_box(double length, double shear_rate = 0.0, double strain = 0.0)
-      : length_(length), shear_rate_(shear_rate), strain_(strain) {}
+      : length_(length), shear_rate_(shear_rate), strain_(strain) {
+    update_offset();
+  }
 
   [[nodiscard]] double length() const { return length_; }
   [[nodiscard]] double volume() const { return length_ * length_ * length_; }
   [[nodiscard]] double shear_rate() const { return shear_rate_; }
   [[nodiscard]] double strain() const { return strain_; }
-  // Offset of the upper image in y, in [0, L).
-  [[nodiscard]] double offset() const {
-    const double d = std::fmod(strain_ * length_, length_);
-    return d < 0.0 ? d + length_ : d;
-  }
+  // Offset of the upper image in y, in [0, L). Cached: the pair loop reads it for every pair.
+  [[nodiscard]] double offset() const { return offset_; }
   // Velocity of the upper image relative to the cell, along y.
   [[nodiscard]] double velocity_jump() const { return shear_rate_ * length_; }
 
-  void set_length(double length) { length_ = length; }
+  void set_length(double length) {
+    length_ = length;
+    update_offset();
+  }
   void set_shear_rate(double rate) { shear_rate_ = rate; }
-  void set_strain(double strain) { strain_ = strain; }
-  void advance(double dt) { strain_ += shear_rate_ * dt; }
+  void set_strain(double strain) {
+    strain_ = strain;
+    update_offset();
+  }
+  void advance(double dt) {
+    strain_ += shear_rate_ * dt;
+    update_offset();
+  }
 
   // Minimum-image separation of a pair (d = x_i - x_j) under any offset. `nz` receives the
   // number of z images crossed, so the pair's relative velocity can be corrected by
   // -nz * velocity_jump() along y.
   [[nodiscard]] vec3 minimum_image(vec3 d, int& nz) const {
     const double inv = 1.0 / length_;
-    const double kz = std::nearbyint(d.z() * inv);
+    const double kz = round_nearest(d.z() * inv);
     d.z() -= kz * length_;
-    d.y() -= kz * offset();
-    d.y() -= std::nearbyint(d.y() * inv) * length_;
-    d.x() -= std::nearbyint(d.x() * inv) * length_;
+    d.y() -= kz * offset_;
+    d.y() -= round_nearest(d.y() * inv) * length_;
+    d.x() -= round_nearest(d.x() * inv) * length_;
     nz = static_cast<int>(kz);
     return d;
   }
@@ -85,10 +93,24 @@ class lees_edwards_box {
     return shear_rate_ * (z - 0.5 * length_);
   }
 
+  // std::nearbyint (ties to even) without its library call, which it is unless SSE4.1 is on:
+  // adding and subtracting 1.5 * 2^52 rounds to an integer in the default rounding mode, the
+  // same value as nearbyint for |x| < 2^51 (up to the sign of a zero result).
+  [[nodiscard]] static double round_nearest(double x) {
+    constexpr double big = 0x1.8p52;
+    return (x + big) - big;
+  }
+
  private:
+  void update_offset() {
+    const double d = std::fmod(strain_ * length_, length_);
+    offset_ = d < 0.0 ? d + length_ : d;
+  }
+
   double length_ = 1.0;
   double shear_rate_ = 0.0;
   double strain_ = 0.0;
+  double offset_ = 0.0;
 };
 
 }  // namespace edwards
