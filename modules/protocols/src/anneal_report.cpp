@@ -56,9 +56,10 @@ std::string format_summary(const anneal_summary& s) {
   t += fmt::format("  scatter of final E about a line in log T* (endpoints from B): {:.3e}\n", s.endpoint_scatter);
   if (s.has_route2)
     t += fmt::format("  path independence: E(route2) - E(path1) = {:.3e} +- {:.3e} (z = {:.2f}, {}); spread of one "
-                     "route from path1 and its replica: {:.3e}\n",
+                     "route from path1 and its replica: {:.3e}; difference / sd of E during shear = {:.3f}\n",
                      s.path_independence.difference, s.path_independence.error, s.path_independence.z,
-                     s.path_independence.agree ? "agree" : "differ", s.replica_spread);
+                     s.path_independence.agree ? "agree" : "differ", s.replica_spread,
+                     ref.energy_sd > 0 ? s.path_independence.difference / ref.energy_sd : 0.0);
   return t;
 }
 
