@@ -6,6 +6,7 @@
 #include "edwards/protocols/fdt.hpp"
 #include "figures.hpp"
 #include "registry.hpp"
+#include "run_options.hpp"
 
 namespace {
 
@@ -14,6 +15,7 @@ struct fdt_options_cli {
   std::string input = "packing.h5";
   bool figures = true;
   double t_min = 0.0;
+  std::string restart;
 };
 
 const edwards::cli::registrar fdt{{"fdt", 30, [](CLI::App& app) -> std::function<int()> {
@@ -26,34 +28,35 @@ const edwards::cli::registrar fdt{{"fdt", 30, [](CLI::App& app) -> std::function
   sub->add_option("--dt", opt->p.dt, "time step (0: t_c/50 at the packing's pressure)")->capture_default_str();
   sub->add_option("--transient-strain", opt->p.transient_strain, "strain sheared before the first origin")
       ->capture_default_str();
-  sub->add_option("--origins", opt->p.origins, "number of time origins (realisations)")->capture_default_str();
+  sub->add_option("--origins", opt->p.origins, "number of time origins (realisations)")
+      ->capture_default_str()->check(edwards::cli::whole_number);
   sub->add_option("--window-strain", opt->p.window_strain, "duration of each origin's measurement, in strain")
       ->capture_default_str();
-  sub->add_option("--lags", opt->p.lags, "samples per window")->capture_default_str();
+  sub->add_option("--lags", opt->p.lags, "samples per window")->capture_default_str()->check(edwards::cli::whole_number);
   sub->add_option("--force,-f", opt->p.forces, "force amplitude(s) f; several give one branch each")
       ->capture_default_str()->expected(1, -1);
   sub->add_flag("--twin", opt->p.twin, "twin runs: chi from perturbed minus unperturbed displacement");
-  sub->add_option("--seed", opt->p.seed, "seed of the random signs eps_i")->capture_default_str();
+  sub->add_option("--seed", opt->p.seed, "seed of the random signs eps_i")
+      ->capture_default_str()->check(edwards::cli::whole_number);
   sub->add_option("--einstein-factor", opt->p.analysis.einstein_factor, "B = factor T chi (1-D Einstein: 2)")
       ->capture_default_str();
   sub->add_option("--t-min", opt->t_min, "start of the fit window in lag time (0: automatic rule)")
       ->capture_default_str();
-  sub->add_option("--progress-seconds", opt->p.control.progress_seconds, "seconds between progress lines (0: off)")
-      ->capture_default_str();
+  edwards::cli::add_run_options(sub, opt->p.checkpoint, opt->restart, opt->p.control, opt->p.health);
   sub->add_flag("!--no-figures", opt->figures, "do not draw the PNG figures");
   edwards::cli::add_contact_options(sub, opt->p.contact);
   return [opt] {
     if (opt->t_min > 0.0) opt->p.analysis.window.t_min = opt->t_min;
-    const auto start = edwards::io::read_packing(opt->input);
     auto meta = edwards::io::run_metadata::from_command_line(edwards::cli::command_line().argc,
                                                             edwards::cli::command_line().argv, "fdt");
     meta.set("input", opt->input);
-    const auto summary = edwards::run_fdt(start, opt->p, meta);
+    const auto summary = opt->restart.empty() ? edwards::run_fdt(edwards::io::read_packing(opt->input), opt->p, meta)
+                                              : edwards::resume_fdt(opt->restart, opt->p, meta);
     fmt::print("{}", edwards::format_summary(summary));
     for (const auto& pf : summary.per_force) fmt::print("\n{}", pf.fdt.summary_table());
     fmt::print("  output          {}\n", opt->p.output);
-    if (opt->figures) edwards::cli::draw_figures("fdt", opt->p.output);
-    return summary.interrupted ? 130 : 0;
+    if (opt->figures && !summary.interrupted) edwards::cli::draw_figures("fdt", opt->p.output);
+    return summary.interrupted ? edwards::run_control::interrupted_exit_code() : 0;
   };
 }}};
 

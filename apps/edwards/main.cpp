@@ -1,12 +1,60 @@
 // The `edwards` command line: one subcommand per experiment (see docs/reference/cli.md).
+//
+// Exit codes (docs/reliability.md): 0 done; 2 bad input (an option, a config file, an input
+// file or a restart that does not match its checkpoint: the message names the field, the value
+// and the accepted range); 5 numerical failure (NaN, runaway energy, overlaps: the message says
+// what, when and where, and which checkpoint is the last good one); 130 / 143 stopped by SIGINT /
+// SIGTERM after checkpointing, 75 stopped by --stop-after (continue with --restart); 1 an internal
+// error (a bug: please report it). `pack` returns 3 when its servo did not converge, `reproduce`
+// 4 when its report failed.
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <cctype>
 #include <exception>
+#include <new>
+#include <stdexcept>
 
 #include "edwards/core/version.hpp"
+#include "edwards/io/io_error.hpp"
+#include "edwards/protocols/numerical_health.hpp"
 #include "registry.hpp"
+
+namespace {
+
+constexpr int exit_internal = 1;
+constexpr int exit_bad_input = 2;
+constexpr int exit_numerical = 5;
+
+// The option that sets a parameter named in a library message ("shear_rate = -1 is out of
+// range ..."): the field's name with '-' for '_' when the subcommand has such an option, or one
+// of the few options named otherwise. Returns "" when none is found, and when the message names
+// its option itself (e.g. sweep's "--values[0] = ...": the field is not set by its usual option).
+std::string option_hint(const CLI::App* sub, const std::string& message) {
+  if (!sub || message.find("--") != std::string::npos) return {};
+  static const std::pair<const char*, const char*> renamed[] = {
+      {"shear_rate", "--rate"}, {"forces", "--force"}, {"target_pressure", "--pressure"},
+      {"target_fraction", "--fraction"}};
+  std::string hints;
+  for (std::size_t at = message.find(" = "); at != std::string::npos; at = message.find(" = ", at + 3)) {
+    std::size_t b = at;
+    while (b > 0 && (std::isalnum(static_cast<unsigned char>(message[b - 1])) || message[b - 1] == '_')) --b;
+    const std::string field = message.substr(b, at - b);
+    if (field.empty()) continue;
+    std::string option = "--" + field;
+    std::replace(option.begin(), option.end(), '_', '-');
+    for (const auto& [f, o] : renamed)
+      if (field == f) option = o;
+    if (option.empty() || !sub->get_option_no_throw(option)) continue;
+    if (hints.find(option) == std::string::npos)
+      hints += fmt::format("{}{} (config key {} in [{}])", hints.empty() ? "" : ", ", option, option.substr(2),
+                           sub->get_name());
+  }
+  return hints;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"edwards: statistical mechanics of sheared granular packings.\n"
@@ -21,19 +69,42 @@ int main(int argc, char** argv) {
   auto& all = edwards::cli::registry();
   std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.order < b.order; });
   std::function<int()> action;
+  const CLI::App* chosen = nullptr;
   for (auto& sub : all) {
     auto action_of = sub.attach(app);
-    app.get_subcommand(sub.name)->callback([&action, action_of] { action = action_of; });
+    auto* s = app.get_subcommand(sub.name);
+    s->callback([&action, &chosen, action_of, s] {
+      action = action_of;
+      chosen = s;
+    });
   }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // CLI11 prints the message (naming the option) to stderr, or help / version to stdout.
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : exit_bad_input;
   }
   try {
-    return action ? action() : 1;
+    return action ? action() : exit_bad_input;
+  } catch (const edwards::numerical_failure& e) {
+    fmt::print(stderr, "edwards: error: {}\n", e.what());
+    return exit_numerical;
+  } catch (const edwards::io::io_error& e) {
+    fmt::print(stderr, "edwards: error: {}\n", e.what());
+    return exit_bad_input;
+  } catch (const std::invalid_argument& e) {
+    const auto hint = option_hint(chosen, e.what());
+    fmt::print(stderr, "edwards: error: {}{}\n", e.what(), hint.empty() ? "" : "; set by " + hint);
+    return exit_bad_input;
+  } catch (const std::logic_error& e) {
+    fmt::print(stderr, "edwards: internal error (a bug; please report it with the command line): {}\n", e.what());
+    return exit_internal;
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr, "edwards: error: out of memory\n");
+    return exit_internal;
   } catch (const std::exception& e) {
     fmt::print(stderr, "edwards: error: {}\n", e.what());
-    return 2;
+    return exit_internal;
   }
 }

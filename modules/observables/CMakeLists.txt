@@ -7,7 +7,8 @@ add_library(edwards_observables
   src/energy.cpp
   src/pressure_tensor.cpp
   src/coordination.cpp
-  src/velocity_profile.cpp)
+  src/velocity_profile.cpp
+  src/archive.cpp)
 add_library(edwards::observables ALIAS edwards_observables)
 target_include_directories(edwards_observables PUBLIC include)
 target_link_libraries(edwards_observables PUBLIC edwards::forces edwards::geometry edwards::core

@@ -63,6 +63,25 @@ void response::reset() {
   signs_.clear();
 }
 
+void response::save(archive& a, const std::string& key) const {
+  table_.save(a, key);
+  for (std::size_t k = 0; k < signs_.size(); ++k)
+    a.put(key + ".origin" + std::to_string(k) + ".signs",
+          Eigen::Map<const Eigen::VectorXd>(signs_[k].data(), static_cast<Eigen::Index>(signs_[k].size())));
+}
+
+void response::restore(const archive& a, const std::string& key) {
+  lag_table t = table_;
+  t.restore(a, key);
+  std::vector<std::vector<double>> signs;
+  for (std::size_t k = 0; k < t.origin_count(); ++k) {
+    const auto& m = a.matrix(key + ".origin" + std::to_string(k) + ".signs", -1, 1);
+    signs.emplace_back(m.data(), m.data() + m.size());
+  }
+  table_ = std::move(t);
+  signs_ = std::move(signs);
+}
+
 const std::vector<double>& response::signs(std::size_t k) const {
   if (k >= signs_.size())
     throw std::invalid_argument("response::signs: origin k = " + std::to_string(k) + " out of range [0, " +

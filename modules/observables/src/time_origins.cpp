@@ -70,6 +70,71 @@ void lag_table::reset() {
   records_.clear();
 }
 
+void lag_table::save(archive& a, const std::string& key) const {
+  const auto k = static_cast<Eigen::Index>(origins_.size());
+  std::vector<std::int64_t> header{axis_, static_cast<std::int64_t>(interval_), static_cast<std::int64_t>(max_lags_),
+                                   static_cast<std::int64_t>(origins_.size())};
+  a.put_integers(key + ".header", header);
+  a.put(key + ".name", name_);
+  std::string columns;
+  for (std::size_t c = 0; c < columns_.size(); ++c) columns += (c ? "\n" : "") + columns_[c];
+  a.put(key + ".columns", columns);
+  a.put_integers(key + ".column_count", {static_cast<std::int64_t>(columns_.size())});
+  std::vector<std::int64_t> steps;
+  Eigen::MatrixXd times(k, 1);
+  for (Eigen::Index o = 0; o < k; ++o) {
+    steps.push_back(static_cast<std::int64_t>(origins_[static_cast<std::size_t>(o)].step));
+    times(o, 0) = origins_[static_cast<std::size_t>(o)].time;
+  }
+  a.put_integers(key + ".origin_steps", steps);
+  a.put(key + ".origin_times", std::move(times));
+  for (std::size_t o = 0; o < origins_.size(); ++o) {
+    const auto at = key + ".origin" + std::to_string(o);
+    a.put_integers(at + ".ids", ids_[o]);
+    a.put(at + ".reference", Eigen::MatrixXd(reference_[o].matrix()));
+    a.put_series(at + ".rows", records_[o]);
+  }
+}
+
+void lag_table::restore(const archive& a, const std::string& key) {
+  const auto header = a.get_integers(key + ".header");
+  if (header.size() != 4 || header[0] != axis_ || header[1] != static_cast<std::int64_t>(interval_) ||
+      header[2] != static_cast<std::int64_t>(max_lags_) || header[3] < 0 || a.string(key + ".name") != name_)
+    throw std::invalid_argument("archive: '" + key + "' is not a " + name_ + " table with axis " + std::to_string(axis_) +
+                                ", interval " + std::to_string(interval_) + ", max_lags " + std::to_string(max_lags_));
+  const auto k = static_cast<std::size_t>(header[3]);
+  const auto count = a.get_integers(key + ".column_count");
+  std::vector<std::string> columns;
+  if (count.size() == 1 && count[0] > 0) {
+    const auto& joined = a.string(key + ".columns");
+    std::size_t from = 0;
+    for (;;) {
+      const auto at = joined.find('\n', from);
+      columns.push_back(joined.substr(from, at == std::string::npos ? std::string::npos : at - from));
+      if (at == std::string::npos) break;
+      from = at + 1;
+    }
+  }
+  if (count.size() != 1 || static_cast<std::int64_t>(columns.size()) != count[0])
+    throw std::invalid_argument("archive: '" + key + ".columns' does not match its column count");
+  const auto steps = a.get_integers(key + ".origin_steps");
+  const auto& times = a.matrix(key + ".origin_times", static_cast<Eigen::Index>(k), 1);
+  if (steps.size() != k) throw std::invalid_argument("archive: '" + key + ".origin_steps' has the wrong length");
+  lag_table t = *this;
+  t.reset();
+  t.columns_ = std::move(columns);
+  for (std::size_t o = 0; o < k; ++o) {
+    const auto at = key + ".origin" + std::to_string(o);
+    if (steps[o] < 0) throw std::invalid_argument("archive: '" + key + ".origin_steps' holds a negative step");
+    t.origins_.push_back({static_cast<std::uint64_t>(steps[o]), times(static_cast<Eigen::Index>(o), 0)});
+    t.ids_.push_back(a.get_integers(at + ".ids"));
+    const auto& ref = a.matrix(at + ".reference", static_cast<Eigen::Index>(t.ids_.back().size()), 1);
+    t.reference_.push_back(ref.col(0).array());
+    t.records_.push_back(a.get_series(at + ".rows"));
+  }
+  *this = std::move(t);
+}
+
 std::size_t lag_table::common_lags() const {
   if (records_.empty()) return 0;
   Eigen::Index n = records_.front().samples();

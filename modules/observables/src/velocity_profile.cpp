@@ -72,6 +72,31 @@ void velocity_profile::reset() {
   last_time_ = 0.0;
 }
 
+void velocity_profile::save(archive& a, const std::string& key) const {
+  Eigen::MatrixXd bins(sum_.size(), 2);
+  bins.col(0) = sum_;
+  bins.col(1) = count_;
+  a.put(key + ".bins", std::move(bins));
+  a.put_integers(key + ".counters", {static_cast<std::int64_t>(samples_), last_step_});
+  Eigen::MatrixXd scalars(1, 2);
+  scalars << length_, last_time_;
+  a.put(key + ".scalars", std::move(scalars));
+}
+
+void velocity_profile::restore(const archive& a, const std::string& key) {
+  const auto& bins = a.matrix(key + ".bins", sum_.size(), 2);
+  const auto counters = a.get_integers(key + ".counters");
+  const auto& scalars = a.matrix(key + ".scalars", 1, 2);
+  if (counters.size() != 2 || counters[0] < 0)
+    throw std::invalid_argument("archive: '" + key + ".counters' is not [samples >= 0, last step]");
+  sum_ = bins.col(0);
+  count_ = bins.col(1);
+  samples_ = static_cast<std::uint64_t>(counters[0]);
+  last_step_ = counters[1];
+  length_ = scalars(0, 0);
+  last_time_ = scalars(0, 1);
+}
+
 Eigen::VectorXd velocity_profile::mean() const {
   Eigen::VectorXd m(sum_.size());
   for (Eigen::Index k = 0; k < m.size(); ++k)

@@ -1,17 +1,32 @@
 #include "edwards/protocols/run_control.hpp"
 
 #include <atomic>
+#include <cmath>
 #include <csignal>
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include "edwards/protocols/parameters.hpp"
+
 namespace edwards {
 
 namespace {
 std::atomic<bool> stop_flag{false};
-extern "C" void on_signal(int /*signal*/) { stop_flag.store(true); }
+std::atomic<int> stop_sig{0};
+extern "C" void on_signal(int signal) {
+  stop_sig.store(signal);
+  stop_flag.store(true);
+  std::signal(signal, SIG_DFL);  // async-signal-safe; a second one ends the process
+}
 }  // namespace
+
+void run_control::options::validate() const {
+  require_range("progress_seconds", progress_seconds, progress_seconds >= 0.0 && std::isfinite(progress_seconds),
+                ">= 0, finite (0: silent)");
+  require_range("checkpoint_seconds", checkpoint_seconds, checkpoint_seconds >= 0.0 && std::isfinite(checkpoint_seconds),
+                ">= 0, finite (0: not by wall time)");
+}
 
 run_control::run_control(options o, std::uint64_t first_step, std::uint64_t last_step)
     : opt_(std::move(o)),
@@ -51,8 +66,16 @@ void run_control::report(std::uint64_t step, double strain) {
 double run_control::elapsed_seconds() const { return std::chrono::duration<double>(clock::now() - start_).count(); }
 
 bool run_control::stop_requested() { return stop_flag.load(); }
+int run_control::stop_signal() { return stop_sig.load(); }
+int run_control::interrupted_exit_code() {
+  const int s = stop_sig.load();
+  return s > 0 ? 128 + s : 75;
+}
 void run_control::request_stop() { stop_flag.store(true); }
-void run_control::reset_stop() { stop_flag.store(false); }
+void run_control::reset_stop() {
+  stop_flag.store(false);
+  stop_sig.store(0);
+}
 
 void run_control::install_signal_handlers() {
   // Progress and notices go to stderr, so stdout keeps only results.

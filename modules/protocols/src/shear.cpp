@@ -1,7 +1,9 @@
 #include "edwards/protocols/shear.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
+#include <variant>
 
 #include <fmt/core.h>
 #include <spdlog/spdlog.h>
@@ -15,43 +17,205 @@
 #include "edwards/observables/velocity_profile.hpp"
 #include "edwards/protocols/parameters.hpp"
 #include "edwards/protocols/series_tools.hpp"
+#include "edwards/protocols/run_output.hpp"
+#include "edwards/protocols/sheared_checkpoint.hpp"
 #include "edwards/protocols/sheared_system.hpp"
 
 namespace edwards {
 
 void shear_parameters::validate() const {
   contact.validate();
-  require_range("shear_rate", shear_rate, shear_rate >= 0.0 && std::isfinite(shear_rate), ">= 0");
-  require_range("strain", strain, strain > 0.0 || steps > 0, "> 0 (or give steps)");
-  require_range("dt", dt, dt >= 0.0, ">= 0 (0: automatic)");
+  require_range("shear_rate", shear_rate, shear_rate >= 0.0 && std::isfinite(shear_rate), ">= 0, finite");
+  if (steps == 0)
+    require_range("strain", strain, strain > 0.0 && std::isfinite(strain), "> 0, finite (or give steps)");
+  require_range("steps", static_cast<double>(steps), static_cast<double>(steps) <= max_run_steps,
+                fmt::format("[0, {:g}] (0: from strain)", max_run_steps));
+  require_range("dt", dt, dt >= 0.0 && std::isfinite(dt), ">= 0, finite (0: automatic)");
   require_range("profile_bins", static_cast<double>(profile_bins), profile_bins >= 2 && profile_bins <= 1000,
                 "[2, 1000]");
   require_range("transient_fraction", transient_fraction, transient_fraction >= 0.0 && transient_fraction < 1.0,
                 "[0, 1)");
   if (steps == 0 && shear_rate == 0.0)
     throw std::invalid_argument("shear: with shear_rate = 0 the run length must be given as steps (accepted: steps > 0)");
+  if (output.empty()) throw std::invalid_argument("output: empty file name; accepted: a path");
+  control.validate();
+  health.validate();
 }
 
 std::uint64_t shear_steps(const shear_parameters& p, double dt) {
   if (p.steps > 0) return p.steps;
-  return static_cast<std::uint64_t>(std::ceil(p.strain / (p.shear_rate * dt)));
+  const double n = std::ceil(p.strain / (p.shear_rate * dt));
+  require_range("strain", p.strain, n <= max_run_steps,
+                fmt::format("at most {:g} steps: strain / (shear_rate dt) = {:g} steps at dt = {:g}", max_run_steps, n, dt));
+  return static_cast<std::uint64_t>(n);
 }
 
+namespace {
+
+// The parameters that shape the run (a restart must repeat them).
+restart_parameters restart_key(const shear_parameters& p) {
+  restart_parameters r;
+  add_contact_parameters(r, p.contact);
+  r.push_back({"shear_rate", "--rate", p.shear_rate});
+  r.push_back({"strain", "--strain", p.strain});
+  r.push_back({"steps", "--steps", static_cast<std::int64_t>(p.steps)});
+  r.push_back({"dt", "--dt", p.dt});
+  r.push_back({"sample_every", "--sample-every", static_cast<std::int64_t>(p.sample_every)});
+  r.push_back({"frame_every", "--frame-every", static_cast<std::int64_t>(p.frame_every)});
+  r.push_back({"profile_bins", "--profile-bins", static_cast<std::int64_t>(p.profile_bins)});
+  r.push_back({"transient_fraction", "transient_fraction", p.transient_fraction});
+  r.push_back({"keep_velocities", "--keep-velocities", static_cast<std::int64_t>(p.keep_velocities)});
+  return r;
+}
+
+observable_set make_observables(const shear_parameters& p) {
+  observable_set obs;
+  obs.add(energy{});
+  obs.add(pressure_tensor{});
+  obs.add(kinetic_temperature{});
+  obs.add(coordination{});
+  obs.add(velocity_profile{p.profile_bins});
+  return obs;
+}
+
+// Where the run starts and ends: fixed at the start, carried by the checkpoint.
+struct shear_plan {
+  double dt = 0.0;
+  std::uint64_t steps = 0, every = 1, first = 0, last = 0;
+  double start_time = 0.0, start_strain = 0.0, energy_scale = 0.0;
+};
+
+void save_plan(const shear_plan& q, archive& a) {
+  a.put_integers("shear.plan", {static_cast<std::int64_t>(q.steps), static_cast<std::int64_t>(q.every),
+                                static_cast<std::int64_t>(q.first), static_cast<std::int64_t>(q.last)});
+  Eigen::MatrixXd m(1, 4);
+  m << q.dt, q.start_time, q.start_strain, q.energy_scale;
+  a.put("shear.start", std::move(m));
+}
+
+shear_plan load_plan(const archive& a) {
+  const auto n = a.get_integers("shear.plan");
+  const auto& m = a.matrix("shear.start", 1, 4);
+  if (n.size() != 4 || n[0] <= 0 || n[1] <= 0 || n[2] < 0 || n[3] != n[2] + n[0])
+    throw std::invalid_argument("checkpoint: shear.plan is not [steps > 0, every > 0, first, first + steps]");
+  return {m(0, 0), static_cast<std::uint64_t>(n[0]), static_cast<std::uint64_t>(n[1]), static_cast<std::uint64_t>(n[2]),
+          static_cast<std::uint64_t>(n[3]), m(0, 1), m(0, 2), m(0, 3)};
+}
+
+// The run from wherever md stands (the start, or a restored checkpoint) to the plan's last step.
+template <contact_law Law>
+shear_summary shear_loop(sheared_dynamics<Law>& md, observable_set& obs, run_output& out, const shear_parameters& p,
+                         const shear_plan& plan, const io::run_metadata& meta) {
+  const std::string ckpt_path = p.checkpoint.empty() ? default_checkpoint_path(p.output) : p.checkpoint;
+  health_monitor health(p.health, plan.energy_scale, "shear");
+  run_control::install_signal_handlers();
+  run_control::options copt = p.control;
+  copt.label = "shear";
+  run_control control(copt, md.step_count(), plan.last);
+
+  auto write_series = [&] {
+    for (const auto& s : obs.result()) out.writer().write_series(s);
+  };
+  // Output first, then the checkpoint: the published output then holds all the checkpoint's frames.
+  auto checkpoint_now = [&] {
+    health.full_check(md.state(), md.box(), md.totals(), md.step_count());
+    write_series();
+    out.publish();
+    io::checkpoint c;
+    c.meta = meta;
+    save_dynamics(md, c);
+    archive a;
+    obs.save(a, "obs");
+    save_plan(plan, a);
+    a.put_integers("output.frames", {out.frames()});
+    a.put("output.path", p.output);
+    put_archive(c, a);
+    store_parameters(c, "shear", restart_key(p));
+    io::write_checkpoint(ckpt_path, c);
+    health.set_last_checkpoint(ckpt_path, md.step_count());
+    control.checkpoint_written(md.step_count());
+  };
+
+  shear_summary sum;
+  const std::uint64_t first_step = md.step_count();
+  checkpoint_now();
+  while (md.step_count() < plan.last) {
+    md.step();
+    health.after_step(md.state(), md.box(), md.totals(), md.step_count());
+    if (md.step_count() % plan.every == 0) obs.sample(observe(md));
+    if (p.frame_every > 0 && md.step_count() % p.frame_every == 0)
+      out.append(md.state(), md.box(), md.step_count(), md.time());
+    control.report(md.step_count(), md.box().strain());
+    if (run_control::stop_requested() || control.stop_due(md.step_count())) {
+      sum.interrupted = true;
+      break;
+    }
+    if (control.checkpoint_due(md.step_count())) checkpoint_now();
+  }
+  if (!sum.interrupted && !out.has_frame_at(md.step_count()))
+    out.append(md.state(), md.box(), md.step_count(), md.time());
+  checkpoint_now();
+  if (sum.interrupted)
+    spdlog::warn("shear: {} at step {}: checkpoint {} and output {} written; continue with --restart {}",
+                 run_control::stop_signal() ? fmt::format("signal {} received", run_control::stop_signal())
+                                            : std::string("stop requested"),
+                 md.step_count(), ckpt_path, p.output, ckpt_path);
+
+  const auto results = obs.result();
+  sum.steps = md.step_count() - plan.first;
+  sum.dt = plan.dt;
+  sum.strain = md.box().strain() - plan.start_strain;
+  const auto& pt = find_series(results, "pressure_tensor");
+  std::tie(sum.pressure, sum.pressure_sd) = column_mean(pt, column_index(pt, "pressure"), p.transient_fraction);
+  sum.shear_stress = -column_mean(pt, column_index(pt, "yz"), p.transient_fraction).first;
+  sum.stress_ratio = sum.pressure > 0.0 ? sum.shear_stress / sum.pressure : 0.0;
+  const auto& en = find_series(results, "energy");
+  std::tie(sum.energy, sum.energy_sd) = column_mean(en, column_index(en, "E"), p.transient_fraction);
+  const auto& co = find_series(results, "coordination");
+  sum.coordination = column_mean(co, 0, p.transient_fraction).first;
+  const auto& tk = find_series(results, "kinetic_temperature_x");
+  for (std::size_t k = 0; k < tk.columns.size(); ++k)
+    sum.kinetic_temperature_x.push_back(
+        {tk.columns[k], column_mean(tk, static_cast<Eigen::Index>(k), p.transient_fraction).first});
+  if (const auto* vp = obs.find<velocity_profile>()) {
+    const auto fit = vp->fit();
+    sum.profile_shear_rate = fit.slope;
+    sum.profile_rms_deviation = p.shear_rate > 0.0 ? fit.rms_deviation / (p.shear_rate * md.box().length()) : 0.0;
+  }
+  sum.steps_per_second = static_cast<double>(md.step_count() - first_step) / std::max(1e-9, control.elapsed_seconds());
+  auto& w = out.writer();
+  w.set_attribute("/results", "pressure", sum.pressure);
+  w.set_attribute("/results", "shear_stress", sum.shear_stress);
+  w.set_attribute("/results", "energy_mean", sum.energy);
+  w.set_attribute("/results", "energy_sd", sum.energy_sd);
+  w.set_attribute("/results", "coordination", sum.coordination);
+  w.set_attribute("/results", "interrupted", static_cast<std::int64_t>(sum.interrupted));
+  out.finish();
+  return sum;
+}
+
+}  // namespace
 
 shear_summary run_shear(const io::loaded_packing& start, const shear_parameters& p, io::run_metadata meta) {
   p.validate();
-  const double dt = choose_time_step(p.dt, start.state, start.box, p.contact);
-  const std::uint64_t steps = shear_steps(p, dt);
-  const std::uint64_t every = p.sample_every > 0 ? p.sample_every : std::max<std::uint64_t>(1, steps / 2000);
+  io::validate_packing(start.state, start.box, "the starting packing");
+  shear_plan plan;
+  plan.dt = choose_time_step(p.dt, start.state, start.box, p.contact);
+  plan.steps = shear_steps(p, plan.dt);
+  plan.every = p.sample_every > 0 ? p.sample_every : std::max<std::uint64_t>(1, plan.steps / 2000);
+  plan.first = start.step;
+  plan.last = start.step + plan.steps;
+  plan.start_time = start.time;
+  plan.start_strain = start.box.strain();
   meta.subcommand = "shear";
   record_contact(meta, p.contact);
-  meta.set("shear_rate", p.shear_rate).set("dt", dt).set("steps", static_cast<std::int64_t>(steps));
-  meta.set("sample_every", static_cast<std::int64_t>(every)).set("strain_start", start.box.strain());
+  meta.set("shear_rate", p.shear_rate).set("dt", plan.dt).set("steps", static_cast<std::int64_t>(plan.steps));
+  meta.set("sample_every", static_cast<std::int64_t>(plan.every)).set("strain_start", start.box.strain());
 
   return with_contact_law(p.contact, [&](auto law) {
     lees_edwards_box box = start.box;
     box.set_shear_rate(p.shear_rate);
-    auto md = make_sheared_dynamics(start.state, box, law, dt);
+    auto md = make_sheared_dynamics(start.state, box, law, plan.dt);
     md.set_clock(start.step, start.time);
     if (!p.keep_velocities) {
       md.state().v.setZero();
@@ -59,79 +223,39 @@ shear_summary run_shear(const io::loaded_packing& start, const shear_parameters&
       md.impose_streaming_profile();
       md.compute_forces();
     }
-    observable_set obs;
-    obs.add(energy{});
-    obs.add(pressure_tensor{});
-    obs.add(kinetic_temperature{});
-    obs.add(coordination{});
-    obs.add(velocity_profile{p.profile_bins});
-
-    io::trajectory_writer out(p.output, meta);
+    plan.energy_scale = md.totals().energy;
+    auto obs = make_observables(p);
+    run_output out(p.output, meta);
     out.append(md.state(), md.box(), md.step_count(), md.time());
-    auto write_results = [&] {
-      for (const auto& s : obs.result()) out.write_series(s);
-      out.flush();
-    };
-
-    run_control::install_signal_handlers();
-    run_control::options copt = p.control;
-    copt.label = "shear";
-    run_control control(copt, md.step_count(), md.step_count() + steps);
-    shear_summary sum;
-    const std::uint64_t last = md.step_count() + steps;
     obs.sample(observe(md));
-    while (md.step_count() < last) {
-      md.step();
-      if (md.step_count() % every == 0) obs.sample(observe(md));
-      if (p.frame_every > 0 && md.step_count() % p.frame_every == 0)
-        out.append(md.state(), md.box(), md.step_count(), md.time());
-      control.report(md.step_count(), md.box().strain());
-      if (control.checkpoint_due(md.step_count())) {
-        write_results();
-        control.checkpoint_written(md.step_count());
-      }
-      if (run_control::stop_requested()) {
-        spdlog::warn("shear: signal received at step {}: writing the results so far to {} and stopping",
-                     md.step_count(), p.output);
-        sum.interrupted = true;
-        break;
-      }
-    }
-    if (p.frame_every == 0 || md.step_count() % p.frame_every != 0)
-      out.append(md.state(), md.box(), md.step_count(), md.time());
-    write_results();
+    return shear_loop(md, obs, out, p, plan, meta);
+  });
+}
 
-    const auto results = obs.result();
-    sum.steps = md.step_count() - start.step;
-    sum.dt = dt;
-    sum.strain = md.box().strain() - start.box.strain();
-    const auto& pt = find_series(results, "pressure_tensor");
-    std::tie(sum.pressure, sum.pressure_sd) = column_mean(pt, column_index(pt, "pressure"), p.transient_fraction);
-    sum.shear_stress = -column_mean(pt, column_index(pt, "yz"), p.transient_fraction).first;
-    sum.stress_ratio = sum.pressure > 0.0 ? sum.shear_stress / sum.pressure : 0.0;
-    const auto& en = find_series(results, "energy");
-    std::tie(sum.energy, sum.energy_sd) = column_mean(en, column_index(en, "E"), p.transient_fraction);
-    const auto& co = find_series(results, "coordination");
-    sum.coordination = column_mean(co, 0, p.transient_fraction).first;
-    const auto& tk = find_series(results, "kinetic_temperature_x");
-    for (std::size_t k = 0; k < tk.columns.size(); ++k)
-      sum.kinetic_temperature_x.push_back(
-          {tk.columns[k], column_mean(tk, static_cast<Eigen::Index>(k), p.transient_fraction).first});
-    const auto* vp = obs.find<velocity_profile>();
-    if (vp) {
-      const auto fit = vp->fit();
-      sum.profile_shear_rate = fit.slope;
-      sum.profile_rms_deviation = p.shear_rate > 0.0 ? fit.rms_deviation / (p.shear_rate * md.box().length()) : 0.0;
-    }
-    sum.steps_per_second = static_cast<double>(sum.steps) / std::max(1e-9, control.elapsed_seconds());
-    out.set_attribute("/results", "pressure", sum.pressure);
-    out.set_attribute("/results", "shear_stress", sum.shear_stress);
-    out.set_attribute("/results", "energy_mean", sum.energy);
-    out.set_attribute("/results", "energy_sd", sum.energy_sd);
-    out.set_attribute("/results", "coordination", sum.coordination);
-    out.set_attribute("/results", "interrupted", static_cast<std::int64_t>(sum.interrupted));
-    out.close();
-    return sum;
+shear_summary resume_shear(const std::string& checkpoint, const shear_parameters& p, io::run_metadata meta) {
+  p.validate();
+  const auto c = io::read_checkpoint(checkpoint);
+  check_parameters(c, checkpoint, "shear", restart_key(p));
+  const archive a = archive_of(c);
+  const auto plan = load_plan(a);
+  auto original = c.meta;
+  const auto restarts = original.find("restarts");
+  original.set("restarts", static_cast<std::int64_t>(
+                               restarts && std::holds_alternative<std::int64_t>(*restarts) ? std::get<std::int64_t>(*restarts) + 1 : 1));
+  original.set("restart_command_line", meta.command_line);
+  const auto frames = a.get_integers("output.frames");
+  if (frames.size() != 1 || frames[0] < 1)
+    throw std::invalid_argument("--restart " + checkpoint + ": output.frames is not one count >= 1");
+  return with_contact_law(p.contact, [&](auto law) {
+    auto md = restore_dynamics(c, law);
+    auto obs = make_observables(p);
+    obs.restore(a, "obs");
+    // The frames written before the checkpoint, from this run's output, or the original's if moved.
+    const auto& recorded = a.string("output.path");
+    const auto& source = std::filesystem::exists(p.output) || !std::filesystem::exists(recorded) ? p.output : recorded;
+    run_output out(p.output, original, static_cast<int>(frames[0]), source);
+    spdlog::info("shear: restarting from {} at step {} of {}", checkpoint, md.step_count(), plan.last);
+    return shear_loop(md, obs, out, p, plan, original);
   });
 }
 

@@ -53,6 +53,9 @@ class dem_dynamics {
     step_ = step;
     time_ = time;
   }
+  // Restart support: the totals of the saved step's evaluation, restored with its forces (in
+  // state()) rather than recomputed, which would advance the contact histories a second time.
+  void restore_totals(const force_totals& t) { totals_ = t; }
 
   void set_parameter(std::string_view name, double value) {
     if (name == "shear_rate") box_.set_shear_rate(value);

@@ -6,6 +6,9 @@
 #include <utility>
 #include <vector>
 
+#include <stdexcept>
+
+#include "edwards/observables/archive.hpp"
 #include "edwards/observables/observable.hpp"
 
 namespace edwards {
@@ -25,6 +28,9 @@ class any_observable {
   [[nodiscard]] std::vector<series> result() const { return self_->result(); }
   // Forwards to a multi_origin_observable and returns true; false for any other observable.
   bool add_origin(const observation& obs) { return self_->add_origin(obs); }
+  // Forwards to a saveable observable; any other throws std::logic_error naming it.
+  void save(archive& a, const std::string& key) const { self_->save(a, key); }
+  void restore(const archive& a, const std::string& key) { self_->restore(a, key); }
 
   // The held observable if it is an O, else null.
   template <class O>
@@ -46,6 +52,8 @@ class any_observable {
     [[nodiscard]] virtual std::string name() const = 0;
     [[nodiscard]] virtual std::vector<series> result() const = 0;
     virtual bool add_origin(const observation& obs) = 0;
+    virtual void save(archive& a, const std::string& key) const = 0;
+    virtual void restore(const archive& a, const std::string& key) = 0;
   };
   template <class O>
   struct model final : interface {
@@ -61,6 +69,14 @@ class any_observable {
       } else {
         return false;
       }
+    }
+    void save(archive& a, const std::string& key) const override {
+      if constexpr (saveable<O>) value.save(a, key);
+      else throw std::logic_error("observable '" + value.name() + "' cannot be checkpointed (no save/restore)");
+    }
+    void restore(const archive& a, const std::string& key) override {
+      if constexpr (saveable<O>) value.restore(a, key);
+      else throw std::logic_error("observable '" + value.name() + "' cannot be checkpointed (no save/restore)");
     }
     O value;
   };

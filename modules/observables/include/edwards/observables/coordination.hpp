@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include "edwards/observables/archive.hpp"
 #include "edwards/observables/observable.hpp"
 
 namespace edwards {
@@ -45,6 +46,8 @@ class coordination {
   void reset() { series_ = empty_series(); }
   [[nodiscard]] std::string name() const { return "coordination"; }
   [[nodiscard]] std::vector<series> result() const { return {series_}; }
+  void save(archive& a, const std::string& key) const { a.put_series(key, series_); }
+  void restore(const archive& a, const std::string& key) { series_ = a.get_series(key, "coordination"); }
   [[nodiscard]] int min_contacts() const { return min_contacts_; }
 
  private:

@@ -2,6 +2,7 @@
 #include <string>
 #include <vector>
 
+#include "edwards/observables/archive.hpp"
 #include "edwards/observables/observable.hpp"
 
 namespace edwards {
@@ -26,6 +27,8 @@ class energy {
   void reset() { *this = energy{}; }
   [[nodiscard]] std::string name() const { return "energy"; }
   [[nodiscard]] std::vector<series> result() const { return {series_}; }
+  void save(archive& a, const std::string& key) const { a.put_series(key, series_); }
+  void restore(const archive& a, const std::string& key) { series_ = a.get_series(key, "energy"); }
 
  private:
   series series_{"energy", "energy",

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 
+#include "edwards/observables/archive.hpp"
 #include "edwards/observables/observable.hpp"
 
 namespace edwards {
@@ -28,6 +29,16 @@ class kinetic_temperature {
   void reset() { *this = kinetic_temperature{}; }
   [[nodiscard]] std::string name() const { return "kinetic_temperature"; }
   [[nodiscard]] std::vector<series> result() const { return {x_, translational_, rotational_}; }
+  void save(archive& a, const std::string& key) const {
+    a.put_series(key + ".x", x_);
+    a.put_series(key + ".3d", translational_);
+    a.put_series(key + ".rot", rotational_);
+  }
+  void restore(const archive& a, const std::string& key) {
+    x_ = a.get_series(key + ".x", "kinetic_temperature_x");
+    translational_ = a.get_series(key + ".3d", "kinetic_temperature_3d");
+    rotational_ = a.get_series(key + ".rot", "kinetic_temperature_rot");
+  }
 
  private:
   series x_{"kinetic_temperature_x", "energy", "m_s <(v_x - <v_x>_s)^2>_s per species", {}, {}, {}, {}};

@@ -36,6 +36,8 @@ class msd {
   // B_s as [origin][lag] on the common grid: the realisations for the FDT analysis.
   [[nodiscard]] Eigen::MatrixXd realisations(std::size_t species) const { return table_.realisations(species); }
   [[nodiscard]] int axis() const { return table_.axis(); }
+  void save(archive& a, const std::string& key) const { table_.save(a, key); }
+  void restore(const archive& a, const std::string& key) { table_.restore(a, key); }
 
  private:
   lag_table table_;

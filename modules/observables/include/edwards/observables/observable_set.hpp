@@ -54,6 +54,24 @@ class observable_set {
     return n;
   }
 
+  // Every member under key.<index>; restore expects the same members in the same order.
+  void save(archive& a, const std::string& key) const {
+    for (std::size_t k = 0; k < items_.size(); ++k) {
+      const auto at = key + "." + std::to_string(k);
+      a.put(at + ".observable", items_[k].name());
+      items_[k].save(a, at);
+    }
+  }
+  void restore(const archive& a, const std::string& key) {
+    for (std::size_t k = 0; k < items_.size(); ++k) {
+      const auto at = key + "." + std::to_string(k);
+      if (a.string(at + ".observable") != items_[k].name())
+        throw std::invalid_argument("archive: '" + at + "' holds observable '" + a.string(at + ".observable") +
+                                    "'; expected '" + items_[k].name() + "'");
+      items_[k].restore(a, at);
+    }
+  }
+
   [[nodiscard]] std::size_t size() const { return items_.size(); }
   [[nodiscard]] bool empty() const { return items_.empty(); }
   any_observable& operator[](std::size_t k) { return items_.at(k); }

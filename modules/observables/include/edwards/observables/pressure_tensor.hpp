@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 
+#include "edwards/observables/archive.hpp"
 #include "edwards/observables/observable.hpp"
 
 namespace edwards {
@@ -25,6 +26,8 @@ class pressure_tensor {
   void reset() { *this = pressure_tensor{}; }
   [[nodiscard]] std::string name() const { return "pressure_tensor"; }
   [[nodiscard]] std::vector<series> result() const { return {series_}; }
+  void save(archive& a, const std::string& key) const { a.put_series(key, series_); }
+  void restore(const archive& a, const std::string& key) { series_ = a.get_series(key, "pressure_tensor"); }
 
  private:
   series series_{"pressure_tensor", "pressure",

@@ -49,6 +49,9 @@ class response {
   [[nodiscard]] std::vector<series> per_origin_common() const { return table_.per_origin_common(); }
   [[nodiscard]] std::vector<double> lag_times() const { return table_.lag_times(); }
   [[nodiscard]] Eigen::MatrixXd realisations(std::size_t species) const { return table_.realisations(species); }
+  // The table and every origin's signs (amplitude and seed are the constructor's).
+  void save(archive& a, const std::string& key) const;
+  void restore(const archive& a, const std::string& key);
 
  private:
   Eigen::RowVectorXd row(std::size_t k, const particle_state& s, const Eigen::ArrayXd& displacement) const;

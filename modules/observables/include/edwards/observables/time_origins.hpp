@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "edwards/core/series.hpp"
+#include "edwards/observables/archive.hpp"
 #include "edwards/observables/observable.hpp"
 
 namespace edwards {
@@ -60,6 +61,10 @@ class lag_table {
   // (named name_origin_<k>).
   [[nodiscard]] std::vector<series> result() const;
   [[nodiscard]] const std::string& name() const { return name_; }
+  // Origins, their ids and reference coordinates, and every origin's rows. restore refuses an
+  // archive of another name, axis or interval (another table's).
+  void save(archive& a, const std::string& key) const;
+  void restore(const archive& a, const std::string& key);
 
  private:
   std::string name_, unit_, description_;

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "edwards/observables/archive.hpp"
 #include "edwards/observables/observable.hpp"
 
 namespace edwards {
@@ -33,6 +34,9 @@ class velocity_profile {
   // "velocity_profile_z" (bin centres) and "velocity_profile_fit" (shear_rate, intercept,
   // rms_deviation), at the last sample's step and time.
   [[nodiscard]] std::vector<series> result() const;
+  // The bins' sums and counts and the last sample's clock; restore refuses another bin count.
+  void save(archive& a, const std::string& key) const;
+  void restore(const archive& a, const std::string& key);
 
   [[nodiscard]] std::size_t bins() const { return static_cast<std::size_t>(sum_.size()); }
   [[nodiscard]] Eigen::VectorXd mean() const;         // NaN in bins nothing fell into

@@ -7,6 +7,7 @@
 #include "edwards/contact/contact_parameters.hpp"
 #include "edwards/io/run_metadata.hpp"
 #include "edwards/io/snapshot.hpp"
+#include "edwards/protocols/numerical_health.hpp"
 #include "edwards/protocols/run_control.hpp"
 
 namespace edwards {
@@ -39,7 +40,9 @@ struct fdt_parameters {
   std::uint64_t seed = 1;            // signs eps_i
   fdt_options analysis{};
   std::string output = "fdt.h5";
-  run_control::options control{};
+  std::string checkpoint;            // "": default_checkpoint_path(output), i.e. fdt.ckpt.h5
+  run_control::options control{};    // progress, checkpoint cadence (steps counted over all branches)
+  health_limits health{};
 
   void validate() const;
 };
@@ -62,7 +65,14 @@ struct fdt_summary {
   bool interrupted = false;
 };
 
+// Checkpoints, output publication, signals and numerical health as run_shear (shear.hpp). The
+// checkpoint holds the unperturbed dynamics, the branch under way (if any), every observable
+// and the position: origin, branch (phase), step within the window, completed origins.
 fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io::run_metadata meta);
+// Continues the run saved in `checkpoint` bit for bit; the parameters that shape the run
+// (contact law, rate, dt, transient, origins, window, lags, forces, twin, seed) must equal the
+// original's. The analysis options may differ (they act on the finished series only).
+fdt_summary resume_fdt(const std::string& checkpoint, const fdt_parameters& p, io::run_metadata meta);
 
 std::string format_summary(const fdt_summary& s);
 

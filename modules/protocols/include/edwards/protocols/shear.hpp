@@ -6,6 +6,7 @@
 #include "edwards/contact/contact_parameters.hpp"
 #include "edwards/io/run_metadata.hpp"
 #include "edwards/io/snapshot.hpp"
+#include "edwards/protocols/numerical_health.hpp"
 #include "edwards/protocols/run_control.hpp"
 
 namespace edwards {
@@ -23,7 +24,9 @@ struct shear_parameters {
   double transient_fraction = 0.5;    // averages in the summary skip this fraction of the run
   bool keep_velocities = false;       // else start from the linear profile v_y = rate (z - L/2)
   std::string output = "shear.h5";
-  run_control::options control{};
+  std::string checkpoint;             // "": default_checkpoint_path(output), i.e. shear.ckpt.h5
+  run_control::options control{};     // progress, checkpoint cadence (steps, wall seconds)
+  health_limits health{};
 
   void validate() const;
 };
@@ -53,9 +56,17 @@ struct shear_summary {
 std::uint64_t shear_steps(const shear_parameters& p, double dt);
 
 // Runs the shear from a packing, writes `p.output` (H5MD trajectory + observables) and returns the
-// summary. On SIGINT/SIGTERM it stops at the next step, writes what it has and sets interrupted.
+// summary. A checkpoint (p.checkpoint) is written at the start, at the cadence of p.control and
+// at the end; the output is published with it (run_output), so both stay readable whenever the
+// process dies. On SIGINT/SIGTERM (or control.stop_after_steps) it stops after the current step,
+// checkpoints, writes what it has and sets interrupted. numerical_failure (health_monitor) stops
+// it without checkpointing the broken state.
 shear_summary run_shear(const io::loaded_packing& start, const shear_parameters& p, io::run_metadata meta);
-
+// Continues the run saved in `checkpoint`, bit for bit as if it had not stopped. The parameters
+// that shape the run must equal the original's (std::invalid_argument names the first that
+// differs); output, checkpoint path, cadence and progress may change. `meta` is this
+// invocation's; the output keeps the original run's metadata and records the restart.
+shear_summary resume_shear(const std::string& checkpoint, const shear_parameters& p, io::run_metadata meta);
 std::string format_summary(const shear_summary& s);
 
 }  // namespace edwards
