@@ -22,6 +22,9 @@ if(EDWARDS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# sqrt as one instruction: without this each call checks its argument to set errno, which
+# nothing here reads (results are unchanged; the contact loop takes three square roots).
+add_compile_options(-fno-math-errno)
 if(EDWARDS_NATIVE)
   add_compile_options(-march=native)
 endif()

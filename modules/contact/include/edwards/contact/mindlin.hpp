@@ -54,10 +54,12 @@ struct mindlin_coulomb {
     const double cap = mu * std::abs(fn_total);
     const double ft2 = ft[0] * ft[0] + ft[1] * ft[1] + ft[2] * ft[2];
     if (ft2 > cap * cap) {
+      // Sliding is common in a sheared packing: one division for 1/k_t, not one per component.
       const double scale = ft2 > 0.0 ? cap / std::sqrt(ft2) : 0.0;
+      const double inv_kt = kt > 0.0 ? 1.0 / kt : 0.0;
       for (int k = 0; k < 3; ++k) {
         ft[k] *= scale;
-        xi[k] = kt > 0.0 ? -(ft[k] + gamma_t * vt[k]) / kt : 0.0;
+        xi[k] = -(ft[k] + gamma_t * vt[k]) * inv_kt;
       }
     }
     h.xi = vec3(xi[0], xi[1], xi[2]);

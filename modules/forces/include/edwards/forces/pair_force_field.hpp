@@ -105,7 +105,8 @@ class pair_force_field {
           continue;
         }
         const double d = std::sqrt(d2);
-        const double nx = r[0] / d, ny = r[1] / d, nz = r[2] / d;
+        const double inv_d = 1.0 / d;  // one division, not three: the divider is the loop's bottleneck
+        const double nx = r[0] * inv_d, ny = r[1] * inv_d, nz = r[2] * inv_d;
         contact_geometry g;
         g.n = vec3(nx, ny, nz);
         g.delta = sum - d;
