@@ -159,11 +159,11 @@ TEST_CASE("LAMMPS data: each bad input is refused naming its field") {
            "appears twice");
   }
   SUBCASE("overlapping grains beyond the bound") {
-    // Radii 1 and 0.75 at distance 1.5: overlap 0.25 = 0.33 x the smaller radius > 0.2.
-    const std::string t = lammps_text("", "1 1 2 1 1 1 1\n2 2 1.5 1 2.5 1 1\n3 1 2 1 8 2 5\n");
-    refuse(t, "overlap", "accepted: at most 0.2");
+    // Radii 1 and 0.75 at distance 1.1: overlap 0.65 = 0.87 x the smaller radius > 0.5.
+    const std::string t = lammps_text("", "1 1 2 1 1 1 1\n2 2 1.5 1 2.1 1 1\n3 1 2 1 8 2 5\n");
+    refuse(t, "overlap", "accepted: at most 0.5");
     validation_options loose;
-    loose.max_overlap_fraction = 0.5;
+    loose.max_overlap_fraction = 0.9;
     CHECK(parse(t, loose).state.size() == 3);  // the bound is a parameter
   }
   SUBCASE("an empty file") { refuse("", "file", "empty"); }

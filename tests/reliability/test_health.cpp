@@ -84,7 +84,7 @@ TEST_CASE("an infinite force, a runaway kinetic energy and a deep overlap are ea
                          numerical_failure);
     CHECK_THROWS_WITH_AS(h.full_check(s, md.box(), md.totals(), 8), doctest::Contains("(index 9"), numerical_failure);
 
-    // Grain 3 moved onto its neighbour: overlap beyond 0.2 of the smaller radius.
+    // Grain 3 moved onto its neighbour: overlap beyond 0.5 of the smaller radius.
     s = md.state();
     Eigen::Index j = 0;
     double best = 1e300;

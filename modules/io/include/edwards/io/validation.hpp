@@ -11,8 +11,9 @@ namespace edwards::io {
 // What a reader accepts. Every packing read from a file passes validate_packing.
 struct validation_options {
   // A pair whose overlap R_i + R_j - d exceeds this fraction of the smaller radius is refused
-  // (a mistaken unit or a corrupted file, not a packing). Infinity disables the check.
-  double max_overlap_fraction = 0.2;
+  // (a mistaken unit or a corrupted file, not a packing). Infinity disables the check. Not
+  // tighter: frictional shear at fixed volume legitimately reaches 0.2 (docs/reliability.md).
+  double max_overlap_fraction = 0.5;
   // Positions may lie outside [0, L) by this fraction of L (rounding in other tools' output).
   double position_tolerance = 1e-9;
   // Guards allocations against a damaged header claiming billions of grains.

@@ -19,7 +19,9 @@ class numerical_failure : public std::runtime_error {
 struct health_limits {
   std::uint64_t every = 1000;         // steps between full checks (0: only at checkpoints)
   double kinetic_factor = 1e3;        // peculiar + rotational kinetic energy <= factor * energy scale
-  double max_overlap_fraction = 0.2;  // overlap <= this * the smaller radius of the pair
+  // Overlap <= this * the smaller radius of the pair. A blow-up, not a stiff packing: frictional
+  // shear of the 10 MPa packing at fixed volume dilates its stress ~15-fold and reaches 0.2.
+  double max_overlap_fraction = 0.5;
   void validate() const;              // std::invalid_argument naming the field
 };
 
