@@ -75,23 +75,84 @@ def fdt_rows(path, label, paper):
     r = attrs(path, "results")
     if r:
         rows.append((f"{label}: <E> during shear", num(r.get("energy_mean")), f"sd {num(r.get('energy_sd'), 1)}",
-                     PAPER["E_shear"]))
+                     PAPER["E_shear"] if label == "frictionless" else "(given for frictionless grains only)"))
         rows.append((f"{label}: pressure during shear (MPa)", f"{float(r.get('pressure', 0)) * G_PA / 1e6:.2f}", "", ""))
     return rows
 
 
+PATH_PAPER = {  # where the paper's Fig. 3 finds each path's final E, relative to the shear E
+    "path1": "inside the shear E distribution",
+    "path2": "below it (T* too low)",
+    "path3": "above it (T* too high)",
+    "route2": "as path 1 (path independence)",
+    "path1_replica": "as path 1 (same route)",
+}
+
+
+def yes_no(x):
+    return "yes" if x and int(x) else "no"
+
+
 def anneal_rows(path):
+    """The Edwards experiment's headline numbers for the main table."""
     rows = []
-    for g in sorted(groups(path, "results")):
-        a = attrs(path, f"results/{g}")
-        for k, v in a.items():
-            if isinstance(v, (int, float, np.floating, np.integer)):
-                rows.append((f"Edwards: {g} {k}", num(v), "", PAPER["T_Edw"] if "T_Edw" in k else ""))
-    a = attrs(path, "results")
-    for k, v in a.items():
-        if isinstance(v, (int, float, np.floating, np.integer)):
-            rows.append((f"Edwards: {k}", num(v), "", PAPER["T_Edw"] if "T_Edw" in k else ""))
+    r = attrs(path, "results")
+    if not r:
+        return rows
+    prm = attrs(path, "parameters")
+    source = prm.get("t_dyn_source", "?")
+    if "t_dyn_fallback" in prm:
+        source = "paper's value (" + str(prm["t_dyn_fallback"]) + ")"
+    rows.append(("Edwards: T_dyn setting the path endpoints", num(r.get("T_dyn")), num(r.get("T_dyn_error"), 1),
+                 f"source: {source}"))
+    rows.append(("Edwards: <E> during shear (reference)", num(r.get("energy_mean")),
+                 f"{num(r.get('energy_mean_error'), 1)} (sd {num(r.get('energy_sd'), 1)})", PAPER["E_shear"]))
+    t = attrs(path, "results/T_Edw")
+    if t:
+        if int(t.get("found", 0)):
+            rows.append(("Edwards: T_Edw (annealed E = <E>)", num(t.get("T_Edw")), num(t.get("T_Edw_error"), 1),
+                         PAPER["T_Edw"]))
+            rows.append(("Edwards: T_Edw / T_dyn", f"{float(t.get('ratio_to_T_dyn')):.3f}",
+                         f"{float(t.get('ratio_to_T_dyn_error')):.3f}", "1"))
+        else:
+            rows.append(("Edwards: T_Edw (annealed E = <E>)", "not found", "", PAPER["T_Edw"]))
+            rows.append(("Edwards: why T_Edw was not found", str(t.get("note", "")), "", ""))
+    pi = attrs(path, "results/path_independence")
+    if pi:
+        rows.append(("Edwards: route 2 minus path 1, final E", num(pi.get("difference")), num(pi.get("error"), 1),
+                     "0 (path independence)"))
+        rows.append(("Edwards: path independence (|z| < 2)", f"{yes_no(pi.get('agree'))}, z = {float(pi['z']):.2f}",
+                     "", "yes"))
+    a = attrs(path, "results/A")
+    if "equilibration_E_first_half" in r:
+        rows.append(("Edwards: E at A, first / second half of the equilibration",
+                     f"{num(r['equilibration_E_first_half'])} / {num(r['equilibration_E_second_half'])}",
+                     f"{num(r.get('equilibration_E_first_half_error'), 1)} / "
+                     f"{num(r.get('equilibration_E_second_half_error'), 1)}", "equal (equilibrated)"))
+        rows.append(("Edwards: E_block at A / equipartition (3N/2) T_aux",
+                     f"{float(r.get('equilibration_E_block_over_equipartition', 0)):.3f}", "", "1"))
+    if a:
+        rows.append(("Edwards: unbalanced grains at A / at B",
+                     f"{float(a.get('unbalanced_fraction', 0)):.3f} / "
+                     f"{float(attrs(path, 'results/B').get('unbalanced_fraction', 0)):.3f}", "", ""))
     return rows
+
+
+def anneal_paths(path):
+    """One row per path: where its final E falls against the shear E distribution."""
+    out = []
+    for g in groups(path, "results/paths"):
+        a = attrs(path, f"results/paths/{g}")
+        out.append((g, str(a.get("description", "")), num(a.get("T_star_end")), num(a.get("E_before_quench")),
+                    num(a.get("E")), f"{float(a.get('z_score', float('nan'))):.2f}",
+                    f"{float(a.get('percentile', float('nan'))):.0f}", yes_no(a.get("blocked")),
+                    f"{float(a.get('max_force_ratio', float('nan'))):.2g}", PATH_PAPER.get(g, "")))
+    order = {k: n for n, k in enumerate(["path1", "path2", "path3", "route2", "path1_replica"])}
+    return sorted(out, key=lambda row: (order.get(row[0], 2.5), row[0]))
+
+
+PATH_HEAD = ["path", "route", "T* at the end", "E before the quench", "final E", "z vs shear E",
+             "percentile of shear E", "blocked", "max |F_a| / mean f", "paper"]
 
 
 def parameters(path):
@@ -112,6 +173,7 @@ def main(out):
     rows += fdt_rows(os.path.join(out, "fdt_frictionless.h5"), "frictionless", PAPER["T_dyn_frictionless"])
     rows += fdt_rows(os.path.join(out, "fdt_frictional.h5"), "frictional (mu = 0.3)", PAPER["T_dyn_frictional"])
     rows += anneal_rows(os.path.join(out, "anneal.h5"))
+    paths = anneal_paths(os.path.join(out, "anneal.h5"))
 
     figures = sorted(f for f in os.listdir(out) if f.endswith(".png"))
     files = ["packing.h5", "fdt_frictionless.h5", "fdt_frictional.h5", "anneal.h5"]
@@ -123,6 +185,12 @@ def main(out):
           "in this directory; errors are one standard error (jackknife over time origins).", "",
           "| quantity | measured | error | paper |", "| --- | --- | --- | --- |"]
     md += [f"| {q} | {v} | {e} | {p} |" for q, v, e, p in rows]
+    if paths:
+        md += ["", "## Edwards annealing: the paths", "",
+               "Final E of each annealed path against the distribution of E during shear (z = (E - <E>) / sd). "
+               "Blocked: every grain's unbalanced force below the tolerance times the mean contact force.", "",
+               "| " + " | ".join(PATH_HEAD) + " |", "|" + " --- |" * len(PATH_HEAD)]
+        md += ["| " + " | ".join(row) + " |" for row in paths]
     md += ["", "## Time per stage", "", "| stage | seconds |", "| --- | --- |"]
     md += [f"| {s['stage']} | {s['seconds']:.1f} |" for s in timings.get("stages", [])]
     md += ["", "## Parameters", ""]
@@ -138,7 +206,13 @@ def main(out):
          "<h1>Makse &amp; Kurchan (2002) reproduced by edwards</h1>", f"<p>{html.escape(md[2])}</p>",
          "<table><tr><th>quantity</th><th>measured</th><th>error</th><th>paper</th></tr>"]
     h += [f"<tr><td>{html.escape(q)}</td><td>{v}</td><td>{e}</td><td>{html.escape(p)}</td></tr>" for q, v, e, p in rows]
-    h += ["</table><h2>Time per stage</h2><table>"]
+    h += ["</table>"]
+    if paths:
+        h += ["<h2>Edwards annealing: the paths</h2><table><tr>" + "".join(f"<th>{html.escape(c)}</th>" for c in PATH_HEAD)
+              + "</tr>"]
+        h += ["<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>" for row in paths]
+        h += ["</table>"]
+    h += ["<h2>Time per stage</h2><table>"]
     h += [f"<tr><td>{html.escape(s['stage'])}</td><td>{s['seconds']:.1f} s</td></tr>" for s in timings.get("stages", [])]
     h += ["</table><h2>Parameters</h2><ul>"]
     for f in files:
