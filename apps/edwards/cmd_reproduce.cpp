@@ -1,5 +1,5 @@
 // `edwards reproduce`: the whole of Makse & Kurchan (2002) from built-in defaults: packing,
-// frictionless shear with two forces, frictional shear, Edwards annealing, figures, report.
+// frictionless shear with four forces, frictional shear with two, Edwards annealing, figures, report.
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -81,11 +81,17 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
                                       std::to_string(opt->seed), "--progress-seconds", "30"};
     };
     std::vector<edwards::cli::child> shear(2);
+    // Forces: the paper's values (1.7e-5, 2.6e-5; 6e-5 with friction) are in its unstated force
+    // unit. Here they are 1.8 % of the mean contact force (0.4 % with friction, whose stress
+    // dilates ~15-fold), and the twin response's noise sqrt(2 B / N_s) / f then buries chi at 30
+    // origins (signal to noise ~2 at the window's end). So each run also takes forces ~5-10 % of
+    // its mean contact force, first (the anneal's T_dyn is f0's); linear response is checked by
+    // the T(f_a) / T(f_b) ratios. docs/tutorial.md, "Choosing f".
     shear[0].args = fdt_args("fdt_frictionless.h5");
-    for (const char* a : {"--mu", "0", "-f", "1.7e-5", "2.6e-5"}) shear[0].args.emplace_back(a);
+    for (const char* a : {"--mu", "0", "-f", "5e-5", "1e-4", "1.7e-5", "2.6e-5"}) shear[0].args.emplace_back(a);
     shear[0].log = at("fdt_frictionless.log");
     shear[1].args = fdt_args("fdt_frictional.h5");
-    for (const char* a : {"--mu", "0.3", "-f", "6e-5"}) shear[1].args.emplace_back(a);
+    for (const char* a : {"--mu", "0.3", "-f", "6e-4", "6e-5"}) shear[1].args.emplace_back(a);
     shear[1].log = at("fdt_frictional.log");
     fmt::print(stderr, "reproduce: 2-3/4 frictionless and frictional shear ({} origins, window {} strain), logs in {}\n",
                p.origins, p.window, opt->dir);
