@@ -8,6 +8,7 @@
 #include "edwards/protocols/anneal.hpp"
 #include "figures.hpp"
 #include "registry.hpp"
+#include "run_options.hpp"
 
 namespace {
 
@@ -18,6 +19,7 @@ struct anneal_options {
   int force_index = 0;
   bool figures = true;
   double scale = 1.0;
+  std::string restart;
 };
 
 const edwards::cli::registrar anneal{{"anneal", 40, [](CLI::App& app) -> std::function<int()> {
@@ -77,8 +79,7 @@ const edwards::cli::registrar anneal{{"anneal", 40, [](CLI::App& app) -> std::fu
   sub->add_option("--scan-factor", p.scan_factor, "largest scan endpoint / T_dyn")->capture_default_str();
   sub->add_flag("!--no-second-route", p.second_route,
                 "skip the second route A -> (T_dyn, T_aux -> 0) and the replica of route 1");
-  sub->add_option("--progress-seconds", p.control.progress_seconds, "seconds between progress lines (0: off)")
-      ->capture_default_str();
+  edwards::cli::add_run_options(sub, p.checkpoint, opt->restart, p.control, p.health);
   sub->add_flag("!--no-figures", opt->figures, "do not draw the PNG figures");
   return [opt, modulus, poisson] {
     if (!(opt->scale > 0.0 && std::isfinite(opt->scale)))
@@ -113,15 +114,16 @@ const edwards::cli::registrar anneal{{"anneal", 40, [](CLI::App& app) -> std::fu
                  ref_path);
       meta.set("t_dyn_fallback", "reference T_dyn unusable; paper value 2.8e-5 used");
     }
-    const auto summary = edwards::run_anneal(start, reference, opt->p, meta);
+    const auto summary = opt->restart.empty() ? edwards::run_anneal(start, reference, opt->p, meta)
+                                              : edwards::resume_anneal(opt->restart, reference, opt->p, meta);
     fmt::print("{}", edwards::format_summary(summary));
     fmt::print("  output          {}\n", opt->p.output);
-    if (opt->figures) edwards::cli::draw_figures("anneal", opt->p.output);
+    if (opt->figures && !summary.interrupted) edwards::cli::draw_figures("anneal", opt->p.output);
     for (const auto& r : summary.paths)
       if (!r.report.blocked())
         fmt::print("  WARNING: {} did not end blocked (max|F_a|/<f> = {:.3e} > {:g})\n", r.name,
                    r.report.max_force_ratio, r.report.tolerance);
-    return summary.interrupted ? 130 : 0;
+    return summary.interrupted ? edwards::run_control::interrupted_exit_code() : 0;
   };
 }}};
 

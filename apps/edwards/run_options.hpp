@@ -1,5 +1,5 @@
 #pragma once
-// The options every long run shares (shear, fdt): checkpoints, restart, stopping, health checks.
+// The options every long run shares (shear, fdt, anneal): checkpoints, restart, stopping, health checks.
 #include <CLI/CLI.hpp>
 
 #include <string>

@@ -1,8 +1,8 @@
 // Every bad input is refused by `edwards` (run as a child process) with a non-zero exit code
-// and a message on stderr naming the field: CLI options (unknown, wrong type, out of range),
-// config files (unknown key, wrong type, out of range), input files and restarts that do not
-// match their checkpoint. Bad input exits 2; nothing here may look like a crash (exit 1 or a
-// signal) or be accepted.
+// and a message on stderr naming the field: CLI options of pack, shear, fdt and anneal (unknown,
+// wrong type, out of range), config files (unknown key, wrong type, out of range), input files
+// and restarts that do not match their checkpoint. Bad input exits 2; nothing here may look
+// like a crash (exit 1 or a signal) or be accepted.
 #include <doctest/doctest.h>
 
 #include <fstream>
@@ -37,6 +37,17 @@ TEST_CASE("bad invocations exit 2 with a message naming the field") {
                                             "--transient-strain", "0", "--no-figures", "--stop-after", "5",
                                             "--progress-seconds", "0"};
   REQUIRE(test::run_edwards(fdt_run, dir.file("fdt_ok")).code == 75);
+  // And of an anneal run (its input and reference: the shear output above).
+  const std::vector<std::string> anneal_run = {"anneal", "-i", dir.file("s.h5"), "-o", dir.file("a.h5"), "--t-dyn",
+                                               "1e-5", "--equilibrate-steps", "20", "--anneal-steps", "20",
+                                               "--path-steps", "20", "--quench-steps", "20", "--no-figures",
+                                               "--stop-after", "5", "--progress-seconds", "0"};
+  REQUIRE(test::run_edwards(anneal_run, dir.file("anneal_ok")).code == 75);
+  auto anneal_with = [&](std::vector<std::string> more) {
+    auto a = anneal_run;
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
+  };
   const auto lammps_outside = write("outside.data",
                                     "edwards test\n\n2 atoms\n1 atom types\n0 4 xlo xhi\n0 4 ylo yhi\n0 4 zlo zhi\n\n"
                                     "Atoms # sphere\n\n1 1 1.0 1.0 1.0 1.0 1.0\n2 1 1.0 1.0 3.0 3.0 9.5\n");
@@ -90,6 +101,15 @@ TEST_CASE("bad invocations exit 2 with a message naming the field") {
       {{"shear", "--restart", dir.file("s.ckpt.h5"), "-o", dir.file("s.h5"), "--rate", "2e-2", "--steps", "40"},
        {"shear_rate (--rate) = 0.02", "0.01"}},
       {{"shear", "--restart", not_hdf5}, {"garbage.h5"}},
+      // anneal: options and restarts.
+      {{"anneal", "-i", dir.file("s.h5"), "--t-dyn", "1e-5", "--gamma", "-1"}, {"gamma = -1", "--gamma"}},
+      {{"anneal", "-i", dir.file("s.h5"), "--t-dyn", "1e-5", "--checkpoint-every", "-3"}, {"--checkpoint-every", "-3"}},
+      {{"anneal", "-i", dir.file("s.h5"), "--t-dyn", "1e-5", "--restart", dir.file("s.ckpt.h5"), "-o",
+        dir.file("z.h5"), "--no-figures"},
+       {"protocol = 'shear'"}},
+      {{"shear", "--restart", dir.file("a.ckpt.h5"), "-o", dir.file("w.h5")}, {"protocol = 'anneal'"}},
+      {anneal_with({"--restart", dir.file("a.ckpt.h5"), "--t-star-b", "1e-3"}),
+       {"t_star_b (--t-star-b) = 0.001", "0.00034"}},
   };
   int tried = 0;
   for (const auto& c : cases) {

@@ -49,7 +49,8 @@ namespace edwards {
 //
 // Restart: there is no hidden state. A sampler built from (state(), box(), parameters()) with
 // set_clock(step_count(), time()) continues bit for bit (the contact sums run in (i, j) order
-// whatever the neighbour list's build history). Velocities are in the state.
+// whatever the neighbour list's build history). Velocities are in the state; the clamp count
+// (a diagnostic) is set back with restore_step_control().
 //
 // Annealing, for users: as T_aux -> 0 with T* >> T_aux the weight w_E = T_aux/T* of E vanishes and
 // the dynamics is damped descent of E_block alone, which has local minima with F != 0 (F along a
@@ -105,6 +106,8 @@ class auxiliary_langevin {
   [[nodiscard]] double next_dt() const;
   [[nodiscard]] double last_dt() const { return last_dt_; }
   [[nodiscard]] std::uint64_t clamped_steps() const { return clamped_; }
+  // For a restart: the step control's counters as they were (they do not affect the dynamics).
+  void restore_step_control(std::uint64_t clamped_steps, double last_dt) { clamped_ = clamped_steps, last_dt_ = last_dt; }
 
   // The last force evaluation (at the current positions).
   [[nodiscard]] const auxiliary_field& field() const { return field_; }

@@ -8,6 +8,7 @@
 #include "edwards/ensembles/blocked_state.hpp"
 #include "edwards/io/run_metadata.hpp"
 #include "edwards/io/snapshot.hpp"
+#include "edwards/protocols/numerical_health.hpp"
 #include "edwards/protocols/run_control.hpp"
 
 namespace edwards {
@@ -75,7 +76,9 @@ struct anneal_parameters {
   double reference_skip = 0.0;                 // fraction of the shear series dropped (transient)
 
   std::string output = "anneal.h5";
-  run_control::options control{};
+  std::string checkpoint;            // "": default_checkpoint_path(output), i.e. anneal.ckpt.h5
+  run_control::options control{};    // progress, checkpoint cadence (steps counted over all paths)
+  health_limits health{};            // finite state, overlaps (no kinetic bound: the bath sets it)
 
   // Throws std::invalid_argument naming the field, the value and the accepted range.
   void validate() const;
@@ -157,8 +160,25 @@ struct anneal_summary {
   bool interrupted = false;
 };
 
+// Checkpoints, output publication, signals and numerical health as run_shear (shear.hpp): a
+// checkpoint at the start, every control.checkpoint_steps steps and / or checkpoint_seconds of
+// wall time (steps counted over the trunk and every path), on SIGINT / SIGTERM or stop_after_steps
+// (then summary.interrupted, with the results of the paths finished so far), and at the end. It
+// holds the phase (equilibration, A -> B, the path under way by name), the scheduler's position
+// in it, the samplers (the current one, the trunk, which is B once reached, A, and the final
+// state of every finished path), every recorder's series, the output's frames and the parameters
+// that shape the run. The output file is <output>.part while running, published over <output> at
+// every checkpoint.
 anneal_summary run_anneal(const io::loaded_packing& start, const shear_reference& reference,
                           const anneal_parameters& p, io::run_metadata meta);
+// Continues the run saved in `checkpoint` bit for bit: same samplers, series, frames and results
+// as the uninterrupted run. The parameters that shape the run (temperatures, stage lengths,
+// sampling, path order, scan, second route, dt, gamma, seed, Hertz law, blocked tolerance and the
+// T_dyn used for the endpoints) must equal the original's (std::invalid_argument naming the
+// first that differs, its option and both values); the reference's <E> and its error may differ
+// (they act on the results only).
+anneal_summary resume_anneal(const std::string& checkpoint, const shear_reference& reference,
+                             const anneal_parameters& p, io::run_metadata meta);
 
 // T_Edw from (T* endpoint, final E) pairs; `names` label them. Pure, for tests.
 edwards_temperature find_edwards_temperature(const std::vector<double>& t_star, const std::vector<double>& energy,
