@@ -206,3 +206,38 @@ TEST_CASE("anneal: a restart with other parameters, or of another protocol, is r
                        std::invalid_argument);
   CHECK_THROWS_WITH_AS(resume_shear(ckpt, s, {}), doctest::Contains("protocol = 'anneal'"), std::invalid_argument);
 }
+
+TEST_CASE("anneal: checkpoints by wall time change nothing") {
+  test::scratch_dir dir;
+  const auto ref = test::anneal_reference();
+  auto p = test::anneal_protocol({300, 300, 600, 300});
+  p.output = dir.file("a.h5");
+  const auto a = run_anneal(test::anneal_packing(), ref, p, {});
+  p.output = dir.file("b.h5");
+  p.control.checkpoint_seconds = 1e-3;  // every 256 steps, the cadence's finest grain
+  const auto b = run_anneal(test::anneal_packing(), ref, p, {});
+  check_same_files(dir.file("a.h5"), dir.file("b.h5"));
+  check_same_summary(a, b);
+}
+
+TEST_CASE("anneal: a numerical failure names the grain and leaves the last good checkpoint and a readable output") {
+  test::scratch_dir dir;
+  auto p = test::anneal_protocol(stage_steps);
+  p.dt = 2.0;  // 10 times the default, without the curvature clamp: the grains run into each other
+  p.dt_safety = 0.0;
+  p.control.checkpoint_steps = 100;
+  p.output = dir.file("a.h5");
+  CHECK_THROWS_WITH_AS(run_anneal(test::anneal_packing(), test::anneal_reference(), p, {}),
+                       doctest::Contains("anneal: numerical failure at step"), numerical_failure);
+  try {
+    run_anneal(test::anneal_packing(), test::anneal_reference(), p, {});
+  } catch (const numerical_failure& e) {
+    const std::string what = e.what();
+    CAPTURE(what);
+    CHECK(what.find("grain id") != std::string::npos);
+    CHECK(what.find("the last good checkpoint is " + dir.file("a.ckpt.h5")) != std::string::npos);
+  }
+  CHECK_NOTHROW(io::read_checkpoint(dir.file("a.ckpt.h5")));
+  CHECK(io::snapshot_frames(dir.file("a.h5")) >= 1);
+  CHECK_NOTHROW(io::read_series(dir.file("a.h5")));
+}

@@ -18,7 +18,7 @@ namespace edwards {
 // Protocol. The auxiliary model exp(-E/T* - E_block/T_aux) is sampled by auxiliary_langevin in
 // the sheared packing's cell, frozen (same volume, same Lees-Edwards offset, no shear):
 //   trunk:   equilibrate at A = (T*_A, T_aux_A), then anneal both geometrically to B;
-//   paths:   from one saved copy of B (annealing_scheduler::run_paths), each path lowers T_aux
+//   paths:   each from its own copy of B (annealing_scheduler, one after the other), lowers T_aux
 //            geometrically to t_aux_final while T* goes geometrically to the path's endpoint:
 //            path1 T_dyn, path2 T_dyn / path2_factor, path3 T* held at T*_B, and (scan) further
 //            endpoints log-spaced around T_dyn;
