@@ -30,7 +30,7 @@ if [ "${EDWARDS_SANITIZE_TESTS:-1}" != 0 ]; then
     -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DEDWARDS_SANITIZE=ON -DEDWARDS_WERROR=ON >/dev/null
   # Only what the sanitized tests need: the unit-labelled tests, the fast reliability tests and
   # the program they run.
-  reliability="test_restart|test_health|test_bad_input"
+  reliability="test_restart|test_restart_anneal|test_health|test_bad_input"
   mapfile -t targets < <(ctest --test-dir "$asan" -N -L unit | sed -n 's/^ *Test *#[0-9]*: *//p')
   cmake --build "$asan" -j "$jobs" --target edwards "${targets[@]}" ${reliability//|/ }
   export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1}

@@ -30,7 +30,7 @@ TEST_CASE("anneal survives SIGKILL at random moments, and SIGINT / SIGTERM, losi
   const int killed = kill_chain(args, dir.file("k.h5"), dir.file("k.ckpt.h5"), 6, whole, rng, dir);
   check_same_files(ref, dir.file("k.h5"));
   MESSAGE("anneal: " << killed << " SIGKILLs");
-  CHECK(killed >= 4);
+  CHECK(killed >= 3);  // as test_kill: the delays are random, a chain may finish early
 
   // Signals well inside the run (a quarter and half of the wall time), and --stop-after.
   interrupt_and_restart(args, dir.file("i.h5"), dir.file("i.ckpt.h5"), SIGINT, ref, dir, 0.25 * whole);
