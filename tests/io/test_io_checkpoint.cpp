@@ -51,6 +51,13 @@ checkpoint sample_checkpoint(std::uint64_t seed, bool friction) {
   return c;
 }
 
+// Same shape and the same values (Eigen's == requires equal shapes; an empty matrix may be
+// 0 x 0 or 0 x 3, and both mean "no rows").
+bool same_matrix(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  if (a.size() == 0 && b.size() == 0) return a.rows() == b.rows();
+  return a.rows() == b.rows() && a.cols() == b.cols() && (a.array() == b.array()).all();
+}
+
 void check_same(const checkpoint& a, const checkpoint& b) {
   CHECK(a.format_version == b.format_version);
   CHECK(a.code_version == b.code_version);
@@ -79,7 +86,7 @@ void check_same(const checkpoint& a, const checkpoint& b) {
   CHECK(a.neighbors.reach_at_build == b.neighbors.reach_at_build);
   CHECK(a.neighbors.builds == b.neighbors.builds);
   CHECK(a.contact_history.rows() == b.contact_history.rows());
-  CHECK(a.contact_history == b.contact_history);
+  CHECK(same_matrix(a.contact_history, b.contact_history));
   CHECK(a.seed == b.seed);
   CHECK(a.rng_counters == b.rng_counters);
   CHECK(a.blobs.size() == b.blobs.size());
@@ -87,7 +94,7 @@ void check_same(const checkpoint& a, const checkpoint& b) {
     REQUIRE(b.blobs.contains(k));
     CHECK(b.blobs.at(k).rows() == m.rows());
     CHECK(b.blobs.at(k).cols() == m.cols());
-    CHECK(b.blobs.at(k) == m);
+    CHECK(same_matrix(b.blobs.at(k), m));
   }
   CHECK(a.strings == b.strings);
   CHECK(a.meta == b.meta);

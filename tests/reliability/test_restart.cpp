@@ -40,7 +40,7 @@ void check_same_checkpoint(const io::checkpoint& a, const io::checkpoint& b) {
   CHECK(a.neighbors.positions_at_build == b.neighbors.positions_at_build);
   CHECK(a.neighbors.builds == b.neighbors.builds);
   CHECK(a.contact_history.rows() == b.contact_history.rows());
-  CHECK(a.contact_history == b.contact_history);
+  CHECK((a.contact_history.cols() == b.contact_history.cols() && a.contact_history == b.contact_history));
   // Observable accumulators and the experiment's position.
   CHECK(a.blobs.size() == b.blobs.size());
   for (const auto& [k, m] : a.blobs) {
