@@ -49,6 +49,21 @@ def num(x, digits=3):
         return str(x)
 
 
+def unresolved(value, error):
+    """A flag for an estimate that is not a measurement of a temperature: not positive, or with an
+    error above half its value. (The jackknife error of a slope understates its spread when the
+    response is noisy, so a small error on a negative value is no reassurance.)"""
+    try:
+        v, e = float(value), float(error)
+    except (TypeError, ValueError):
+        return ""
+    if not v > 0:
+        return " (unresolved: not positive)"
+    if e > 0.5 * v:
+        return " (unresolved: error > 50 %)"
+    return ""
+
+
 def fdt_rows(path, label, paper):
     rows = []
     res = groups(path, "results")
@@ -60,7 +75,7 @@ def fdt_rows(path, label, paper):
         for sp in groups(path, f"results/{fg}"):
             a = attrs(path, f"results/{fg}/{sp}")
             rows.append((f"{label}: T_dyn, {sp} grains, f = {float(f):.2g}", num(a.get("T_dyn")),
-                         num(a.get("T_dyn_error"), 1), paper))
+                         num(a.get("T_dyn_error"), 1) + unresolved(a.get("T_dyn"), a.get("T_dyn_error")), paper))
         if "species_ratio" in fa:
             rows.append((f"{label}: T_dyn(large) / T_dyn(small), f = {float(f):.2g}", f"{fa['species_ratio']:.3f}",
                          f"{fa['species_ratio_error']:.3f}", "1"))
@@ -182,7 +197,8 @@ def main(out):
     md = ["# Makse & Kurchan (2002) reproduced by edwards", "",
           f"Code version {timings.get('code_version', version)}, seed {timings.get('seed', '?')}, "
           f"{'quick' if timings.get('quick') else 'full'} run. Every number below was read from the stage files "
-          "in this directory; errors are one standard error (jackknife over time origins).", "",
+          "in this directory; errors are one standard error (jackknife over time origins). A T_dyn marked "
+          "unresolved is noise, not a temperature (docs/tutorial.md, \"Choosing f\").", "",
           "| quantity | measured | error | paper |", "| --- | --- | --- | --- |"]
     md += [f"| {q} | {v} | {e} | {p} |" for q, v, e, p in rows]
     if paths:
