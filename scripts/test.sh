@@ -25,9 +25,10 @@ if [ "${EDWARDS_SANITIZE_TESTS:-1}" != 0 ]; then
   asan=${EDWARDS_ASAN_BUILD_DIR:-$root/build-asan}
   gen=()
   command -v ninja >/dev/null && [ ! -f "$asan/Makefile" ] && gen=(-G Ninja)
-  # -O1: fast enough to run, optimised little enough for exact reports.
-  cmake -S "$root" -B "$asan" "${gen[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
-    -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DEDWARDS_SANITIZE=ON -DEDWARDS_WERROR=ON >/dev/null
+  # -O1: fast enough to run, optimised little enough for exact reports; -g1: line tables, all
+  # that ASan and UBSan reports need, at a fraction of the compile time of full debug info.
+  cmake -S "$root" -B "$asan" "${gen[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+    -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" -DEDWARDS_SANITIZE=ON -DEDWARDS_WERROR=ON >/dev/null
   # Only what the sanitized tests need: the unit-labelled tests, the fast reliability tests and
   # the program they run.
   reliability="test_restart|test_restart_anneal|test_health|test_bad_input"
