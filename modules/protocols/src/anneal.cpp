@@ -5,8 +5,6 @@
 #include "edwards/protocols/anneal.hpp"
 
 #include <cmath>
-#include <filesystem>
-#include <variant>
 
 #include <fmt/core.h>
 #include <spdlog/spdlog.h>
@@ -253,25 +251,15 @@ anneal_summary resume_anneal(const std::string& checkpoint, const shear_referenc
   auto sum = start_summary(p, reference, c.state.size());
   check_parameters(c, checkpoint, "anneal", restart_key(p, sum.t_dyn.value));
   const archive a = archive_of(c);
-  auto original = c.meta;
-  const auto restarts = original.find("restarts");
-  original.set("restarts", static_cast<std::int64_t>(
-                               restarts && std::holds_alternative<std::int64_t>(*restarts) ? std::get<std::int64_t>(*restarts) + 1 : 1));
-  original.set("restart_command_line", meta.command_line);
-  const auto frames = a.get_integers("output.frames");
-  if (frames.size() != 1 || frames[0] < 1)
-    throw std::invalid_argument("--restart " + checkpoint + ": output.frames is not one count >= 1");
+  const auto restarted = restart_output_of(c, a, checkpoint, p.output, meta.command_line);
   auto run = make_run(p, sum.t_dyn.value);
   restore_run(run, c, make_field(p));
-  if (static_cast<std::int64_t>(run.frame_names.size()) != frames[0])
+  if (run.frame_names.size() != static_cast<std::size_t>(restarted.frames))
     throw std::invalid_argument(fmt::format("--restart {}: {} frame names for {} frames", checkpoint,
-                                            run.frame_names.size(), frames[0]));
-  // The frames written before the checkpoint, from this run's output, or the original's if moved.
-  const auto& recorded = a.string("output.path");
-  const auto& source = std::filesystem::exists(p.output) || !std::filesystem::exists(recorded) ? p.output : recorded;
-  run_output out(p.output, original, static_cast<int>(frames[0]), source);
+                                            run.frame_names.size(), restarted.frames));
+  run_output out(p.output, restarted.meta, restarted.frames, restarted.source);
   spdlog::info("anneal: restarting from {} after {} steps ({})", checkpoint, run.done, phase_name(run));
-  return anneal_loop(run, out, p, reference, original, std::move(sum));
+  return anneal_loop(run, out, p, reference, restarted.meta, std::move(sum));
 }
 
 }  // namespace edwards

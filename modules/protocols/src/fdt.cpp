@@ -1,9 +1,7 @@
 #include "edwards/protocols/fdt.hpp"
 
 #include <cmath>
-#include <filesystem>
 #include <optional>
-#include <variant>
 
 #include <fmt/core.h>
 #include <spdlog/spdlog.h>
@@ -428,14 +426,7 @@ fdt_summary resume_fdt(const std::string& checkpoint, const fdt_parameters& p, i
   check_parameters(c, checkpoint, "fdt", restart_key(p));
   const archive a = archive_of(c);
   auto [plan, pos] = load_state(a, p);
-  auto original = c.meta;
-  const auto restarts = original.find("restarts");
-  original.set("restarts", static_cast<std::int64_t>(
-                               restarts && std::holds_alternative<std::int64_t>(*restarts) ? std::get<std::int64_t>(*restarts) + 1 : 1));
-  original.set("restart_command_line", meta.command_line);
-  const auto frames = a.get_integers("output.frames");
-  if (frames.size() != 1 || frames[0] < 1)
-    throw std::invalid_argument("--restart " + checkpoint + ": output.frames is not one count >= 1");
+  const auto restarted = restart_output_of(c, a, checkpoint, p.output, meta.command_line);
   return with_contact_law(p.contact, [&](auto law) {
     auto md = restore_dynamics(c, law);
     std::optional<decltype(md)> branch;
@@ -445,12 +436,9 @@ fdt_summary resume_fdt(const std::string& checkpoint, const fdt_parameters& p, i
     }
     fdt_observables ob(p, plan);
     ob.restore(a);
-    // The frames written before the checkpoint, from this run's output, or the original's if moved.
-    const auto& recorded = a.string("output.path");
-    const auto& source = std::filesystem::exists(p.output) || !std::filesystem::exists(recorded) ? p.output : recorded;
-    run_output out(p.output, original, static_cast<int>(frames[0]), source);
+    run_output out(p.output, restarted.meta, restarted.frames, restarted.source);
     spdlog::info("fdt: restarting from {} after {} of {} steps", checkpoint, pos.done, plan.total);
-    return fdt_loop(md, branch, ob, pos, out, p, plan, original);
+    return fdt_loop(md, branch, ob, pos, out, p, plan, restarted.meta);
   });
 }
 

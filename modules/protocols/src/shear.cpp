@@ -1,9 +1,7 @@
 #include "edwards/protocols/shear.hpp"
 
 #include <cmath>
-#include <filesystem>
 #include <stdexcept>
-#include <variant>
 
 #include <fmt/core.h>
 #include <spdlog/spdlog.h>
@@ -238,24 +236,14 @@ shear_summary resume_shear(const std::string& checkpoint, const shear_parameters
   check_parameters(c, checkpoint, "shear", restart_key(p));
   const archive a = archive_of(c);
   const auto plan = load_plan(a);
-  auto original = c.meta;
-  const auto restarts = original.find("restarts");
-  original.set("restarts", static_cast<std::int64_t>(
-                               restarts && std::holds_alternative<std::int64_t>(*restarts) ? std::get<std::int64_t>(*restarts) + 1 : 1));
-  original.set("restart_command_line", meta.command_line);
-  const auto frames = a.get_integers("output.frames");
-  if (frames.size() != 1 || frames[0] < 1)
-    throw std::invalid_argument("--restart " + checkpoint + ": output.frames is not one count >= 1");
+  const auto restarted = restart_output_of(c, a, checkpoint, p.output, meta.command_line);
   return with_contact_law(p.contact, [&](auto law) {
     auto md = restore_dynamics(c, law);
     auto obs = make_observables(p);
     obs.restore(a, "obs");
-    // The frames written before the checkpoint, from this run's output, or the original's if moved.
-    const auto& recorded = a.string("output.path");
-    const auto& source = std::filesystem::exists(p.output) || !std::filesystem::exists(recorded) ? p.output : recorded;
-    run_output out(p.output, original, static_cast<int>(frames[0]), source);
+    run_output out(p.output, restarted.meta, restarted.frames, restarted.source);
     spdlog::info("shear: restarting from {} at step {} of {}", checkpoint, md.step_count(), plan.last);
-    return shear_loop(md, obs, out, p, plan, original);
+    return shear_loop(md, obs, out, p, plan, restarted.meta);
   });
 }
 

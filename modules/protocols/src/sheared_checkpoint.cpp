@@ -1,6 +1,7 @@
 #include "edwards/protocols/sheared_checkpoint.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <variant>
 
 #include <fmt/format.h>
@@ -108,6 +109,23 @@ std::string default_checkpoint_path(const std::string& output) {
   if (output.size() > ext.size() && output.compare(output.size() - ext.size(), ext.size(), ext) == 0)
     return output.substr(0, output.size() - ext.size()) + ".ckpt.h5";
   return output + ".ckpt.h5";
+}
+
+restart_output restart_output_of(const io::checkpoint& c, const archive& a, const std::string& file,
+                                 const std::string& output, const std::string& command_line) {
+  restart_output r;
+  r.meta = c.meta;
+  const auto restarts = r.meta.find("restarts");
+  const bool counted = restarts && std::holds_alternative<std::int64_t>(*restarts);
+  r.meta.set("restarts", static_cast<std::int64_t>(counted ? std::get<std::int64_t>(*restarts) + 1 : 1));
+  r.meta.set("restart_command_line", command_line);
+  const auto frames = a.get_integers("output.frames");
+  if (frames.size() != 1 || frames[0] < 1)
+    throw std::invalid_argument("--restart " + file + ": output.frames is not one count >= 1");
+  r.frames = static_cast<int>(frames[0]);
+  const auto& recorded = a.string("output.path");
+  r.source = std::filesystem::exists(output) || !std::filesystem::exists(recorded) ? output : recorded;
+  return r;
 }
 
 }  // namespace edwards

@@ -180,6 +180,17 @@ void check_parameters(const io::checkpoint& c, const std::string& file, const st
 // The contact law's fields, for the list above.
 void add_contact_parameters(restart_parameters& p, const contact_parameters& c);
 
+// What every restart carries over from its checkpoint: the original run's metadata with the
+// restart counted and its command line recorded, the number of frames the output had, and the
+// file those frames are read from (this run's output, or the original's if it was moved).
+struct restart_output {
+  io::run_metadata meta;
+  int frames = 0;
+  std::string source;
+};
+restart_output restart_output_of(const io::checkpoint& c, const archive& a, const std::string& file,
+                                 const std::string& output, const std::string& command_line);
+
 // <output> with ".h5" replaced by ".ckpt.h5" (or ".ckpt.h5" appended).
 std::string default_checkpoint_path(const std::string& output);
 
