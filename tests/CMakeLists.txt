@@ -1,7 +1,9 @@
 # Tiers: unit/ (contracts, closed forms), integration/ (whole runs, files, CLI),
 # validation/ (statistical, long: ctest -L validation). Each test file is one doctest binary.
 add_library(edwards_test_main STATIC test_main.cpp)
-target_link_libraries(edwards_test_main PUBLIC doctest::doctest)
+target_link_libraries(edwards_test_main PUBLIC doctest::doctest Eigen3::Eigen)
+# test_support.hpp (scratch directories, bit-for-bit comparisons) for every test directory.
+target_include_directories(edwards_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 function(edwards_test name source)
   cmake_parse_arguments(T "" "LABEL;TIMEOUT" "LIBS" ${ARGN})

@@ -16,27 +16,13 @@
 #include "edwards/io/trajectory_writer.hpp"
 #include "edwards/protocols/anneal.hpp"
 #include "edwards/protocols/packing.hpp"
+#include "test_support.hpp"
 
 using namespace edwards;
 
 namespace {
 
-class scratch_dir {
- public:
-  scratch_dir() {
-    std::string t = (std::filesystem::temp_directory_path() / "edwards_anneal_XXXXXX").string();
-    if (!mkdtemp(t.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = t;
-  }
-  ~scratch_dir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  [[nodiscard]] std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  std::filesystem::path path_;
-};
+using edwards::testing::scratch_dir;
 
 // A jammed 32-grain packing (phi = 0.70: well above jamming, so the small cell cannot unjam when
 // the Edwards measure at high T* favours open configurations).

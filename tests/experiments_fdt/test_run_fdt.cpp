@@ -20,27 +20,13 @@
 #include "edwards/io/trajectory_writer.hpp"
 #include "edwards/protocols/fdt.hpp"
 #include "edwards/protocols/packing.hpp"
+#include "test_support.hpp"
 
 using namespace edwards;
 
 namespace {
 
-class scratch_dir {
- public:
-  scratch_dir() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "edwards_fdt_XXXXXX").string();
-    if (!mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~scratch_dir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  [[nodiscard]] std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  std::filesystem::path path_;
-};
+using edwards::testing::scratch_dir;
 
 const io::loaded_packing& small_packing() {
   static const io::loaded_packing p = [] {

@@ -22,29 +22,15 @@
 
 #include "edwards/io/snapshot.hpp"
 #include "edwards/protocols/packing.hpp"
+#include "test_support.hpp"
 
 extern char** environ;
 
 namespace edwards::test {
 
-class scratch_dir {
- public:
-  scratch_dir() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "edwards_rel_XXXXXX").string();
-    if (!mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~scratch_dir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  scratch_dir(const scratch_dir&) = delete;
-  scratch_dir& operator=(const scratch_dir&) = delete;
-  [[nodiscard]] std::string file(const std::string& name) const { return (path_ / name).string(); }
+using testing::same_bits;
+using testing::scratch_dir;
 
- private:
-  std::filesystem::path path_;
-};
 
 // A jammed packing of 64 grains (a few seconds to prepare), made once per test binary.
 inline const packing& small_packing() {

@@ -20,11 +20,8 @@ using namespace edwards;
 
 namespace {
 
-// Bit for bit (NaN included).
-bool same_bits(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-  return a.rows() == b.rows() && a.cols() == b.cols() &&
-         (a.size() == 0 || std::memcmp(a.data(), b.data(), static_cast<std::size_t>(a.size()) * sizeof(double)) == 0);
-}
+using test::same_bits;
+
 
 void check_same_checkpoint(const io::checkpoint& a, const io::checkpoint& b) {
   CHECK(a.step == b.step);

@@ -19,12 +19,8 @@ using namespace edwards;
 
 namespace {
 
-// Bit for bit (NaN included).
-bool same_bits(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-  return a.rows() == b.rows() && a.cols() == b.cols() &&
-         (a.size() == 0 || std::memcmp(a.data(), b.data(), static_cast<std::size_t>(a.size()) * sizeof(double)) == 0);
-}
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+using test::same_bits;
+
 
 void check_same_report(const blocked_state_report& a, const blocked_state_report& b) {
   CHECK(same_bits(a.energy, b.energy));
