@@ -11,7 +11,7 @@
 #include "edwards/core/species.hpp"
 #include "edwards/core/state.hpp"
 #include "edwards/geometry/lees_edwards_box.hpp"
-#include "test_support.hpp"
+#include "../test_support.hpp"  // relative: the fuzz targets include this file too
 
 namespace edwards::io::test {
 
