@@ -16,6 +16,7 @@
 #include <new>
 #include <stdexcept>
 
+#include "edwards/core/parallel.hpp"
 #include "edwards/core/version.hpp"
 #include "edwards/io/io_error.hpp"
 #include "edwards/protocols/numerical_health.hpp"
@@ -64,6 +65,11 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_config("--config", "", "read options from a TOML/INI config file (keys = long option names)");
   app.allow_config_extras(false);
+  unsigned threads = 0;
+  app.add_option("--threads", threads,
+                 "threads for independent work (replicas, origins); results do not depend on it "
+                 "(default: EDWARDS_THREADS, else all cores)")
+      ->check(CLI::Range(1u, 1024u));
 
   edwards::cli::command_line() = {argc, argv};
   auto& all = edwards::cli::registry();
@@ -86,6 +92,7 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : exit_bad_input;
   }
   try {
+    if (threads > 0) edwards::set_thread_count(threads);
     return action ? action() : exit_bad_input;
   } catch (const edwards::numerical_failure& e) {
     fmt::print(stderr, "edwards: error: {}\n", e.what());
