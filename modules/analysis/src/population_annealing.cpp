@@ -82,7 +82,8 @@ std::size_t distinct(std::vector<std::uint64_t> ids) {
 }
 
 std::uint64_t replica_seed(std::uint64_t seed, std::uint64_t level_index, std::uint64_t replica) {
-  return splitmix64(splitmix64(splitmix64(seed) ^ level_index) ^ replica);
+  // 53 bits: seeds are stored exactly as doubles in checkpoints (archive::put_integers).
+  return splitmix64(splitmix64(splitmix64(seed) ^ level_index) ^ replica) & ((std::uint64_t{1} << 53) - 1);
 }
 
 double resampling_uniform(std::uint64_t seed, std::uint64_t level_index) {

@@ -87,7 +87,7 @@ namespace population {
 [[nodiscard]] std::vector<std::size_t> systematic_resample(std::span<const double> log_w, double u);
 // Number of distinct values.
 [[nodiscard]] std::size_t distinct(std::vector<std::uint64_t> ids);
-// A seed for replica r at level index k, well mixed from the run's seed (splitmix64).
+// A seed for replica r at level index k, well mixed from the run's seed (splitmix64), < 2^53.
 [[nodiscard]] std::uint64_t replica_seed(std::uint64_t seed, std::uint64_t level_index, std::uint64_t replica);
 // The uniform of the resampling at level index k.
 [[nodiscard]] double resampling_uniform(std::uint64_t seed, std::uint64_t level_index);

@@ -80,6 +80,12 @@ class auxiliary_langevin {
   void step();
   // Redraws all velocities from Maxwell at theta (stream rng_stream::velocities, keyed by `key`).
   void draw_velocities(std::uint64_t key = 0);
+  // A new noise seed from the next step on: copies of one sampler (the replicas of a population
+  // after resampling) then follow independent noise. Nothing else changes.
+  void reseed(std::uint64_t seed) {
+    p_.seed = seed;
+    rng_ = counter_rng(seed);
+  }
   // Recomputes forces for the current positions (after the state was edited from outside).
   void compute_forces();
 

@@ -62,7 +62,7 @@ struct anneal_run {
   [[nodiscard]] const sampler& active() const { return at == phase::paths && current ? *current : *trunk; }
 };
 
-// anneal_plan.cpp. The routes and their recorders (no samplers yet); t_dyn: the path-1 endpoint.
+// plan.cpp. The routes and their recorders (no samplers yet); t_dyn: the path-1 endpoint.
 anneal_run make_run(const anneal_parameters& p, double t_dyn);
 
 // The stage lists, built once per invocation: they hold references to the run's recorders.
@@ -78,7 +78,7 @@ auxiliary_field make_field(const anneal_parameters& p);
 // path1_replica: seed + 2).
 sampler route_start(const anneal_run& run, const anneal_parameters& p, std::size_t k);
 
-// anneal_checkpoint.cpp. The parameters a restart must repeat (t_dyn: the endpoint used).
+// checkpoint.cpp. The parameters a restart must repeat (t_dyn: the endpoint used).
 restart_parameters restart_key(const anneal_parameters& p, double t_dyn);
 // The run into the checkpoint: the active sampler as its state (what read_checkpoint validates),
 // every sampler, series, the position and the output's frame names under "anneal.*".
@@ -86,11 +86,11 @@ void save_run(const anneal_run& run, io::checkpoint& c);
 // Into `run` as made by the run's constructor (routes and recorders, no samplers yet).
 void restore_run(anneal_run& run, const io::checkpoint& c, const auxiliary_field& field);
 
-// anneal_results.cpp: the summary from the finished routes (all of them, or those finished
+// results.cpp: the summary from the finished routes (all of them, or those finished
 // before a stop) and the recorded series.
 void summarize(const anneal_run& run, const anneal_parameters& p, const shear_reference& reference, anneal_summary& sum);
 
-// anneal_output.cpp. Results as attributes under /results, the endpoint table /results/endpoints,
+// output.cpp. Results as attributes under /results, the endpoint table /results/endpoints,
 // the shear energy series "shear_energy"; frame_names lists the frames in order (attribute
 // /results frames).
 void write_results(io::trajectory_writer& out, const anneal_summary& sum, const std::vector<std::string>& frame_names);

@@ -1,7 +1,7 @@
 // The Edwards-temperature experiment: trunk A -> B, paths from B, second route, quench, report.
 // The run is a sequence of phases over one state (anneal_detail::anneal_run) that a checkpoint
-// saves between any two steps: anneal_plan.cpp builds the routes and stages,
-// anneal_checkpoint.cpp saves and restores, anneal_results.cpp makes the summary.
+// saves between any two steps: plan.cpp builds the routes and stages,
+// checkpoint.cpp saves and restores, results.cpp makes the summary.
 #include "edwards/protocols/anneal.hpp"
 
 #include <cmath>
@@ -9,7 +9,7 @@
 #include <fmt/core.h>
 #include <spdlog/spdlog.h>
 
-#include "anneal_detail.hpp"
+#include "detail.hpp"
 #include "edwards/protocols/run_output.hpp"
 
 namespace edwards {

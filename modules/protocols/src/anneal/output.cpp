@@ -1,7 +1,7 @@
 // Writing the anneal experiment's results: attributes, the endpoint table, the shear distribution.
 #include <Eigen/Core>
 
-#include "anneal_detail.hpp"
+#include "detail.hpp"
 
 namespace edwards::anneal_detail {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "anneal_detail.hpp"
+#include "detail.hpp"
 
 namespace edwards::anneal_detail {
 

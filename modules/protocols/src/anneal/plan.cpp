@@ -5,7 +5,7 @@
 
 #include <fmt/core.h>
 
-#include "anneal_detail.hpp"
+#include "detail.hpp"
 
 namespace edwards::anneal_detail {
 

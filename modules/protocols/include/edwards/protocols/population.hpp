@@ -1,0 +1,164 @@
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "edwards/analysis/population_annealing.hpp"
+#include "edwards/analysis/statistics.hpp"
+#include "edwards/analysis/thermodynamics.hpp"
+#include "edwards/io/run_metadata.hpp"
+#include "edwards/io/snapshot.hpp"
+#include "edwards/protocols/anneal.hpp"
+#include "edwards/protocols/numerical_health.hpp"
+#include "edwards/protocols/run_control.hpp"
+
+namespace edwards {
+
+// Edwards' measure by population annealing of the auxiliary model (PHYSICS.md section 6; the
+// paper's Fig. 3 done with a population instead of one trajectory).
+//
+// The model exp(-E/T* - E_block/T_aux) is sampled by auxiliary_langevin at the sheared packing's
+// volume (its cell, frozen). A population of R replicas (population_annealer, analysis module)
+// goes through the schedule; at every level it is reweighted, resampled and relaxed.
+//
+// Starts. "random": every replica from its own random configuration (random sequential addition
+// in the cell with overlaps allowed up to 0.45 of the smaller radius: it knows nothing of the
+// shear), melted at T* = T_aux = t_melt (the paper's "T*, T_aux ~ infinity"), then brought to A.
+// "shear": every replica from the sheared state read from the input (the last frame of the fdt
+// run), with its own noise, entering at A directly, as the single-trajectory `anneal` does. The
+// two starts share everything from A on; "both" runs both, the ergodicity test: their
+// distributions of E, E_block, pressure and coordination are compared at A, B and every endpoint.
+//
+// Schedule from A (both starts): hold A (equilibrate_steps), A -> B geometric in both
+// temperatures, hold B; then the population is copied into one branch per endpoint T*_k: B ->
+// (T*_k, t_aux_end) geometric, a hold there, and a per-replica quench at T* = T_aux =
+// quench_temperature (damped descent of E + E_block to the nearest blocked state, where
+// E_block ~ 0; not reweighted: it is a map from the sampled states to blocked ones, as in the
+// paper). Endpoints: `curve_points` values T_dyn x curve_span^u, u evenly in [-1, 1] (the
+// E_blocked(T*) curve), plus the paper's path 2 (T_dyn / path2_factor) and path 3 (T* held at
+// T*_B) when paper_paths is on; path 1 (T* -> T_dyn) is the curve's centre.
+//
+// Reweighting below the freeze-out. E_block relaxes by slow soft modes and stops following
+// equipartition ((3N/2) T_aux) near T_aux ~ 1e-9 (measured with `anneal`, docs/tutorial.md);
+// below that its replica-to-replica differences are frozen-in, not thermal, and exp(-Delta
+// beta_aux E_block) with beta_aux ~ 1e10 would hand the whole population to one replica. In the
+// blocked limit the T_aux factor of every blocked state's weight is the same, T_aux^(3N/2)
+// (Gaussian width of exp(-E_block / T_aux) around it; the remaining 1 / |det K| does not depend
+// on T_aux), so it carries no information on the relative weights: the reweighting treats T_aux
+// below t_aux_reweight as t_aux_reweight, i.e. keeps exp(-Delta beta* E) alone. The population's
+// effective size and families (recorded per level) show whether this holds.
+//
+// Results. At every measured point, per replica: E, E_block, pressure, coordination, blocked
+// (every grain's |F_a| <= blocked_tolerance x mean contact force), family. Means and variances
+// with errors from the bootstrap over families (replicas of one family are correlated). The
+// curve <E>_blocked(T*) is checked against d<E>/d ln T* = Var(E)/T* at every T*
+// (check_fluctuations), and T_Edw is the T* where it crosses <E> during shear (interpolation
+// in ln T*), with a bootstrap error over families; with both starts, the two T_Edw are
+// combined and their difference reported.
+//
+// Checkpoints at level boundaries (every control.checkpoint_* and on signals / stop_after_steps,
+// steps counted as replica-steps): the start and branch under way, the population (every
+// replica's sampler, families, level records, position), the population at B and every
+// measurement so far. A restart continues bit for bit. Output <output>.part while running,
+// published at every checkpoint.
+struct population_parameters {
+  std::string start = "both";                 // random, shear or both
+  double t_melt = 1e-3;                       // random start: T* = T_aux while melting
+  double t_star_a = 3.4e-2, t_aux_a = 3e-8;   // A
+  double t_star_b = 3.4e-4, t_aux_b = 3e-10;  // B
+  double t_aux_end = 3e-11;                   // end of every branch's T_aux ramp
+  // Below this T_aux the reweighting leaves E_block out (treats T_aux as this value): see above.
+  double t_aux_reweight = 1e-9;
+  double quench_temperature = 1e-14;
+  double t_dyn = 0.0;                         // centre of the curve; 0: from the shear reference
+  std::size_t curve_points = 7;
+  double curve_span = 30.0;
+  bool paper_paths = true;
+  double path2_factor = 8.2;
+
+  std::size_t replicas = 64;
+  std::uint64_t steps_per_level = 500;
+  std::uint64_t melt_steps = 20'000, melt_to_a_steps = 20'000;
+  std::uint64_t equilibrate_steps = 40'000, a_to_b_steps = 60'000, hold_b_steps = 5'000;
+  std::uint64_t path_steps = 30'000, hold_end_steps = 5'000, quench_steps = 20'000;
+
+  double dt = 0.2, gamma = 0.02, quench_gamma = 0.0, dt_safety = 1.0;
+  std::uint64_t seed = 1;
+  double shear_modulus = 1.0, poisson_ratio = 0.2;
+  double blocked_tolerance = 1e-3;
+  std::size_t reference_batches = 10;
+  double reference_skip = 0.0;
+  int bootstrap_resamples = 400;
+
+  std::string output = "population.h5";
+  std::string checkpoint;             // "": <output> with .ckpt.h5
+  run_control::options control{};
+  health_limits health{};
+
+  void validate() const;  // std::invalid_argument naming the field, the value and the range
+};
+
+// The columns of a measurement: one row per replica.
+enum population_column : int { col_energy = 0, col_e_block, col_pressure, col_coordination, col_blocked, col_family,
+                               col_energy_before_quench, population_columns };
+
+// One measured point of one start.
+struct population_point {
+  std::string name;          // A_mid, A, B, or the endpoint's name
+  double t_star = 0.0, t_aux = 0.0;
+  Eigen::MatrixXd samples;   // replicas x population_columns
+  block_moments energy, e_block, pressure, coordination;
+  double blocked_fraction = 0.0;
+  std::size_t families = 0;
+};
+
+struct population_branch_diagnostics {
+  std::string name;
+  double ln_z = 0.0;                    // ln Z(end) - ln Z(first level of the start)
+  double effective_size_min = 0.0;      // over the branch's levels
+  std::size_t families_min = 0;
+};
+
+struct population_start_result {
+  std::string start;
+  bool finished = false;
+  std::vector<population_point> points;             // A_mid, A, B, then the endpoints in plan order
+  std::vector<population_branch_diagnostics> branches;  // "trunk" first
+  std::vector<population_level> trunk_levels;
+  std::vector<std::size_t> curve;                   // indices into points of the curve, by T*
+  std::vector<fluctuation_check> checks;            // over the curve
+  crossing edwards_crossing;
+  estimate t_edw, t_edw_over_t_dyn;
+  [[nodiscard]] const population_point* point(const std::string& name) const;
+};
+
+struct population_comparison {
+  std::string point, quantity;
+  estimate random, shear;
+  comparison z;
+};
+
+struct population_summary {
+  population_parameters parameters;
+  shear_reference reference;
+  estimate t_dyn;
+  std::size_t grains = 0;
+  std::vector<population_start_result> starts;
+  std::vector<population_comparison> ergodicity;     // with both starts
+  estimate t_edw, t_edw_over_t_dyn;                  // combined over the finished starts
+  bool t_edw_found = false;
+  std::string t_edw_note;
+  std::uint64_t replica_steps = 0;
+  double seconds = 0.0;
+  bool interrupted = false;
+};
+
+population_summary run_population(const io::loaded_packing& start, const shear_reference& reference,
+                                  const population_parameters& p, io::run_metadata meta);
+// Continues a checkpointed run bit for bit; the parameters that shape it must be the original's.
+population_summary resume_population(const std::string& checkpoint, const shear_reference& reference,
+                                     const population_parameters& p, io::run_metadata meta);
+
+std::string format_summary(const population_summary& s);
+
+}  // namespace edwards

@@ -1,0 +1,90 @@
+// Measurements of a population: per-replica rows, moments over families, quench to blocked
+// states, and the diagnostics of a branch's levels.
+#include <algorithm>
+
+#include "detail.hpp"
+#include "edwards/core/parallel.hpp"
+#include "edwards/ensembles/blocked_state.hpp"
+
+namespace edwards::population_detail {
+
+Eigen::MatrixXd measure_rows(const std::vector<sampler>& states, const std::vector<std::uint64_t>& families,
+                             const std::vector<sampler>& before, double blocked_tolerance) {
+  const auto n = static_cast<Eigen::Index>(states.size());
+  Eigen::MatrixXd rows(n, population_columns);
+  parallel_for(states.size(), [&](std::size_t r) {
+    const auto& d = states[r];
+    const auto rep = report_blocked_state(d.field());
+    const auto i = static_cast<Eigen::Index>(r);
+    rows(i, col_energy) = d.energy();
+    rows(i, col_e_block) = d.e_block();
+    // The configuration's pressure: the contact virial alone (the sampler's velocities are at its
+    // own temperature theta, not a granular temperature).
+    rows(i, col_pressure) = d.totals().virial.trace() / (3.0 * d.box().volume());
+    rows(i, col_coordination) = rep.mean_coordination;
+    rows(i, col_blocked) = rep.contacts > 0 && rep.max_force_ratio <= blocked_tolerance ? 1.0 : 0.0;
+    rows(i, col_family) = static_cast<double>(families[r]);
+    rows(i, col_energy_before_quench) = before[r].energy();
+  });
+  return rows;
+}
+
+population_point make_point(std::string name, double t_star, double t_aux, Eigen::MatrixXd samples,
+                            const population_parameters& p) {
+  population_point pt;
+  pt.name = std::move(name);
+  pt.t_star = t_star;
+  pt.t_aux = t_aux;
+  const auto n = static_cast<std::size_t>(samples.rows());
+  std::vector<std::size_t> family(n);
+  for (std::size_t r = 0; r < n; ++r) family[r] = static_cast<std::size_t>(samples(static_cast<Eigen::Index>(r), col_family));
+  auto column = [&](int c) {
+    std::vector<double> v(n);
+    for (std::size_t r = 0; r < n; ++r) v[r] = samples(static_cast<Eigen::Index>(r), c);
+    return v;
+  };
+  // One bootstrap seed per quantity, fixed: the errors are reproducible.
+  pt.energy = moments_over_blocks(column(col_energy), family, p.bootstrap_resamples, p.seed + 11);
+  pt.e_block = moments_over_blocks(column(col_e_block), family, p.bootstrap_resamples, p.seed + 12);
+  pt.pressure = moments_over_blocks(column(col_pressure), family, p.bootstrap_resamples, p.seed + 13);
+  pt.coordination = moments_over_blocks(column(col_coordination), family, p.bootstrap_resamples, p.seed + 14);
+  pt.blocked_fraction = samples.col(col_blocked).mean();
+  pt.families = pt.energy.blocks;
+  pt.samples = std::move(samples);
+  return pt;
+}
+
+population_point measure_population(const annealer& pop, const std::string& name, const population_parameters& p) {
+  const auto& last = pop.levels().back().point;
+  return make_point(name, last.at("T_star"), last.at("T_aux"),
+                    measure_rows(pop.replicas(), pop.families(), pop.replicas(), p.blocked_tolerance), p);
+}
+
+population_point measure_quenched(const annealer& pop, const std::string& name, const population_parameters& p) {
+  std::vector<sampler> quenched = pop.replicas();
+  const std::vector<stage_t> quench{make_quench(p)};
+  parallel_for(quenched.size(), [&](std::size_t r) {
+    annealing_scheduler<sampler> s;
+    s.run(quenched[r], quench);
+  });
+  const auto& last = pop.levels().back().point;
+  return make_point(name, last.at("T_star"), last.at("T_aux"),
+                    measure_rows(quenched, pop.families(), pop.replicas(), p.blocked_tolerance), p);
+}
+
+population_branch_diagnostics diagnose(const std::string& name, const std::vector<population_level>& levels,
+                                       std::size_t from_level) {
+  population_branch_diagnostics d;
+  d.name = name;
+  d.effective_size_min = 1e300;
+  d.families_min = static_cast<std::size_t>(-1);
+  for (std::size_t k = from_level; k < levels.size(); ++k) {
+    d.effective_size_min = std::min(d.effective_size_min, levels[k].effective_size);
+    d.families_min = std::min(d.families_min, levels[k].families);
+  }
+  if (from_level >= levels.size()) d.effective_size_min = 0.0, d.families_min = 0;
+  d.ln_z = levels.empty() ? 0.0 : levels.back().ln_z;
+  return d;
+}
+
+}  // namespace edwards::population_detail

@@ -1,0 +1,200 @@
+// Writing the population experiment's results: HDF5 attributes and tables under /results, and
+// summary.json beside the output (schema: docs/reference/summary.md).
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include "detail.hpp"
+#include "edwards/protocols/run_output.hpp"
+
+namespace edwards::population_detail {
+
+namespace {
+
+using json = nlohmann::json;
+
+// NaN (an error that cannot be given) as null: JSON has no NaN.
+json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json value_error(const estimate& e) { return {{"value", number(e.value)}, {"error", number(e.error)}}; }
+
+Eigen::MatrixXd levels_table(const std::vector<population_level>& levels) {
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(levels.size()), 6);
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    const auto& l = levels[k];
+    m.row(static_cast<Eigen::Index>(k)) << double(l.index), l.point.at("T_star"), l.point.at("T_aux"), l.ln_z,
+        l.effective_size, double(l.families);
+  }
+  return m;
+}
+
+// Paper units: lengths in R1 + R2 (the mean diameter), docs/units.md. Energies and T* scale as
+// length^3, T_aux (a force squared) as length^4, pressures not at all.
+struct paper_units {
+  double length = 1.0;
+  [[nodiscard]] double energy(double e) const { return e / (length * length * length); }
+  [[nodiscard]] double t_aux(double t) const { return t / (length * length * length * length); }
+};
+
+}  // namespace
+
+std::string summary_json_path(const std::string& output) {
+  const std::string ext = ".h5";
+  std::string base = output;
+  if (base.size() > ext.size() && base.compare(base.size() - ext.size(), ext.size(), ext) == 0)
+    base.resize(base.size() - ext.size());
+  return base + ".summary.json";
+}
+
+void write_results(io::trajectory_writer& out, const population_summary& s) {
+  out.set_attribute("/results", "T_dyn", s.t_dyn.value);
+  out.set_attribute("/results", "T_dyn_error", s.t_dyn.error);
+  out.set_attribute("/results", "energy_shear", s.reference.energy_mean.value);
+  out.set_attribute("/results", "energy_shear_error", s.reference.energy_mean.error);
+  out.set_attribute("/results", "T_Edw_found", static_cast<std::int64_t>(s.t_edw_found));
+  out.set_attribute("/results", "T_Edw", s.t_edw.value);
+  out.set_attribute("/results", "T_Edw_error", s.t_edw.error);
+  out.set_attribute("/results", "T_Edw_over_T_dyn", s.t_edw_over_t_dyn.value);
+  out.set_attribute("/results", "T_Edw_over_T_dyn_error", s.t_edw_over_t_dyn.error);
+  out.set_attribute("/results", "T_Edw_note", s.t_edw_note);
+  out.set_attribute("/results", "interrupted", static_cast<std::int64_t>(s.interrupted));
+  out.set_attribute("/results", "replica_steps", static_cast<std::int64_t>(s.replica_steps));
+  out.set_attribute("/results", "columns",
+                    std::string("E,E_block,pressure,coordination,blocked,family,E_before_quench"));
+  for (const auto& r : s.starts) {
+    const std::string g = "/results/" + r.start;
+    out.write_dataset(g + "/levels", levels_table(r.trunk_levels),
+                      {{"columns", std::string("index,T_star,T_aux,ln_Z,effective_size,families")}});
+    for (const auto& pt : r.points) {
+      const std::string pg = g + "/" + pt.name;
+      out.write_dataset(pg + "/samples", pt.samples);
+      out.set_attribute(pg, "T_star", pt.t_star);
+      out.set_attribute(pg, "T_aux", pt.t_aux);
+      out.set_attribute(pg, "E", pt.energy.mean.value);
+      out.set_attribute(pg, "E_error", pt.energy.mean.error);
+      out.set_attribute(pg, "E_variance", pt.energy.variance.value);
+      out.set_attribute(pg, "E_variance_error", pt.energy.variance.error);
+      out.set_attribute(pg, "blocked_fraction", pt.blocked_fraction);
+      out.set_attribute(pg, "families", static_cast<std::int64_t>(pt.families));
+    }
+    for (const auto& b : r.branches) {
+      const std::string bg = g + "/branches/" + b.name;
+      out.set_attribute(bg, "ln_Z", b.ln_z);
+      out.set_attribute(bg, "effective_size_min", b.effective_size_min);
+      out.set_attribute(bg, "families_min", static_cast<std::int64_t>(b.families_min));
+    }
+    out.set_attribute(g, "T_Edw_found", static_cast<std::int64_t>(r.edwards_crossing.found));
+    out.set_attribute(g, "T_Edw", r.t_edw.value);
+    out.set_attribute(g, "T_Edw_error", r.t_edw.error);
+    out.set_attribute(g, "T_Edw_note", r.edwards_crossing.note);
+  }
+}
+
+void write_summary_json(const std::string& path, const population_summary& s, const io::run_metadata& meta) {
+  const auto& p = s.parameters;
+  paper_units pu;
+  if (const auto* v = meta.find("length_unit_paper"); v && std::holds_alternative<double>(*v)) pu.length = std::get<double>(*v);
+  json j;
+  j["schema"] = "edwards.summary/1";
+  j["subcommand"] = "population";
+  j["code_version"] = meta.code_version;
+  j["seed"] = p.seed;
+  j["command_line"] = meta.command_line;
+  j["units"] = {{"system", "reduced: G = 1, rho = 1, length R_u = large radius"},
+                {"length_unit_m", meta.units.length_m},
+                {"paper_length_in_R_u", pu.length},
+                {"paper_conversion",
+                 "paper units take the mean diameter R1 + R2 as length: E and T* divide by L^3, T_aux by L^4"}};
+  json params;
+  for (const auto& [name, value] : meta.parameters) std::visit([&](const auto& v) { params[name] = v; }, value);
+  j["parameters"] = params;
+  j["t_dyn"] = value_error(s.t_dyn);
+  j["energy_shear"] = value_error(s.reference.energy_mean);
+  j["energy_shear_paper_units"] = value_error({pu.energy(s.reference.energy_mean.value), pu.energy(s.reference.energy_mean.error)});
+  j["t_edw"] = value_error(s.t_edw);
+  j["t_edw_paper_units"] = value_error({pu.energy(s.t_edw.value), pu.energy(s.t_edw.error)});
+  j["t_edw_over_t_dyn"] = value_error(s.t_edw_over_t_dyn);
+  j["t_edw_found"] = s.t_edw_found;
+  j["t_edw_note"] = s.t_edw_note;
+  double ess_min = 1e300;
+  std::size_t families_min = static_cast<std::size_t>(-1);
+  json starts = json::array();
+  for (const auto& r : s.starts) {
+    json js;
+    js["start"] = r.start;
+    js["finished"] = r.finished;
+    json curve = json::array();
+    for (std::size_t k = 0; k < r.curve.size(); ++k) {
+      const auto& pt = r.points[r.curve[k]];
+      json c = {{"t_star", pt.t_star},
+                {"t_star_paper_units", pu.energy(pt.t_star)},
+                {"mean", number(pt.energy.mean.value)},
+                {"error", number(pt.energy.mean.error)},
+                {"variance", number(pt.energy.variance.value)},
+                {"variance_error", number(pt.energy.variance.error)},
+                {"blocked_fraction", pt.blocked_fraction},
+                {"families", pt.families}};
+      if (k < r.checks.size()) {
+        c["fluctuation_ratio"] = number(r.checks[k].ratio.value);
+        c["fluctuation_ratio_error"] = number(r.checks[k].ratio.error);
+        c["fluctuation_consistent"] = r.checks[k].consistent;
+      }
+      curve.push_back(c);
+    }
+    js["e_blocked_curve"] = curve;
+    json points = json::array();
+    for (const auto& pt : r.points)
+      points.push_back({{"name", pt.name},
+                        {"t_star", pt.t_star},
+                        {"t_aux", pt.t_aux},
+                        {"t_aux_paper_units", pu.t_aux(pt.t_aux)},
+                        {"energy", value_error(pt.energy.mean)},
+                        {"energy_variance", value_error(pt.energy.variance)},
+                        {"e_block", value_error(pt.e_block.mean)},
+                        {"pressure", value_error(pt.pressure.mean)},
+                        {"coordination", value_error(pt.coordination.mean)},
+                        {"blocked_fraction", pt.blocked_fraction},
+                        {"families", pt.families}});
+    js["points"] = points;
+    json branches = json::array();
+    for (const auto& b : r.branches) {
+      branches.push_back({{"name", b.name}, {"ln_z", b.ln_z}, {"effective_size_min", b.effective_size_min},
+                          {"families_min", b.families_min}});
+      ess_min = std::min(ess_min, b.effective_size_min);
+      families_min = std::min(families_min, b.families_min);
+    }
+    js["branches"] = branches;
+    js["t_edw"] = value_error(r.t_edw);
+    js["t_edw_found"] = r.edwards_crossing.found;
+    js["t_edw_note"] = r.edwards_crossing.note;
+    starts.push_back(js);
+  }
+  j["starts"] = starts;
+  if (!s.starts.empty()) {
+    j["e_blocked_curve"] = starts.front()["e_blocked_curve"];
+  }
+  j["population"] = {{"replicas", p.replicas},
+                     {"steps_per_level", p.steps_per_level},
+                     {"effective_size_min", ess_min < 1e300 ? json(ess_min) : json(nullptr)},
+                     {"families_min", families_min != static_cast<std::size_t>(-1) ? json(families_min) : json(nullptr)}};
+  json ergo = json::array();
+  for (const auto& c : s.ergodicity)
+    ergo.push_back({{"point", c.point}, {"quantity", c.quantity}, {"random", value_error(c.random)},
+                    {"shear", value_error(c.shear)}, {"z", number(c.z.z)}, {"agree_2_sigma", c.z.agree}});
+  j["ergodicity"] = ergo;
+  j["replica_steps"] = s.replica_steps;
+  j["seconds"] = s.seconds;
+  j["interrupted"] = s.interrupted;
+  // Atomic: a reader never sees half a file.
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    f << j.dump(2) << '\n';
+    if (!f) throw std::runtime_error("population: cannot write " + tmp);
+  }
+  publish_rename(tmp, path);
+}
+
+}  // namespace edwards::population_detail

@@ -1,0 +1,162 @@
+// The population experiment's plan: starts, endpoints, stages, and the initial replicas.
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/core.h>
+
+#include "detail.hpp"
+#include "edwards/core/rng.hpp"
+
+namespace edwards::population_detail {
+
+namespace {
+
+stage_t make_stage(std::string name, std::uint64_t duration, schedule t_star, schedule t_aux) {
+  stage_t st;
+  st.name = std::move(name);
+  st.duration = duration;
+  st.parameters.emplace("T_star", std::move(t_star));
+  st.parameters.emplace("T_aux", std::move(t_aux));
+  return st;
+}
+
+schedule ramp(double from, double to, std::uint64_t duration) {
+  if (from == to) return constant_schedule(from);
+  return geometric_schedule(from, to, static_cast<double>(duration));
+}
+
+}  // namespace
+
+std::vector<endpoint_plan> make_endpoints(const population_parameters& p, double t_dyn) {
+  std::vector<endpoint_plan> e;
+  for (std::size_t k = 0; k < p.curve_points; ++k) {
+    const double u = -1.0 + 2.0 * static_cast<double>(k) / static_cast<double>(p.curve_points - 1);
+    e.push_back({fmt::format("curve{}", k + 1), fmt::format("T* -> T_dyn x {:g}^{:+.2f}", p.curve_span, u),
+                 t_dyn * std::pow(p.curve_span, u), true});
+  }
+  if (p.paper_paths) {
+    e.push_back({"path2", fmt::format("T* -> T_dyn / {:g} (paper path 2)", p.path2_factor), t_dyn / p.path2_factor, false});
+    e.push_back({"path3", "T* held at T*_B (paper path 3)", p.t_star_b, false});
+  }
+  return e;
+}
+
+std::vector<std::string> make_starts(const population_parameters& p) {
+  if (p.start == "both") return {"random", "shear"};
+  return {p.start};
+}
+
+trunk_plan make_trunk(const population_parameters& p, const std::string& start) {
+  trunk_plan t;
+  if (start == "random") {
+    t.stages.push_back(make_stage("melt", p.melt_steps, constant_schedule(p.t_melt), constant_schedule(p.t_melt)));
+    t.stages.push_back(make_stage("melt_to_A", p.melt_to_a_steps, ramp(p.t_melt, p.t_star_a, p.melt_to_a_steps),
+                                  ramp(p.t_melt, p.t_aux_a, p.melt_to_a_steps)));
+  }
+  t.hold_a = t.stages.size();
+  t.stages.push_back(make_stage("hold_A", p.equilibrate_steps, constant_schedule(p.t_star_a), constant_schedule(p.t_aux_a)));
+  t.stages.push_back(make_stage("A_to_B", p.a_to_b_steps, ramp(p.t_star_a, p.t_star_b, p.a_to_b_steps),
+                                ramp(p.t_aux_a, p.t_aux_b, p.a_to_b_steps)));
+  t.stages.push_back(make_stage("hold_B", p.hold_b_steps, constant_schedule(p.t_star_b), constant_schedule(p.t_aux_b)));
+  return t;
+}
+
+std::vector<stage_t> make_branch(const population_parameters& p, const endpoint_plan& e) {
+  return {make_stage("B_to_" + e.name, p.path_steps, ramp(p.t_star_b, e.t_star, p.path_steps),
+                     ramp(p.t_aux_b, p.t_aux_end, p.path_steps)),
+          make_stage("hold_" + e.name, p.hold_end_steps, constant_schedule(e.t_star), constant_schedule(p.t_aux_end))};
+}
+
+stage_t make_quench(const population_parameters& p) {
+  auto st = make_stage("quench", p.quench_steps, constant_schedule(p.quench_temperature),
+                       constant_schedule(p.quench_temperature));
+  st.parameters.emplace("gamma", constant_schedule(p.quench_gamma > 0.0 ? p.quench_gamma : p.gamma));
+  return st;
+}
+
+std::uint64_t steps_of(const std::vector<stage_t>& stages) {
+  std::uint64_t n = 0;
+  for (const auto& s : stages) n += s.duration;
+  return n;
+}
+
+std::uint64_t total_replica_steps(const population_parameters& p, std::size_t endpoints) {
+  std::uint64_t per_replica = 0;
+  for (const auto& start : make_starts(p))
+    per_replica += steps_of(make_trunk(p, start).stages) + endpoints * (p.path_steps + p.hold_end_steps);
+  return per_replica * p.replicas;
+}
+
+auxiliary_field make_field(const population_parameters& p) {
+  auto field = auxiliary_field::from_material(p.shear_modulus, p.poisson_ratio);
+  field.set_unbalanced_tolerance(p.blocked_tolerance);
+  return field;
+}
+
+particle_state random_configuration(const particle_state& grains, const lees_edwards_box& box, std::uint64_t seed) {
+  // Overlaps up to 0.45 of the smaller radius: random positions (a Poisson gas) would put some
+  // pairs on top of each other, where the contact normal is undefined and Hertz forces diverge;
+  // this cap keeps every pair separable and inside the health check's overlap bound (0.5 of the
+  // smaller radius), while random sequential addition still succeeds at the packings' fractions
+  // (the hard cores fill 0.64 x 0.77^3 ~ 0.29 of the volume, below its jamming limit 0.38).
+  particle_state s = grains;
+  const counter_rng rng(seed);
+  std::uint64_t draw = 0;
+  const double l = box.length();
+  for (Eigen::Index i = 0; i < s.n(); ++i) {
+    for (int attempt = 0;; ++attempt) {
+      if (attempt > 1'000'000)
+        throw std::invalid_argument("population: cannot place a random configuration at this packing fraction");
+      const auto u = rng.uniform4(draw++, static_cast<std::uint64_t>(i), rng_stream::packing);
+      const vec3 x(u.u[0] * l, u.u[1] * l, u.u[2] * l);
+      bool free = true;
+      for (Eigen::Index j = 0; j < i && free; ++j)
+        free = box.minimum_image(vec3(x - s.x.col(j))).norm() >
+               s.radius[i] + s.radius[j] - 0.45 * std::min(s.radius[i], s.radius[j]);
+      if (free) {
+        s.x.col(i) = x;
+        break;
+      }
+    }
+  }
+  s.v.setZero();
+  s.w.setZero();
+  s.f.setZero();
+  s.torque.setZero();
+  s.image.setZero();
+  return s;
+}
+
+std::vector<sampler> make_replicas(const population_parameters& p, const std::string& start,
+                                   const io::loaded_packing& packing) {
+  const auto trunk = make_trunk(p, start);
+  const auto first = annealer::level_point(trunk.stages.front(), 0);
+  std::vector<sampler> reps;
+  reps.reserve(p.replicas);
+  // Seeds: the start's own block of the seed space, so the two starts never share noise.
+  const std::uint64_t base = population::replica_seed(p.seed, start == "random" ? 1 : 2, 0);
+  for (std::size_t r = 0; r < p.replicas; ++r) {
+    auxiliary_langevin_parameters lp;
+    lp.t_star = first.at("T_star");
+    lp.t_aux = first.at("T_aux");
+    lp.dt = p.dt;
+    lp.gamma = p.gamma;
+    lp.dt_safety = p.dt_safety;
+    lp.seed = population::replica_seed(base, 0, r);
+    particle_state s = start == "random" ? random_configuration(packing.state, packing.box, lp.seed) : packing.state;
+    reps.emplace_back(std::move(s), packing.box, make_field(p), lp);
+    reps.back().set_clock(0, 0.0);
+    reps.back().draw_velocities(lp.seed);
+  }
+  return reps;
+}
+
+log_density_fn make_log_density(const population_parameters& p) {
+  const double floor = p.t_aux_reweight;
+  return [floor](const sampler& d, const parameter_point& at) {
+    return -d.energy() / at.at("T_star") - d.e_block() / std::max(at.at("T_aux"), floor);
+  };
+}
+
+}  // namespace edwards::population_detail
