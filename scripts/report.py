@@ -13,6 +13,8 @@ import sys
 import h5py
 import numpy as np
 
+from report_population import population_html, population_rows, population_sections
+
 PAPER = {
     "T_dyn_frictionless": "2.8e-5 (both species, both f)",
     "T_dyn_frictional": "1.2e-4 (both species)",
@@ -189,9 +191,10 @@ def main(out):
     rows += fdt_rows(os.path.join(out, "fdt_frictional.h5"), "frictional (mu = 0.3)", PAPER["T_dyn_frictional"])
     rows += anneal_rows(os.path.join(out, "anneal.h5"))
     paths = anneal_paths(os.path.join(out, "anneal.h5"))
+    rows += population_rows(out)
 
     figures = sorted(f for f in os.listdir(out) if f.endswith(".png"))
-    files = ["packing.h5", "fdt_frictionless.h5", "fdt_frictional.h5", "anneal.h5"]
+    files = ["packing.h5", "fdt_frictionless.h5", "fdt_frictional.h5", "anneal.h5", "population.h5"]
     version = attrs(os.path.join(out, "packing.h5"), "").get("code_version", timings.get("code_version", "?"))
 
     md = ["# Makse & Kurchan (2002) reproduced by edwards", "",
@@ -207,6 +210,7 @@ def main(out):
                "Blocked: every grain's unbalanced force below the tolerance times the mean contact force.", "",
                "| " + " | ".join(PATH_HEAD) + " |", "|" + " --- |" * len(PATH_HEAD)]
         md += ["| " + " | ".join(row) + " |" for row in paths]
+    md += population_sections(out)
     md += ["", "## Time per stage", "", "| stage | seconds |", "| --- | --- |"]
     md += [f"| {s['stage']} | {s['seconds']:.1f} |" for s in timings.get("stages", [])]
     md += ["", "## Parameters", ""]
@@ -228,6 +232,7 @@ def main(out):
               + "</tr>"]
         h += ["<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>" for row in paths]
         h += ["</table>"]
+    h += population_html(out)
     h += ["<h2>Time per stage</h2><table>"]
     h += [f"<tr><td>{html.escape(s['stage'])}</td><td>{s['seconds']:.1f} s</td></tr>" for s in timings.get("stages", [])]
     h += ["</table><h2>Parameters</h2><ul>"]

@@ -30,11 +30,19 @@ struct stage_plan {
   int origins, lags;
   double window, transient;
   std::string anneal_scale;
+  std::vector<std::string> population;  // options of the population stage
 };
 
 stage_plan plan(bool quick) {
-  if (quick) return {6, 50, 0.3, 0.2, "0.15"};
-  return {30, 100, 1.0, 1.0, "1"};
+  // Population: R >= 64 in the full run (issue 10), lengths sized for about 12 minutes of 2 cores;
+  // quick: a smoke run of the whole pipeline (8 replicas, every stage a few levels).
+  if (quick)
+    return {6, 50, 0.3, 0.2, "0.15",
+            {"--replicas", "8", "--scale", "0.05", "--curve-points", "6", "--no-paper-paths", "--bootstrap", "100"}};
+  return {30, 100, 1.0, 1.0, "1",
+          {"--replicas", "64", "--melt-steps", "10000", "--melt-to-a-steps", "30000", "--equilibrate-steps", "30000",
+           "--a-to-b-steps", "50000", "--hold-b-steps", "2000", "--path-steps", "15000", "--hold-end-steps", "2000",
+           "--quench-steps", "5000"}};
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -64,7 +72,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     edwards::packing_parameters pp;
     pp.grains = opt->grains;
     pp.seed = opt->seed;
-    fmt::print(stderr, "reproduce: 1/4 packing ({} grains at {:.3g} G)\n", pp.grains, pp.target_pressure);
+    fmt::print(stderr, "reproduce: 1/5 packing ({} grains at {:.3g} G)\n", pp.grains, pp.target_pressure);
     const auto pk = edwards::prepare_packing(pp);
     auto meta = edwards::io::run_metadata::from_command_line(edwards::cli::command_line().argc,
                                                             edwards::cli::command_line().argv, "pack");
@@ -93,7 +101,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     shear[1].args = fdt_args("fdt_frictional.h5");
     for (const char* a : {"--mu", "0.3", "-f", "6e-4", "6e-5"}) shear[1].args.emplace_back(a);
     shear[1].log = at("fdt_frictional.log");
-    fmt::print(stderr, "reproduce: 2-3/4 frictionless and frictional shear ({} origins, window {} strain), logs in {}\n",
+    fmt::print(stderr, "reproduce: 2-3/5 frictionless and frictional shear ({} origins, window {} strain), logs in {}\n",
                p.origins, p.window, opt->dir);
     t0 = std::chrono::steady_clock::now();
     std::vector<double> shear_seconds(2, 0.0);
@@ -108,7 +116,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
 
     // 4. Edwards annealing at the frictionless packing's volume, T* endpoints from its T_dyn.
     t0 = std::chrono::steady_clock::now();
-    fmt::print(stderr, "reproduce: 4/4 Edwards annealing\n");
+    fmt::print(stderr, "reproduce: 4/5 Edwards annealing (one trajectory, the paper's protocol)\n");
     std::vector<edwards::cli::child> anneal(1);
     anneal[0].args = {"anneal", "-i", at("fdt_frictionless.h5"), "-o", at("anneal.h5"), "--scale", p.anneal_scale,
                       "--seed", std::to_string(opt->seed)};
@@ -118,11 +126,25 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
                                            fmt::join(anneal[0].args, " "), rc, anneal[0].log));
     timings.emplace_back("Edwards annealing", seconds_since(t0));
 
+    // 5. Edwards' measure by population annealing, from a random and from the sheared start.
+    t0 = std::chrono::steady_clock::now();
+    fmt::print(stderr, "reproduce: 5/5 population annealing of the auxiliary model (random and sheared starts)\n");
+    std::vector<edwards::cli::child> population(1);
+    population[0].args = {"population", "-i", at("fdt_frictionless.h5"), "-o", at("population.h5"), "--seed",
+                          std::to_string(opt->seed), "--progress-seconds", "30"};
+    population[0].args.insert(population[0].args.end(), p.population.begin(), p.population.end());
+    population[0].log = at("population.log");
+    if (const int rc = edwards::cli::run_all(population, 1)[0]; rc != 0)
+      throw std::runtime_error(fmt::format("stage `edwards {}` failed with exit code {}; see {}",
+                                           fmt::join(population[0].args, " "), rc, population[0].log));
+    timings.emplace_back("Edwards measure (population annealing)", seconds_since(t0));
+
     // Figures and report, from the files alone.
     t0 = std::chrono::steady_clock::now();
     edwards::cli::draw_figures("fdt", at("fdt_frictionless.h5"));
     edwards::cli::draw_figures("fdt", at("fdt_frictional.h5"));
     edwards::cli::draw_figures("anneal", at("anneal.h5"));
+    edwards::cli::draw_figures("population", at("population.h5"));
     timings.emplace_back("figures", seconds_since(t0));
     timings.emplace_back("total", seconds_since(total0));
     {

@@ -30,6 +30,23 @@ with h5py.File(os.path.join(out, "anneal.h5"), "r") as f:
         e = float(f[f"results/paths/{p}"].attrs["E"])
         if not any(line.startswith(f"| {p} |") and f"{e:.3e}" in line for line in md.splitlines()):
             failures.append(f"path row {p} with final E {e:.3e} not in the report")
+# Population annealing: every point of every start's E_blocked(T*) curve in summary.json is a row.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
+from report_population import fmt  # noqa: E402
+import json  # noqa: E402
+summary = json.load(open(os.path.join(out, "population.summary.json")))
+curve_rows = 0
+for st in summary["starts"]:
+    for c in st["e_blocked_curve"]:
+        row = f"| {fmt(c['t_star'])} | {fmt(c.get('mean'), 5)} | {fmt(c.get('error'), 2)} |"
+        curve_rows += 1
+        if row not in md:
+            failures.append(f"population curve row missing: {row} ({st['start']} start)")
+if curve_rows < 6:
+    failures.append(f"only {curve_rows} population curve rows (expected >= 6 per start)")
+for key in ("t_edw", "t_edw_over_t_dyn", "e_blocked_curve", "ergodicity", "population", "units"):
+    if key not in summary:
+        failures.append(f"population.summary.json lacks '{key}'")
 figures = [x for x in os.listdir(out) if x.endswith(".png")]
 if html.count("data:image/png;base64,") != len(figures):
     failures.append(f"report.html embeds {html.count('data:image/png;base64,')} images, {len(figures)} PNGs exist")
@@ -37,5 +54,6 @@ if rows < 6:
     failures.append(f"only {rows} T_dyn rows checked (expected 4 forces x 2 species + 2 x 2)")
 for x in failures:
     print("check_report:", x, file=sys.stderr)
-print(f"check_report: {rows} T_dyn rows, 3 path rows, {len(figures)} figures checked; {len(failures)} failures")
+print(f"check_report: {rows} T_dyn rows, 3 path rows, {curve_rows} population curve rows, {len(figures)} figures checked; "
+      f"{len(failures)} failures")
 sys.exit(1 if failures else 0)

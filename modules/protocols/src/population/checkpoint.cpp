@@ -71,6 +71,17 @@ annealer restore_population(const archive& a, const std::string& key, const part
                            options_of(p));
 }
 
+}  // namespace
+
+Eigen::MatrixXd trace_matrix(const std::vector<std::array<double, 9>>& trace) {
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(trace.size()), 9);
+  for (std::size_t k = 0; k < trace.size(); ++k)
+    for (std::size_t c = 0; c < 9; ++c) m(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(c)) = trace[k][c];
+  return m;
+}
+
+namespace {
+
 std::string join(const std::vector<std::string>& v) {
   std::string s;
   for (std::size_t k = 0; k < v.size(); ++k) s += (k ? "," : "") + v[k];
@@ -162,6 +173,7 @@ void save_run(const population_run& run, io::checkpoint& c, const io::loaded_pac
     a.put(key + ".branches", join(bnames));
     a.put(key + ".diagnostics", std::move(diag));
     a.put(key + ".trunk_levels", levels_matrix(r.trunk_levels));
+    a.put(key + ".trace", trace_matrix(r.trace));
     a.put_integers(key + ".finished", {r.finished ? 1 : 0});
   }
   put_archive(c, a);
@@ -197,6 +209,12 @@ void restore_run(population_run& run, const io::checkpoint& c, const population_
       r.branches.push_back({bnames[k], diag(i, 0), diag(i, 1), static_cast<std::size_t>(diag(i, 2))});
     }
     r.trunk_levels = levels_from(a.matrix(key + ".trunk_levels", -1, 8));
+    const auto& tr = a.matrix(key + ".trace", -1, 9);
+    for (Eigen::Index k = 0; k < tr.rows(); ++k) {
+      std::array<double, 9> row{};
+      for (Eigen::Index col = 0; col < 9; ++col) row[static_cast<std::size_t>(col)] = tr(k, col);
+      r.trace.push_back(row);
+    }
     const auto fin = a.get_integers(key + ".finished");
     r.finished = fin.size() == 1 && fin[0] == 1;
     run.results.push_back(std::move(r));

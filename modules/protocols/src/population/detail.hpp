@@ -100,6 +100,8 @@ struct population_run {
 // checkpoint.cpp ------------------------------------------------------------------------------
 
 restart_parameters restart_key(const population_parameters& p, double t_dyn);
+// The per-level trace (population_start_result::trace) as a rows x 9 matrix.
+Eigen::MatrixXd trace_matrix(const std::vector<std::array<double, 9>>& trace);
 void save_run(const population_run& run, io::checkpoint& c, const io::loaded_packing& grains);
 // Into `run` as planned (starts and endpoints set); grains: species, radii, masses, ids.
 void restore_run(population_run& run, const io::checkpoint& c, const population_parameters& p);

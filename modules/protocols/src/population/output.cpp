@@ -67,6 +67,13 @@ void write_results(io::trajectory_writer& out, const population_summary& s) {
     const std::string g = "/results/" + r.start;
     out.write_dataset(g + "/levels", levels_table(r.trunk_levels),
                       {{"columns", std::string("index,T_star,T_aux,ln_Z,effective_size,families")}});
+    out.write_dataset(g + "/trace", trace_matrix(r.trace),
+                      {{"columns", std::string("branch,T_star,T_aux,E_mean,E_sd,E_block_mean,effective_size,families,ln_Z")},
+                       {"branches", [&] {
+                          std::string b;
+                          for (std::size_t k = 1; k < r.branches.size(); ++k) b += (k > 1 ? "," : "") + r.branches[k].name;
+                          return b;
+                        }()}});
     for (const auto& pt : r.points) {
       const std::string pg = g + "/" + pt.name;
       out.write_dataset(pg + "/samples", pt.samples);

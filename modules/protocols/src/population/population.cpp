@@ -120,6 +120,7 @@ class population_machine {
     run_.replica_steps += std::min(p_.steps_per_level, st.duration - k) * a.replicas().size();
     for (const auto& d : a.replicas()) health_.after_step(d.state(), d.box(), d.totals(), run_.replica_steps);
     control_.report(run_.replica_steps, 0.0);
+    trace(a, level);
     if (run_.at == phase::trunk && level.stage == trunk_.hold_a) {
       const auto n = population::level_count(st.duration, p_.steps_per_level);
       if (level.level + 1 == std::max<std::uint64_t>(1, n / 2)) result().points.push_back(measure_population(a, "A_mid", p_));
@@ -128,6 +129,17 @@ class population_machine {
         out_.append(a.replicas().front().state(), packing_.box, run_.replica_steps, 0.0);
       }
     }
+  }
+
+  void trace(const annealer& a, const population_level& level) {
+    double e = 0.0, e2 = 0.0, eb = 0.0;
+    for (const auto& d : a.replicas()) e += d.energy(), e2 += d.energy() * d.energy(), eb += d.e_block();
+    const double n = static_cast<double>(a.replicas().size());
+    e /= n;
+    const double sd = std::sqrt(std::max(0.0, e2 / n - e * e));
+    result().trace.push_back({run_.at == phase::trunk ? -1.0 : static_cast<double>(run_.branch), level.point.at("T_star"),
+                              level.point.at("T_aux"), e, sd, eb / n, level.effective_size, static_cast<double>(level.families),
+                              level.ln_z});
   }
 
   void finish_trunk() {

@@ -1,4 +1,5 @@
 #pragma once
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -77,7 +78,7 @@ struct population_parameters {
   double path2_factor = 8.2;
 
   std::size_t replicas = 64;
-  std::uint64_t steps_per_level = 500;
+  std::uint64_t steps_per_level = 100;
   std::uint64_t melt_steps = 20'000, melt_to_a_steps = 20'000;
   std::uint64_t equilibrate_steps = 40'000, a_to_b_steps = 60'000, hold_b_steps = 5'000;
   std::uint64_t path_steps = 30'000, hold_end_steps = 5'000, quench_steps = 20'000;
@@ -125,6 +126,9 @@ struct population_start_result {
   std::vector<population_point> points;             // A_mid, A, B, then the endpoints in plan order
   std::vector<population_branch_diagnostics> branches;  // "trunk" first
   std::vector<population_level> trunk_levels;
+  // One row per level of the trunk and of every branch, for the figures: [branch (-1: trunk),
+  // T*, T_aux, mean E, sd E, mean E_block, effective size, families, ln Z] over the replicas.
+  std::vector<std::array<double, 9>> trace;
   std::vector<std::size_t> curve;                   // indices into points of the curve, by T*
   std::vector<fluctuation_check> checks;            // over the curve
   crossing edwards_crossing;

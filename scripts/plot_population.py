@@ -1,0 +1,86 @@
+"""Figures of `edwards population`: run as scripts/python.sh scripts/plot_population.py population.h5.
+
+Writes next to the file <stem>_fig3.png, two panels per start:
+  left:  mean E of the population against T_aux along the trunk and every branch (log x, T_aux
+         decreasing to the right), with the population's spread (mean +- sd over replicas) and the
+         band <E> +- sd during shear;
+  right: <E>_blocked(T*) after the quench (the curve, errors over families, the paper's paths),
+         the shear band, T_dyn and T_Edw with its error.
+"""
+import os
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def attr(obj, name, default=None):
+    if name not in obj.attrs:
+        return default
+    v = obj.attrs[name]
+    return v.decode() if isinstance(v, bytes) else v
+
+
+def main(path):
+    f = h5py.File(path, "r")
+    res = f["results"]
+    starts = [s for s in ("random", "shear") if s in res]
+    if not starts:
+        print(f"plot_population: {path} has no results")
+        return
+    e_shear = float(attr(res, "energy_shear", np.nan))
+    t_dyn = float(attr(res, "T_dyn", np.nan))
+    t_edw = float(attr(res, "T_Edw", np.nan)) if attr(res, "T_Edw_found", 0) else np.nan
+    t_edw_err = float(attr(res, "T_Edw_error", np.nan))
+    fig, axes = plt.subplots(len(starts), 2, figsize=(12, 4.5 * len(starts)), squeeze=False)
+    for row, s in enumerate(starts):
+        g = res[s]
+        ax = axes[row][0]
+        if "trace" in g:
+            tr = g["trace"][()]
+            names = str(attr(g["trace"], "branches", "")).split(",")
+            for b in np.unique(tr[:, 0]):
+                m = tr[:, 0] == b
+                label = "trunk" if b < 0 else (names[int(b)] if int(b) < len(names) else f"branch {int(b)}")
+                line, = ax.plot(tr[m, 2], tr[m, 3], lw=1.5 if b < 0 else 1.0, label=label, color="k" if b < 0 else None)
+                ax.fill_between(tr[m, 2], tr[m, 3] - tr[m, 4], tr[m, 3] + tr[m, 4], color=line.get_color(), alpha=0.15)
+        ax.axhline(e_shear, color="r", ls="--", lw=1, label="<E> during shear")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.invert_xaxis()
+        ax.set_xlabel("T_aux")
+        ax.set_ylabel("E (population mean +- sd)")
+        ax.set_title(f"{s} start: population along the schedule")
+        ax.legend(fontsize=6, ncol=2)
+        ax = axes[row][1]
+        pts = [(attr(g[n], "T_star"), attr(g[n], "E"), attr(g[n], "E_error"), n) for n in g if n.startswith(("curve", "path"))]
+        curve = sorted(p for p in pts if p[3].startswith("curve"))
+        if curve:
+            t, e, err, _ = zip(*curve)
+            ax.errorbar(t, e, yerr=np.nan_to_num(np.array(err, dtype=float)), fmt="o-", label="<E> blocked, curve")
+        for t, e, err, n in pts:
+            if n.startswith("path"):
+                ax.errorbar([t], [e], yerr=[np.nan_to_num(err)], fmt="s", label=n)
+        ax.axhline(e_shear, color="r", ls="--", lw=1, label="<E> during shear")
+        if np.isfinite(t_dyn):
+            ax.axvline(t_dyn, color="g", ls=":", label="T_dyn")
+        if np.isfinite(t_edw):
+            ax.axvspan(t_edw - np.nan_to_num(t_edw_err), t_edw + np.nan_to_num(t_edw_err), color="b", alpha=0.2,
+                       label="T_Edw")
+        ax.set_xscale("log")
+        ax.set_xlabel("T*")
+        ax.set_ylabel("<E> of the blocked states")
+        ax.set_title(f"{s} start: E_blocked(T*)")
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    out = os.path.splitext(path)[0] + "_fig3.png"
+    fig.savefig(out, dpi=110)
+    print(f"plot_population: wrote {out}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])

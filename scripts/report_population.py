@@ -1,0 +1,104 @@
+"""The population-annealing section of the reproduce report, rendered from population.summary.json.
+
+population_rows(out) -> rows for the main table; population_sections(out) -> Markdown lines of the
+curve, the thermodynamic check, the population diagnostics and the ergodicity comparison.
+"""
+import json
+import os
+
+
+def load(out):
+    path = os.path.join(out, "population.summary.json")
+    return json.load(open(path)) if os.path.exists(path) else None
+
+
+def fmt(x, digits=3):
+    if x is None:
+        return "n/a"
+    return f"{x:.{digits}g}"
+
+
+def ve(d):
+    return f"{fmt(d.get('value'))} +- {fmt(d.get('error'), 2)}" if d else "n/a"
+
+
+def population_rows(out):
+    s = load(out)
+    if not s:
+        return []
+    rows = []
+    if s.get("t_edw_found"):
+        rows.append(("Edwards (population): T_Edw", fmt(s["t_edw"]["value"]), fmt(s["t_edw"]["error"], 2),
+                     "equal to T_dyn"))
+        rows.append(("Edwards (population): T_Edw / T_dyn", fmt(s["t_edw_over_t_dyn"]["value"]),
+                     fmt(s["t_edw_over_t_dyn"]["error"], 2), "1"))
+    else:
+        rows.append(("Edwards (population): T_Edw", "not found", "", "equal to T_dyn"))
+    pop = s.get("population", {})
+    rows.append(("Edwards (population): replicas / min effective size / min families",
+                 f"{pop.get('replicas')} / {fmt(pop.get('effective_size_min'))} / {pop.get('families_min')}", "",
+                 "(sampler diagnostics)"))
+    return rows
+
+
+def population_sections(out):
+    s = load(out)
+    if not s:
+        return []
+    md = ["", "## Edwards' measure by population annealing", "",
+          f"T_Edw: {'found' if s.get('t_edw_found') else 'not found'}. {s.get('t_edw_note', '')}", "",
+          f"<E> during shear {ve(s.get('energy_shear'))} (paper units {ve(s.get('energy_shear_paper_units'))}); "
+          f"T_dyn {ve(s.get('t_dyn'))}.", ""]
+    for st in s.get("starts", []):
+        md += [f"### {st['start']} start{'' if st.get('finished') else ' (not finished)'}", "",
+               "| T* | <E> blocked | error | Var(E) | fluctuation ratio | blocked | families |",
+               "| --- | --- | --- | --- | --- | --- | --- |"]
+        for c in st.get("e_blocked_curve", []):
+            ratio = f"{fmt(c.get('fluctuation_ratio'))} +- {fmt(c.get('fluctuation_ratio_error'), 2)}"
+            md.append(f"| {fmt(c['t_star'])} | {fmt(c.get('mean'), 5)} | {fmt(c.get('error'), 2)} | "
+                      f"{fmt(c.get('variance'))} | {ratio} | {100 * c.get('blocked_fraction', 0):.0f} % | {c.get('families')} |")
+        md += ["", "| point | T* | T_aux | E | pressure | coordination | blocked | families |",
+               "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+        for p in st.get("points", []):
+            md.append(f"| {p['name']} | {fmt(p['t_star'])} | {fmt(p['t_aux'])} | {ve(p['energy'])} | {ve(p['pressure'])} | "
+                      f"{ve(p['coordination'])} | {100 * p['blocked_fraction']:.0f} % | {p['families']} |")
+        md += ["", "| branch | ln Z | min effective size | min families |", "| --- | --- | --- | --- |"]
+        md += [f"| {b['name']} | {fmt(b['ln_z'], 5)} | {fmt(b['effective_size_min'])} | {b['families_min']} |"
+               for b in st.get("branches", [])]
+        md += [""]
+    ergo = s.get("ergodicity", [])
+    if ergo:
+        md += ["### Ergodicity: random start against sheared start", "",
+               "| point | quantity | random | sheared | z | agree (2 sigma) |", "| --- | --- | --- | --- | --- | --- |"]
+        md += [f"| {c['point']} | {c['quantity']} | {ve(c['random'])} | {ve(c['shear'])} | {fmt(c.get('z'))} | "
+               f"{'yes' if c.get('agree_2_sigma') else 'no'} |" for c in ergo]
+    return md
+
+
+def population_html(out):
+    """The same sections as HTML: headings, paragraphs and tables from the Markdown lines."""
+    import html as h
+    lines, table = [], []
+
+    def flush():
+        if table:
+            rows = [r for r in table if not set(r.replace("|", "").split()) <= {"---"}]
+            cells = [[c.strip() for c in r.strip().strip("|").split("|")] for r in rows]
+            lines.append("<table>" + "".join(
+                "<tr>" + "".join(f"<{'th' if i == 0 else 'td'}>{h.escape(c)}</{'th' if i == 0 else 'td'}>" for c in row)
+                + "</tr>" for i, row in enumerate(cells)) + "</table>")
+            table.clear()
+
+    for line in population_sections(out):
+        if line.startswith("|"):
+            table.append(line)
+            continue
+        flush()
+        if line.startswith("### "):
+            lines.append(f"<h3>{h.escape(line[4:])}</h3>")
+        elif line.startswith("## "):
+            lines.append(f"<h2>{h.escape(line[3:])}</h2>")
+        elif line:
+            lines.append(f"<p>{h.escape(line)}</p>")
+    flush()
+    return lines

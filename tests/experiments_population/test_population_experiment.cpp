@@ -1,0 +1,198 @@
+// A scaled-down `edwards population` (32 grains, 6 replicas, short stages): both starts, the
+// curve, the checks, the output files; identical on 1 and 2 threads; a stopped run continued
+// from its checkpoint gives the uninterrupted run's numbers bit for bit.
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "edwards/core/parallel.hpp"
+#include "edwards/core/rng.hpp"
+#include "edwards/ensembles/blocked_state.hpp"
+#include "edwards/protocols/packing.hpp"
+#include "edwards/protocols/population.hpp"
+#include "edwards/protocols/run_control.hpp"
+#include "test_support.hpp"
+
+using namespace edwards;
+
+namespace {
+
+using edwards::testing::same_bits;
+using edwards::testing::scratch_dir;
+
+io::loaded_packing small_packing() {
+  packing_parameters pp;
+  pp.grains = 32;
+  pp.target_fraction = 0.70;
+  pp.seed = 3;
+  auto pk = prepare_packing(pp);
+  REQUIRE(pk.report.converged);
+  io::loaded_packing start;
+  start.state = pk.state;
+  start.box = pk.box;
+  return start;
+}
+
+shear_reference synthetic_reference(double e0) {
+  const counter_rng rng(11);
+  std::vector<double> e;
+  for (std::uint64_t i = 0; e.size() < 400; ++i)
+    for (double z : rng.normal4(0, i, 0).z) e.push_back(e0 * (1.0 + 0.1 * z));
+  return make_shear_reference(e, {}, 10);
+}
+
+// The paper's temperature ratios in this packing's units (as test_anneal_experiment).
+population_parameters small_protocol(double f_mean, double e0, const std::string& output) {
+  population_parameters p;
+  const double f2 = f_mean * f_mean;
+  p.t_melt = 0.1 * e0;
+  p.t_star_a = 7.0 * e0;
+  p.t_aux_a = 0.017 * f2;
+  p.t_star_b = 0.07 * e0;
+  p.t_aux_b = 0.017 * f2;
+  p.t_aux_end = 0.005 * f2;
+  p.t_aux_reweight = 0.005 * f2;
+  p.quench_temperature = 1e-8 * f2;
+  p.t_dyn = 0.0125 * e0;
+  p.curve_points = 6;
+  p.replicas = 6;
+  p.steps_per_level = 50;
+  p.melt_steps = 400;
+  p.melt_to_a_steps = 400;
+  p.equilibrate_steps = 400;
+  p.a_to_b_steps = 400;
+  p.hold_b_steps = 100;
+  p.path_steps = 300;
+  p.hold_end_steps = 100;
+  p.quench_steps = 2000;
+  p.bootstrap_resamples = 50;
+  p.output = output;
+  p.control.progress_seconds = 0.0;
+  p.control.checkpoint_seconds = 0.0;
+  return p;
+}
+
+struct fixture {
+  scratch_dir dir;
+  io::loaded_packing start = small_packing();
+  blocked_state_report initial = report_blocked_state(start.state, start.box);
+  shear_reference ref = synthetic_reference(initial.energy);
+  population_parameters params(const std::string& name) const {
+    return small_protocol(initial.mean_contact_force, initial.energy, dir.file(name));
+  }
+  population_summary run(const population_parameters& p) const {
+    io::run_metadata meta;
+    meta.command_line = "test_population_experiment";
+    return run_population(start, ref, p, meta);
+  }
+};
+
+const fixture& shared() {
+  static const fixture f;
+  return f;
+}
+
+void check_same(const population_summary& a, const population_summary& b) {
+  REQUIRE(a.starts.size() == b.starts.size());
+  for (std::size_t s = 0; s < a.starts.size(); ++s) {
+    REQUIRE(a.starts[s].points.size() == b.starts[s].points.size());
+    for (std::size_t k = 0; k < a.starts[s].points.size(); ++k) {
+      INFO(a.starts[s].start << " " << a.starts[s].points[k].name);
+      CHECK(same_bits(a.starts[s].points[k].samples, b.starts[s].points[k].samples));
+    }
+    REQUIRE(a.starts[s].branches.size() == b.starts[s].branches.size());
+    for (std::size_t k = 0; k < a.starts[s].branches.size(); ++k)
+      CHECK(same_bits(a.starts[s].branches[k].ln_z, b.starts[s].branches[k].ln_z));
+  }
+  CHECK(a.replica_steps == b.replica_steps);
+}
+
+}  // namespace
+
+TEST_CASE("Scaled-down population run: both starts, every point, the curve, its checks and the files") {
+  const auto& f = shared();
+  set_thread_count(2);
+  const auto p = f.params("pop.h5");
+  const auto s = f.run(p);
+  REQUIRE_FALSE(s.interrupted);
+  REQUIRE(s.starts.size() == 2);
+  for (const auto& r : s.starts) {
+    INFO(r.start);
+    CHECK(r.finished);
+    // A_mid, A, B, six curve points, path2, path3.
+    CHECK(r.points.size() == 11);
+    CHECK(r.curve.size() == 6);
+    CHECK(r.checks.size() == 6);
+    CHECK(r.branches.size() == 9);
+    for (const auto& pt : r.points) {
+      CHECK(pt.samples.rows() == 6);
+      CHECK(pt.samples.allFinite());
+      CHECK(pt.energy.mean.value > 0.0);
+    }
+    // The trunk's levels: every stage in steps of 50, the random start with its melt.
+    CHECK(r.trunk_levels.size() == (r.start == "random" ? 8u + 8 : 0u) + 8 + 8 + 2);
+    CHECK(!r.trace.empty());
+  }
+  CHECK(s.ergodicity.size() == 11 * 4);
+  CHECK(s.replica_steps == 6 * ((800 + 800 + 100) + 800 + 100 + 2 * 8 * 400));
+  // The files: HDF5 results and summary.json with the documented keys.
+  CHECK(std::filesystem::exists(p.output));
+  std::ifstream js(f.dir.file("pop.summary.json"));
+  REQUIRE(js.good());
+  const auto j = nlohmann::json::parse(js);
+  for (const char* key : {"t_edw", "t_edw_over_t_dyn", "e_blocked_curve", "ergodicity", "population", "units",
+                          "parameters", "code_version", "seed"})
+    CHECK(j.contains(key));
+  CHECK(j["population"]["replicas"] == 6);
+  CHECK(j["e_blocked_curve"].size() == 6);
+}
+
+TEST_CASE("Population run: identical on 1 and 2 threads") {
+  const auto& f = shared();
+  auto p = f.params("t1.h5");
+  p.start = "random";
+  set_thread_count(1);
+  const auto one = f.run(p);
+  p.output = f.dir.file("t2.h5");
+  set_thread_count(2);
+  const auto two = f.run(p);
+  check_same(one, two);
+}
+
+TEST_CASE("Population run stopped at a level boundary continues bit for bit from its checkpoint") {
+  const auto& f = shared();
+  set_thread_count(2);
+  auto p = f.params("whole.h5");
+  const auto whole = f.run(p);
+  // Stops inside the shear start's trunk, then inside a branch of it.
+  for (std::uint64_t stop : {6u * 2000u, 6u * 4200u}) {
+    INFO("stop after " << stop << " replica-steps");
+    auto q = f.params("part.h5");
+    q.control.stop_after_steps = stop;
+    const auto first = f.run(q);
+    REQUIRE(first.interrupted);
+    run_control::reset_stop();
+    q.control.stop_after_steps = 0;
+    io::run_metadata meta;
+    meta.command_line = "test_population_experiment --restart";
+    const auto resumed = resume_population(f.dir.file("part.ckpt.h5"), f.ref, q, meta);
+    REQUIRE_FALSE(resumed.interrupted);
+    check_same(whole, resumed);
+  }
+}
+
+TEST_CASE("Population parameters: bad values are named with their accepted range") {
+  population_parameters p;
+  p.start = "sideways";
+  CHECK_THROWS_WITH_AS(p.validate(), doctest::Contains("start = 'sideways'"), std::invalid_argument);
+  p = {};
+  p.replicas = 1;
+  CHECK_THROWS_WITH_AS(p.validate(), doctest::Contains("replicas = 1"), std::invalid_argument);
+  p = {};
+  p.t_aux_end = 1.0;
+  CHECK_THROWS_WITH_AS(p.validate(), doctest::Contains("t_aux_end"), std::invalid_argument);
+}
