@@ -16,6 +16,7 @@
 #include "edwards/io/trajectory_writer.hpp"
 #include "edwards/protocols/anneal.hpp"
 #include "edwards/protocols/packing.hpp"
+#include "auxiliary_support.hpp"
 #include "test_support.hpp"
 
 using namespace edwards;
@@ -24,29 +25,8 @@ namespace {
 
 using edwards::testing::scratch_dir;
 
-// A jammed 32-grain packing (phi = 0.70: well above jamming, so the small cell cannot unjam when
-// the Edwards measure at high T* favours open configurations).
-io::loaded_packing small_packing() {
-  packing_parameters pp;
-  pp.grains = 32;
-  pp.target_fraction = 0.70;
-  pp.seed = 3;
-  auto pk = prepare_packing(pp);
-  REQUIRE(pk.report.converged);
-  io::loaded_packing start;
-  start.state = pk.state;
-  start.box = pk.box;
-  return start;
-}
-
-// Energy samples standing in for the shear run: normal around E0 with sd E0 / 10.
-shear_reference synthetic_reference(double e0) {
-  const counter_rng rng(11);
-  std::vector<double> e;
-  for (std::uint64_t i = 0; e.size() < 400; ++i)
-    for (double z : rng.normal4(0, i, 0).z) e.push_back(e0 * (1.0 + 0.1 * z));
-  return make_shear_reference(e, {}, 10);
-}
+using edwards::testing::auxiliary_packing;
+using edwards::testing::synthetic_reference;
 
 // The paper's temperatures in units of this packing: the 200-grain run at 10 MPa has
 // T_aux_A = 0.017 <f>^2 and T*_A = 7 <E>, T_dyn = 0.0125 <E>; keep those ratios. The path order
@@ -78,7 +58,7 @@ anneal_parameters small_protocol(double f_mean, double e0, const std::string& ou
 // One run shared by the test cases below (doctest would rerun a test case per SUBCASE).
 struct experiment {
   scratch_dir dir;
-  io::loaded_packing start = small_packing();
+  io::loaded_packing start = auxiliary_packing();
   blocked_state_report initial = report_blocked_state(start.state, start.box);
   shear_reference ref = synthetic_reference(initial.energy);
   anneal_parameters p = small_protocol(initial.mean_contact_force, initial.energy, dir.file("anneal.h5"));
@@ -222,7 +202,7 @@ TEST_CASE("Scaled-down anneal: the file holds the frames, every series, the resu
 
 TEST_CASE("run_anneal refuses a missing T_dyn and bad parameters before writing anything") {
   scratch_dir dir;
-  const auto start = small_packing();
+  const auto start = auxiliary_packing();
   const auto ref = synthetic_reference(1e-3);  // no species: no T_dyn
   anneal_parameters p;
   p.output = dir.file("refused.h5");

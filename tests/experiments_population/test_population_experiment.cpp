@@ -15,6 +15,7 @@
 #include "edwards/protocols/packing.hpp"
 #include "edwards/protocols/population.hpp"
 #include "edwards/protocols/run_control.hpp"
+#include "auxiliary_support.hpp"
 #include "test_support.hpp"
 
 using namespace edwards;
@@ -24,26 +25,8 @@ namespace {
 using edwards::testing::same_bits;
 using edwards::testing::scratch_dir;
 
-io::loaded_packing small_packing() {
-  packing_parameters pp;
-  pp.grains = 32;
-  pp.target_fraction = 0.70;
-  pp.seed = 3;
-  auto pk = prepare_packing(pp);
-  REQUIRE(pk.report.converged);
-  io::loaded_packing start;
-  start.state = pk.state;
-  start.box = pk.box;
-  return start;
-}
-
-shear_reference synthetic_reference(double e0) {
-  const counter_rng rng(11);
-  std::vector<double> e;
-  for (std::uint64_t i = 0; e.size() < 400; ++i)
-    for (double z : rng.normal4(0, i, 0).z) e.push_back(e0 * (1.0 + 0.1 * z));
-  return make_shear_reference(e, {}, 10);
-}
+using edwards::testing::auxiliary_packing;
+using edwards::testing::synthetic_reference;
 
 // The paper's temperature ratios in this packing's units (as test_anneal_experiment).
 population_parameters small_protocol(double f_mean, double e0, const std::string& output) {
@@ -78,7 +61,7 @@ population_parameters small_protocol(double f_mean, double e0, const std::string
 
 struct fixture {
   scratch_dir dir;
-  io::loaded_packing start = small_packing();
+  io::loaded_packing start = auxiliary_packing();
   blocked_state_report initial = report_blocked_state(start.state, start.box);
   shear_reference ref = synthetic_reference(initial.energy);
   population_parameters params(const std::string& name) const {

@@ -39,14 +39,6 @@ std::vector<population_level> levels_from(const Eigen::MatrixXd& m) {
   return out;
 }
 
-population_options options_of(const population_parameters& p) {
-  population_options o;
-  o.replicas = p.replicas;
-  o.steps_per_level = p.steps_per_level;
-  o.seed = p.seed;
-  return o;
-}
-
 void save_population(const annealer& pop, archive& a, const std::string& key) {
   for (std::size_t r = 0; r < pop.replicas().size(); ++r) save_sampler(pop.replicas()[r], a, fmt::format("{}.r{}", key, r));
   std::vector<std::int64_t> fam(pop.families().begin(), pop.families().end());

@@ -47,6 +47,8 @@ std::uint64_t steps_of(const std::vector<stage_t>& stages);
 std::uint64_t total_replica_steps(const population_parameters& p, std::size_t endpoints);
 
 auxiliary_field make_field(const population_parameters& p);
+// The population annealer's options: replicas, steps per level, seed (threads: the process's).
+population_options options_of(const population_parameters& p);
 // The initial population of a start: R samplers at the first level's temperatures, with their
 // own seeds and Maxwell velocities; random configurations or copies of the sheared state.
 std::vector<sampler> make_replicas(const population_parameters& p, const std::string& start,

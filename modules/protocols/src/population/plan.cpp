@@ -88,6 +88,14 @@ std::uint64_t total_replica_steps(const population_parameters& p, std::size_t en
   return per_replica * p.replicas;
 }
 
+population_options options_of(const population_parameters& p) {
+  population_options o;
+  o.replicas = p.replicas;
+  o.steps_per_level = p.steps_per_level;
+  o.seed = p.seed;
+  return o;
+}
+
 auxiliary_field make_field(const population_parameters& p) {
   auto field = auxiliary_field::from_material(p.shear_modulus, p.poisson_ratio);
   field.set_unbalanced_tolerance(p.blocked_tolerance);

@@ -24,14 +24,6 @@ void require(bool ok, const std::string& field, double value, const std::string&
 }
 bool positive(double v) { return v > 0.0 && std::isfinite(v); }
 
-population_options options_of(const population_parameters& p) {
-  population_options o;
-  o.replicas = p.replicas;
-  o.steps_per_level = p.steps_per_level;
-  o.seed = p.seed;
-  return o;
-}
-
 population_summary start_summary(const population_parameters& p, const shear_reference& reference, std::size_t grains) {
   population_summary s;
   s.parameters = p;
