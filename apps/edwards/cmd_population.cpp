@@ -71,6 +71,8 @@ const edwards::cli::registrar population{{"population", 45, [](CLI::App& app) ->
   auto* modulus = sub->add_option("--shear-modulus", p.shear_modulus, "G of the Hertz law (default: the input's)");
   auto* poisson = sub->add_option("--poisson-ratio", p.poisson_ratio, "Poisson ratio (default: the input's)");
   sub->add_option("--blocked-tolerance", p.blocked_tolerance, "blocked: max|F_a| / <f> <= this")->capture_default_str();
+  sub->add_flag("!--no-hessian", p.hessian,
+                "skip ln |det' H| of the quenched states (and the flat-measure curve; saves 0.1-0.2 s per state)");
   sub->add_option("--bootstrap", p.bootstrap_resamples, "bootstrap resamples over families")->capture_default_str();
   edwards::cli::add_run_options(sub, p.checkpoint, opt->restart, p.control, p.health);
   return [opt, modulus, poisson] {

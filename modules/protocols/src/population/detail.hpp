@@ -65,7 +65,7 @@ log_density_fn make_log_density(const population_parameters& p);
 // One row per replica (population_column); `before` are the states before a quench (or the same
 // states when there is none).
 Eigen::MatrixXd measure_rows(const std::vector<sampler>& states, const std::vector<std::uint64_t>& families,
-                             const std::vector<sampler>& before, double blocked_tolerance);
+                             const std::vector<sampler>& before, double blocked_tolerance, bool hessian);
 // Moments with family-bootstrap errors from the rows.
 population_point make_point(std::string name, double t_star, double t_aux, Eigen::MatrixXd samples,
                             const population_parameters& p);
@@ -80,6 +80,8 @@ population_branch_diagnostics diagnose(const std::string& name, const std::vecto
 // The curve, its fluctuation checks and T_Edw of a finished (or partly finished) start.
 void analyse_start(population_start_result& r, const std::vector<endpoint_plan>& endpoints, double energy_shear,
                    double t_dyn, const population_parameters& p);
+// T_Edw on the flat-measure curve (every curve point reweighted by |det' H|).
+void analyse_flat(population_start_result& r, double energy_shear);
 // The two starts against each other at every common point; the combined T_Edw.
 void compare_starts(population_summary& s);
 

@@ -1,17 +1,23 @@
 // Measurements of a population: per-replica rows, moments over families, quench to blocked
 // states, and the diagnostics of a branch's levels.
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+
+#include "edwards/core/rng.hpp"
 
 #include "detail.hpp"
 #include "edwards/core/parallel.hpp"
 #include "edwards/ensembles/blocked_state.hpp"
+#include "edwards/ensembles/hessian.hpp"
 
 namespace edwards::population_detail {
 
 Eigen::MatrixXd measure_rows(const std::vector<sampler>& states, const std::vector<std::uint64_t>& families,
-                             const std::vector<sampler>& before, double blocked_tolerance) {
+                             const std::vector<sampler>& before, double blocked_tolerance, bool hessian) {
   const auto n = static_cast<Eigen::Index>(states.size());
-  Eigen::MatrixXd rows(n, population_columns);
+  Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(n, population_columns);
   parallel_for(states.size(), [&](std::size_t r) {
     const auto& d = states[r];
     const auto rep = report_blocked_state(d.field());
@@ -25,9 +31,68 @@ Eigen::MatrixXd measure_rows(const std::vector<sampler>& states, const std::vect
     rows(i, col_blocked) = rep.contacts > 0 && rep.max_force_ratio <= blocked_tolerance ? 1.0 : 0.0;
     rows(i, col_family) = static_cast<double>(families[r]);
     rows(i, col_energy_before_quench) = before[r].energy();
+    if (hessian) {
+      const auto sp = analyse_hessian(energy_hessian(d.field(), d.state().n()));
+      rows(i, col_log_det) = sp.log_pseudo_determinant;
+      rows(i, col_nonzero_modes) = sp.nonzero_modes;
+      rows(i, col_negative_modes) = sp.negative_modes;
+    }
   });
   return rows;
 }
+
+namespace {
+
+// The flat-measure mean of E over the replicas with the modal number of non-zero modes, and its
+// error by a bootstrap over families.
+void flat_measure(population_point& pt, const Eigen::MatrixXd& samples, const population_parameters& p) {
+  std::map<int, int> count;
+  for (Eigen::Index r = 0; r < samples.rows(); ++r)
+    if (samples(r, col_nonzero_modes) > 0) ++count[static_cast<int>(samples(r, col_nonzero_modes))];
+  if (count.empty()) return;
+  const int modes = std::max_element(count.begin(), count.end(), [](auto& a, auto& b) { return a.second < b.second; })->first;
+  std::vector<Eigen::Index> used;
+  double top = -1e300;
+  for (Eigen::Index r = 0; r < samples.rows(); ++r)
+    if (static_cast<int>(samples(r, col_nonzero_modes)) == modes) {
+      used.push_back(r);
+      top = std::max(top, samples(r, col_log_det));
+    }
+  auto weighted = [&](const std::vector<Eigen::Index>& rows) {
+    double sw = 0.0, swe = 0.0, sw2 = 0.0;
+    for (auto r : rows) {
+      const double w = std::exp(samples(r, col_log_det) - top);
+      sw += w, swe += w * samples(r, col_energy), sw2 += w * w;
+    }
+    return std::array<double, 2>{swe / sw, sw * sw / sw2};
+  };
+  const auto full = weighted(used);
+  pt.flat_states = used.size();
+  pt.flat_effective = full[1];
+  // Bootstrap over the families of the rows used.
+  std::map<double, std::vector<Eigen::Index>> by_family;
+  for (auto r : used) by_family[samples(r, col_family)].push_back(r);
+  std::vector<const std::vector<Eigen::Index>*> fam;
+  for (const auto& [id, rows] : by_family) fam.push_back(&rows);
+  double error = std::nan("");
+  if (fam.size() >= 2) {
+    const counter_rng rng(p.seed + 21);
+    std::vector<double> boot;
+    for (int b = 0; b < p.bootstrap_resamples; ++b) {
+      std::vector<Eigen::Index> rows;
+      for (std::size_t k = 0; k < fam.size(); ++k) {
+        const auto u = rng.uniform4(static_cast<std::uint64_t>(b), k, bootstrap_stream).u[0];
+        const auto& pick = *fam[std::min(fam.size() - 1, static_cast<std::size_t>(u * static_cast<double>(fam.size())))];
+        rows.insert(rows.end(), pick.begin(), pick.end());
+      }
+      boot.push_back(weighted(rows)[0]);
+    }
+    error = std::sqrt(variance(boot));
+  }
+  pt.energy_flat = {full[0], error};
+}
+
+}  // namespace
 
 population_point make_point(std::string name, double t_star, double t_aux, Eigen::MatrixXd samples,
                             const population_parameters& p) {
@@ -50,6 +115,7 @@ population_point make_point(std::string name, double t_star, double t_aux, Eigen
   pt.coordination = moments_over_blocks(column(col_coordination), family, p.bootstrap_resamples, p.seed + 14);
   pt.blocked_fraction = samples.col(col_blocked).mean();
   pt.families = pt.energy.blocks;
+  flat_measure(pt, samples, p);
   pt.samples = std::move(samples);
   return pt;
 }
@@ -57,7 +123,7 @@ population_point make_point(std::string name, double t_star, double t_aux, Eigen
 population_point measure_population(const annealer& pop, const std::string& name, const population_parameters& p) {
   const auto& last = pop.levels().back().point;
   return make_point(name, last.at("T_star"), last.at("T_aux"),
-                    measure_rows(pop.replicas(), pop.families(), pop.replicas(), p.blocked_tolerance), p);
+                    measure_rows(pop.replicas(), pop.families(), pop.replicas(), p.blocked_tolerance, false), p);
 }
 
 population_point measure_quenched(const annealer& pop, const std::string& name, const population_parameters& p) {
@@ -69,7 +135,7 @@ population_point measure_quenched(const annealer& pop, const std::string& name, 
   });
   const auto& last = pop.levels().back().point;
   return make_point(name, last.at("T_star"), last.at("T_aux"),
-                    measure_rows(quenched, pop.families(), pop.replicas(), p.blocked_tolerance), p);
+                    measure_rows(quenched, pop.families(), pop.replicas(), p.blocked_tolerance, p.hessian), p);
 }
 
 population_branch_diagnostics diagnose(const std::string& name, const std::vector<population_level>& levels,

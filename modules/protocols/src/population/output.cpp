@@ -62,7 +62,8 @@ void write_results(io::trajectory_writer& out, const population_summary& s) {
   out.set_attribute("/results", "interrupted", static_cast<std::int64_t>(s.interrupted));
   out.set_attribute("/results", "replica_steps", static_cast<std::int64_t>(s.replica_steps));
   out.set_attribute("/results", "columns",
-                    std::string("E,E_block,pressure,coordination,blocked,family,E_before_quench"));
+                    std::string("E,E_block,pressure,coordination,blocked,family,E_before_quench,"
+                                "ln_det_H,nonzero_modes,negative_modes"));
   for (const auto& r : s.starts) {
     const std::string g = "/results/" + r.start;
     out.write_dataset(g + "/levels", levels_table(r.trunk_levels),
@@ -85,6 +86,8 @@ void write_results(io::trajectory_writer& out, const population_summary& s) {
       out.set_attribute(pg, "E_variance_error", pt.energy.variance.error);
       out.set_attribute(pg, "blocked_fraction", pt.blocked_fraction);
       out.set_attribute(pg, "families", static_cast<std::int64_t>(pt.families));
+      out.set_attribute(pg, "E_flat_measure", pt.energy_flat.value);
+      out.set_attribute(pg, "E_flat_measure_error", pt.energy_flat.error);
     }
     for (const auto& b : r.branches) {
       const std::string bg = g + "/branches/" + b.name;
@@ -96,6 +99,8 @@ void write_results(io::trajectory_writer& out, const population_summary& s) {
     out.set_attribute(g, "T_Edw", r.t_edw.value);
     out.set_attribute(g, "T_Edw_error", r.t_edw.error);
     out.set_attribute(g, "T_Edw_note", r.edwards_crossing.note);
+    out.set_attribute(g, "T_Edw_flat_measure", r.t_edw_flat.value);
+    out.set_attribute(g, "T_Edw_flat_measure_error", r.t_edw_flat.error);
   }
 }
 
@@ -142,7 +147,10 @@ void write_summary_json(const std::string& path, const population_summary& s, co
                 {"variance", number(pt.energy.variance.value)},
                 {"variance_error", number(pt.energy.variance.error)},
                 {"blocked_fraction", pt.blocked_fraction},
-                {"families", pt.families}};
+                {"families", pt.families},
+                {"mean_flat", number(pt.energy_flat.value)},
+                {"error_flat", number(pt.energy_flat.error)},
+                {"flat_effective_states", pt.flat_effective}};
       if (k < r.checks.size()) {
         c["fluctuation_ratio"] = number(r.checks[k].ratio.value);
         c["fluctuation_ratio_error"] = number(r.checks[k].ratio.error);
@@ -176,6 +184,9 @@ void write_summary_json(const std::string& path, const population_summary& s, co
     js["t_edw"] = value_error(r.t_edw);
     js["t_edw_found"] = r.edwards_crossing.found;
     js["t_edw_note"] = r.edwards_crossing.note;
+    js["t_edw_flat_measure"] = value_error(r.t_edw_flat);
+    js["t_edw_flat_measure_found"] = r.flat_crossing.found;
+    js["t_edw_flat_measure_note"] = r.flat_crossing.note;
     starts.push_back(js);
   }
   j["starts"] = starts;

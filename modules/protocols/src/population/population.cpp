@@ -343,6 +343,12 @@ std::string format_summary(const population_summary& s) {
                        b.effective_size_min, b.families_min);
     o += r.edwards_crossing.found ? fmt::format("    T_Edw {:.4g} +- {:.2g}\n", r.t_edw.value, r.t_edw.error)
                                   : fmt::format("    T_Edw not found: {}\n", r.edwards_crossing.note);
+    for (auto k : r.curve)
+      o += fmt::format("    flat measure {:8s} T* {:9.3e}: <E> {:.5g} +- {:.2g} over {} states (effective {:.1f})\n",
+                       r.points[k].name, r.points[k].t_star, r.points[k].energy_flat.value, r.points[k].energy_flat.error,
+                       r.points[k].flat_states, r.points[k].flat_effective);
+    o += r.flat_crossing.found ? fmt::format("    T_Edw, flat measure {:.4g} +- {:.2g}\n", r.t_edw_flat.value, r.t_edw_flat.error)
+                               : fmt::format("    T_Edw, flat measure, not found: {}\n", r.flat_crossing.note);
   }
   for (const auto& c : s.ergodicity)
     o += fmt::format("  ergodicity {:6s} {:12s}: random {:.5g} +- {:.2g}, shear {:.5g} +- {:.2g}, z = {:.2f}\n", c.point,

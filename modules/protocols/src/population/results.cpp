@@ -58,6 +58,7 @@ void analyse_start(population_start_result& r, const std::vector<endpoint_plan>&
     e.push_back(pt.energy.mean.value);
   }
   r.checks = check_fluctuations(levels);
+  analyse_flat(r, energy_shear);
   r.edwards_crossing = find_crossing(t, e, energy_shear);
   if (!r.edwards_crossing.found) return;
   // Bootstrap over families, every curve point resampled independently (they are independent
@@ -80,6 +81,30 @@ void analyse_start(population_start_result& r, const std::vector<endpoint_plan>&
     r.edwards_crossing.note = fmt::format("the crossing is found in only {} of {} bootstrap resamples", found.size(),
                                           p.bootstrap_resamples);
   r.t_edw_over_t_dyn = ratio(r.t_edw, {t_dyn, 0.0});
+}
+
+void analyse_flat(population_start_result& r, double energy_shear) {
+  r.flat_crossing = {};
+  r.t_edw_flat = {};
+  std::vector<double> t, e, lo, hi;
+  for (auto k : r.curve) {
+    const auto& pt = r.points[k];
+    if (!std::isfinite(pt.energy_flat.value)) {
+      r.flat_crossing.note = "no Hessian at " + pt.name;
+      return;
+    }
+    t.push_back(pt.t_star);
+    e.push_back(pt.energy_flat.value);
+    const double err = std::isfinite(pt.energy_flat.error) ? pt.energy_flat.error : 0.0;
+    lo.push_back(pt.energy_flat.value - err);
+    hi.push_back(pt.energy_flat.value + err);
+  }
+  r.flat_crossing = find_crossing(t, e, energy_shear);
+  if (!r.flat_crossing.found) return;
+  // Error: the crossings of the curve shifted by +- one error (a monotonic curve's band).
+  const auto a = find_crossing(t, lo, energy_shear), b = find_crossing(t, hi, energy_shear);
+  const double err = a.found && b.found ? 0.5 * std::abs(a.temperature - b.temperature) : std::nan("");
+  r.t_edw_flat = {r.flat_crossing.temperature, err};
 }
 
 void compare_starts(population_summary& s) {

@@ -1,5 +1,6 @@
 #pragma once
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -87,6 +88,7 @@ struct population_parameters {
   std::uint64_t seed = 1;
   double shear_modulus = 1.0, poisson_ratio = 0.2;
   double blocked_tolerance = 1e-3;
+  bool hessian = true;                        // ln |det' H| of every quenched state; the flat measure
   std::size_t reference_batches = 10;
   double reference_skip = 0.0;
   int bootstrap_resamples = 400;
@@ -100,8 +102,11 @@ struct population_parameters {
 };
 
 // The columns of a measurement: one row per replica.
+// After a quench, with `hessian`: ln |det' H| of the Hessian of E, its non-zero and negative modes
+// (0 elsewhere).
 enum population_column : int { col_energy = 0, col_e_block, col_pressure, col_coordination, col_blocked, col_family,
-                               col_energy_before_quench, population_columns };
+                               col_energy_before_quench, col_log_det, col_nonzero_modes, col_negative_modes,
+                               population_columns };
 
 // One measured point of one start.
 struct population_point {
@@ -111,6 +116,13 @@ struct population_point {
   block_moments energy, e_block, pressure, coordination;
   double blocked_fraction = 0.0;
   std::size_t families = 0;
+  // Edwards' flat measure over the blocked states (with `hessian`): each replica reweighted by
+  // |det' H| relative to the auxiliary model's 1 / |det' H|, among the replicas with the most
+  // common number of non-zero modes (a different count is a different dimension of the Gaussian
+  // width, not comparable); the effective number of states carrying that weight.
+  estimate energy_flat{std::nan(""), std::nan("")};
+  double flat_effective = 0.0;
+  std::size_t flat_states = 0;
 };
 
 struct population_branch_diagnostics {
@@ -133,6 +145,8 @@ struct population_start_result {
   std::vector<fluctuation_check> checks;            // over the curve
   crossing edwards_crossing;
   estimate t_edw, t_edw_over_t_dyn;
+  crossing flat_crossing;              // the same on the flat-measure curve
+  estimate t_edw_flat;
   [[nodiscard]] const population_point* point(const std::string& name) const;
 };
 
