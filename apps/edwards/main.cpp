@@ -65,6 +65,12 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_config("--config", "", "read options from a TOML/INI config file (keys = long option names)");
   app.allow_config_extras(false);
+  // Most people type the program's own options after the subcommand (`edwards shear --config
+  // run.toml`). CLI11 2.1 keeps --config on the main app only (the file is read once, after the
+  // whole command line, and its [shear] section goes to the subcommand), so an option a
+  // subcommand does not know falls through to the main app. Set before the subcommands are
+  // attached: they copy the setting when created.
+  app.fallthrough();
   unsigned threads = 0;
   app.add_option("--threads", threads,
                  "threads for independent work (replicas, origins); results do not depend on it "
@@ -79,6 +85,7 @@ int main(int argc, char** argv) {
   for (auto& sub : all) {
     auto action_of = sub.attach(app);
     auto* s = app.get_subcommand(sub.name);
+    s->footer("Options of `edwards` itself (--config FILE, --threads N) may come before or after the subcommand.");
     s->callback([&action, &chosen, action_of, s] {
       action = action_of;
       chosen = s;

@@ -5,9 +5,11 @@
 #include <unistd.h>
 
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "edwards/io/lammps_data.hpp"
 #include "edwards/io/snapshot.hpp"
@@ -208,6 +210,45 @@ TEST_CASE("read_packing tells HDF5 from LAMMPS text by content") {
   write_lammps_data(dir.file("b.h5"), s, lees_edwards_box(L), "text despite the name");
   CHECK(read_packing(dir.file("a.data")).state.x == s.x);
   CHECK(read_packing(dir.file("b.h5")).state.x == s.x);
+}
+
+TEST_CASE("read_packing calls a file that is neither HDF5 nor LAMMPS text that, by its content") {
+  test::scratch_dir dir;
+  std::string junk(4096, '\0');
+  std::uint32_t r = 12345;  // fixed random bytes: the test does not depend on the run
+  for (auto& c : junk) {
+    r = r * 1664525u + 1013904223u;
+    c = static_cast<char>(r >> 24);
+  }
+  std::ofstream(dir.file("junk.h5"), std::ios::binary) << junk;
+  std::ofstream(dir.file("prose.data")) << "a title\nthis is not a data file\n1 2 3\n";
+  std::ofstream(dir.file("empty.data")).flush();
+  // Text with a LAMMPS header but a defect still gets the LAMMPS reader's own message.
+  std::ofstream(dir.file("no_z.data")) << "title\n\n1 atoms\n1 atom types\n0 4 xlo xhi\n0 4 ylo yhi\n\n"
+                                          "Atoms # sphere\n\n1 1 1.0 1.0 1.0 1.0 1.0\n";
+  for (const char* name : {"junk.h5", "prose.data", "empty.data"}) {
+    CAPTURE(name);
+    try {
+      (void)read_packing(dir.file(name));
+      FAIL("read");
+    } catch (const io_error& e) {
+      CAPTURE(e.what());
+      CHECK(e.file() == dir.file(name));
+      CHECK(e.field() == "file");
+      CHECK(std::string(e.what()).find("neither an HDF5 file") != std::string::npos);
+      CHECK(std::string(e.what()).find("nor a LAMMPS data file") != std::string::npos);
+    }
+  }
+  try {
+    (void)read_packing(dir.file("no_z.data"));
+    FAIL("read");
+  } catch (const io_error& e) {
+    CHECK(e.field() == "zlo zhi");
+  }
+  std::istringstream lammps_like("LAMMPS data file via write_data\n\n200 atoms\n");
+  CHECK(why_not_lammps_data(lammps_like).empty());
+  std::istringstream binary(std::string("title\n\x01\x02", 8));
+  CHECK(why_not_lammps_data(binary).find("byte 6 is 0x01") != std::string::npos);
 }
 
 TEST_CASE("write_snapshot output is readable by Debian's h5py with the H5MD layout") {

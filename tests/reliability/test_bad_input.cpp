@@ -5,6 +5,8 @@
 // like a crash (exit 1 or a signal) or be accepted.
 #include <doctest/doctest.h>
 
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
 
 #include "reliability_support.hpp"
@@ -52,6 +54,14 @@ TEST_CASE("bad invocations exit 2 with a message naming the field") {
                                     "edwards test\n\n2 atoms\n1 atom types\n0 4 xlo xhi\n0 4 ylo yhi\n0 4 zlo zhi\n\n"
                                     "Atoms # sphere\n\n1 1 1.0 1.0 1.0 1.0 1.0\n2 1 1.0 1.0 3.0 3.0 9.5\n");
   const auto not_hdf5 = write("garbage.h5", "this is not an HDF5 file\n");
+  std::string bytes(2048, '\0');
+  std::uint32_t lcg = 7;  // fixed pseudo-random bytes, as a damaged or foreign binary file has
+  for (auto& c : bytes) {
+    lcg = lcg * 1664525u + 1013904223u;
+    c = static_cast<char>(lcg >> 24);
+  }
+  const auto junk = write("junk.h5", bytes);
+  const std::string neither = "is neither an HDF5 file (no HDF5 signature) nor a LAMMPS data file";
 
   const std::vector<bad_case> cases = {
       // Command-line options: out of range, wrong type, unknown.
@@ -90,9 +100,15 @@ TEST_CASE("bad invocations exit 2 with a message naming the field") {
       {{"--config", write("type.ini", "[shear]\nrate = fast\n"), "shear", "-i", pack}, {"rate", "fast"}},
       {{"--config", write("range.ini", "[fdt]\nlags = 3\n"), "fdt", "-i", pack}, {"lags = 3", "--lags"}},
       {{"--config", dir.file("missing.ini"), "shear", "-i", pack}, {"missing.ini"}},
+      // The same after the subcommand, as most people type it.
+      {{"shear", "-i", pack, "--config", write("after.ini", "[shear]\nrate = -1\n")}, {"shear_rate = -1", "--rate"}},
+      {{"shear", "--config", write("after_unknown.ini", "[shear]\nbogus_key = 1\n"), "-i", pack}, {"bogus_key"}},
+      {{"fdt", "-i", pack, "--config", dir.file("missing.ini")}, {"missing.ini"}},
       // Input files: missing, not HDF5, a grain outside the box.
       {{"shear", "-i", dir.file("missing.h5")}, {"missing.h5"}},
-      {{"shear", "-i", not_hdf5}, {"garbage.h5"}},
+      {{"shear", "-i", not_hdf5}, {"garbage.h5", neither}},
+      {{"shear", "-i", junk}, {"junk.h5", neither, "binary"}},
+      {{"fdt", "-i", junk}, {"junk.h5", neither}},
       {{"shear", "-i", lammps_outside}, {"outside.data", "Atoms: line 12", "outside the box"}},
       // Restarts: missing file, another protocol, other parameters.
       {{"shear", "--restart", dir.file("none.ckpt.h5")}, {"--restart", "none.ckpt.h5"}},
@@ -111,6 +127,21 @@ TEST_CASE("bad invocations exit 2 with a message naming the field") {
       {anneal_with({"--restart", dir.file("a.ckpt.h5"), "--t-star-b", "1e-3"}),
        {"t_star_b (--t-star-b) = 0.001", "0.00034"}},
   };
+  // A config file after the subcommand is applied, not merely accepted: its steps and output
+  // name take effect.
+  {
+    const auto good = write("good.toml", "[shear]\nrate = 1e-2\nsteps = 20\nprogress-seconds = 0\noutput = \"" +
+                                             dir.file("from_config.h5") + "\"\n");
+    const auto r0 = test::run_edwards({"shear", "-i", pack, "--config", good}, dir.file("config_after"));
+    CAPTURE(r0.err);
+    CHECK(r0.code == 0);
+    CHECK(std::filesystem::exists(dir.file("from_config.h5")));
+    const auto r1 = test::run_edwards({"shear", "--threads", "1", "-i", pack, "-o", dir.file("threads.h5"), "--steps",
+                                       "20", "--progress-seconds", "0"},
+                                      dir.file("threads_after"));
+    CAPTURE(r1.err);
+    CHECK(r1.code == 0);
+  }
   int tried = 0;
   for (const auto& c : cases) {
     std::string cmd = "edwards";

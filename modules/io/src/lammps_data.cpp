@@ -1,6 +1,7 @@
 #include "edwards/io/lammps_data.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -455,6 +456,41 @@ class lammps_parser {
 };
 
 }  // namespace
+
+std::string why_not_lammps_data(std::istream& in) {
+  // A data file declares its header within its first lines; 64 KiB is far more than any header
+  // and little enough to read from any file before deciding.
+  std::string head(64 * 1024, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  if (head.empty()) return "the file is empty";
+  for (std::size_t i = 0; i < head.size(); ++i) {
+    const auto c = static_cast<unsigned char>(head[i]);
+    if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r' && c != '\f') || c == 0x7f)
+      return fmt::format("byte {} is 0x{:02x}: binary, not text", i, c);
+  }
+  static const std::set<std::string, std::less<>> header_keywords = {"atoms",   "atom types", "xlo xhi",
+                                                                     "ylo yhi", "zlo zhi",    "xy xz yz"};
+  std::size_t start = head.find('\n');  // line 1 is a free title
+  while (start != std::string::npos && start < head.size()) {
+    const auto end = head.find('\n', start + 1);
+    const text_line l = split(std::string_view(head).substr(start + 1, end - start - 1), 0);
+    start = end;
+    if (l.tokens.empty()) continue;
+    if (l.tokens[0] == "Atoms") return {};
+    double v = 0.0;
+    const auto r = std::from_chars(l.tokens[0].data(), l.tokens[0].data() + l.tokens[0].size(), v);
+    if (r.ec != std::errc{} || r.ptr != l.tokens[0].data() + l.tokens[0].size()) continue;
+    std::string kw;  // the words after the numbers, as header() reads them
+    for (const auto t : l.tokens)
+      if (!t.empty() && (std::isalpha(static_cast<unsigned char>(t[0])) || !kw.empty())) {
+        if (!kw.empty()) kw += ' ';
+        kw.append(t);
+      }
+    if (header_keywords.contains(kw)) return {};
+  }
+  return "no LAMMPS header line ('N atoms', 'lo hi xlo xhi', ...) and no Atoms section";
+}
 
 loaded_packing parse_lammps_data(std::istream& in, const std::string& source, double density_default,
                                  const validation_options& opt) {

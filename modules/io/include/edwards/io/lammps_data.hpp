@@ -32,4 +32,11 @@ loaded_packing read_lammps_data(const std::string& path, double density_default 
 loaded_packing parse_lammps_data(std::istream& in, const std::string& source, double density_default = 1.0,
                                  const validation_options& opt = {});
 
+// Whether a stream could be a LAMMPS data file, judged from its first 64 KiB before parsing it:
+// "" when it is text (no control bytes but tab, CR, LF, FF; UTF-8 is fine) with at least one
+// header line LAMMPS writes ("N atoms", "lo hi xlo xhi", ...) or an "Atoms" section, else why
+// not (e.g. "byte 3 is 0x00: binary, not text"). read_packing uses it so that a file that is
+// neither HDF5 nor LAMMPS is called that, not refused for a missing "xlo xhi" line.
+std::string why_not_lammps_data(std::istream& in);
+
 }  // namespace edwards::io
