@@ -10,11 +10,11 @@ const fuzz_fields::targets& targets() {
   static const fuzz_fields::targets t = [] {
     fuzz_fields::targets r;
     const std::string b = "/particles/all";
-    for (const char* e : {"position", "velocity", "angular_velocity", "image", "box/lees_edwards"})
+    for (const char* e : {"position", "velocity", "angular_velocity", "image", "box/edges", "box/lees_edwards"})
       for (const char* d : {"value", "step", "time"}) r.datasets.push_back(b + "/" + e + "/" + d);
-    for (const char* d : {"species", "id", "radius", "mass", "box/edges"}) r.datasets.push_back(b + "/" + d);
+    for (const char* d : {"species", "id", "radius", "mass"}) r.datasets.push_back(b + "/" + d);
     for (const char* d : {"names", "radius", "mass", "inertia"}) r.datasets.push_back(std::string("/parameters/species/") + d);
-    r.groups = {"/particles", b, b + "/box", b + "/velocity", b + "/image", b + "/box/lees_edwards", "/parameters",
+    r.groups = {"/particles", b, b + "/box", b + "/velocity", b + "/image", b + "/box/edges", b + "/box/lees_edwards", "/parameters",
                 "/parameters/species", "/h5md", "/h5md/author"};
     for (const char* a : {"dimension", "boundary", "strain", "shear_rate", "lees_edwards_offset"})
       r.attributes.emplace_back(b + "/box", a);

@@ -279,7 +279,17 @@ TEST_CASE("write_snapshot output is readable by Debian's h5py with the H5MD layo
       "assert p['image/value'].shape == (1, 50, 3) and p['velocity/value'].shape == (1, 50, 3)\n"
       "assert p['box'].attrs['dimension'] == 3\n"
       "assert [str(b) for b in p['box'].attrs['boundary']] == ['periodic'] * 3\n"
-      "assert list(p['box/edges'][()]) == [" + std::to_string(L) + "] * 3\n"
+      // The H5MD box: edge vectors as rows, per frame, the offset as the yz tilt (0.3 L < L/2).
+      "e = p['box/edges/value']\n"
+      "assert e.shape == (1, 3, 3) and list(p['box/edges/step']) == [77] and list(p['box/edges/time']) == [1.5]\n"
+      "L = e[0, 0, 0]\n"
+      "assert abs(L - " + std::to_string(L) + ") < 1e-5 and e[0, 1, 1] == L and e[0, 2, 2] == L\n"
+      "assert e[0, 2, 1] == float.fromhex(sys.argv[3])\n"
+      "assert [e[0, i, j] for i in range(3) for j in range(3) if i != j and (i, j) != (2, 1)] == [0.0] * 5\n"
+      "assert p['box/lees_edwards/value'][0, 1] == float.fromhex(sys.argv[3])\n"
+      // No H5MD unit attributes on reduced quantities; the system is stated once.
+      "assert 'unit' not in p['position/value'].attrs and 'unit' not in p['velocity/value'].attrs\n"
+      "assert 'reduced' in f['h5md/modules/units'].attrs['system']\n"
       "assert p['box'].attrs['lees_edwards_offset'] == float.fromhex(sys.argv[3])\n"
       "assert p['box'].attrs['shear_direction'] == 'y' and p['box'].attrs['gradient_direction'] == 'z'\n"
       "assert p['species'].shape == (50,) and p['id'].shape == (50,)\n"

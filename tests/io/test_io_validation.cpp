@@ -254,9 +254,32 @@ TEST_CASE("H5MD snapshot: each damaged field is refused by name") {
   }
   SUBCASE("box not cubic") {
     refuse([&](hid_t f) {
-      const double e[3] = {fx.L, fx.L, fx.L * 1.1};
-      h5::write_dataset(f, "/particles/all/box/edges", e, {3});
+      const double e[9] = {fx.L, 0, 0, 0, fx.L, 0, 0, 0, fx.L * 1.1};
+      h5::write_dataset(f, "/particles/all/box/edges/value", e, {1, 3, 3});
     }, "/particles/all/box/edges", "not cubic");
+  }
+  SUBCASE("box with an xz tilt") {
+    refuse([&](hid_t f) {
+      const double e[9] = {fx.L, 0, 0, 0, fx.L, 0, 0.1, 0, fx.L};
+      h5::write_dataset(f, "/particles/all/box/edges/value", e, {1, 3, 3});
+    }, "/particles/all/box/edges/value", "only the yz tilt");
+  }
+  SUBCASE("box tilt that is not the Lees-Edwards offset") {
+    refuse([&](hid_t f) {
+      const double e[9] = {fx.L, 0, 0, 0, fx.L, 0, 0, 0.25 * fx.L, fx.L};
+      h5::write_dataset(f, "/particles/all/box/edges/value", e, {1, 3, 3});
+    }, "/particles/all/box/edges/value", "the offset, modulo L");
+  }
+  SUBCASE("the old layout: box edges a fixed [3] dataset, still read") {
+    const std::string p = fx.make([&](hid_t f) {
+      h5::remove_if_exists(f, "/particles/all/box/edges");
+      const double e[3] = {fx.L, fx.L, fx.L};
+      h5::write_dataset(f, "/particles/all/box/edges", e, {3});
+    });
+    const auto back = read_snapshot(p);
+    CHECK(back.box.offset() == doctest::Approx(0.1 * fx.L));
+    CHECK(back.box.length() == fx.L);
+    CHECK(back.state.x == fx.s.x);
   }
   SUBCASE("non-periodic boundary") {
     refuse([](hid_t f) {

@@ -33,8 +33,7 @@ void write_lammps_data(std::ostream& out, const particle_state& s, const lees_ed
     if (s.id[i] <= 0)
       throw std::invalid_argument(fmt::format("write_lammps_data: id[{}] = {}; accepted: > 0 (LAMMPS atom ids)", i, s.id[i]));
   const double L = box.length();
-  const double d = box.offset();
-  const double yz = d > 0.5 * L ? d - L : d;  // LAMMPS accepts |yz| <= L/2
+  const double yz = detail::yz_tilt(box);  // LAMMPS accepts |yz| <= L/2
   std::string title = comment;
   std::replace(title.begin(), title.end(), '\n', ' ');
   std::string buf;

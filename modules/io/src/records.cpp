@@ -59,7 +59,13 @@ void write_metadata(hid_t file, const run_metadata& m) {
   h5::write_attr(creator, "version", m.code_version);
   h5::handle units = h5::require_group(file, "/h5md/modules/units");
   h5::write_attr(units, "version", std::vector<int>{1, 0});
+  // Every quantity is in reduced units, so no dataset carries an H5MD unit attribute (which
+  // must be an SI expression); the system and its SI scale are stated here once.
   h5::write_attr(units, "system", "reduced (G = 1, rho = 1, length unit below)");
+  h5::write_attr(units, "note",
+                 "datasets carry no unit attribute: every value is in these reduced units (lengths in R_u, "
+                 "stresses in G, densities in rho, times in R_u sqrt(rho / G)); observables name their "
+                 "dimension in a 'dimension' attribute; SI = value x the *_m, *_pa, *_kg_m3, *_s scales here");
   write_units(units, m);
   h5::write_attr(units, "time_unit_s", m.units.time_s());
 
@@ -102,6 +108,11 @@ run_metadata read_metadata(hid_t file) {
     }
   }
   return m;
+}
+
+double yz_tilt(const lees_edwards_box& box) {
+  const double d = box.offset();
+  return d > 0.5 * box.length() ? d - box.length() : d;
 }
 
 void write_species(hid_t loc, const std::string& group, const std::vector<species>& table) {

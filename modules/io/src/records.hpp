@@ -5,6 +5,7 @@
 
 #include "edwards/core/species.hpp"
 #include "edwards/core/types.hpp"
+#include "edwards/geometry/lees_edwards_box.hpp"
 #include "edwards/io/run_metadata.hpp"
 #include "h5.hpp"
 
@@ -28,6 +29,11 @@ std::vector<std::int32_t> read_int32s(hid_t loc, const std::string& path, std::s
 coords read_coords(hid_t loc, const std::string& path, Eigen::Index n);
 images read_images(hid_t loc, const std::string& path, Eigen::Index n);
 std::string shape_string(const std::vector<hsize_t>& dims);
+
+// The yz tilt of the triclinic cell of a Lees-Edwards box: the offset D in [0, L) as D, or D - L
+// when D > L/2, LAMMPS's range |yz| <= L/2 (the lattice is the same). H5MD box edges and LAMMPS
+// data files both write it.
+double yz_tilt(const lees_edwards_box& box);
 
 // Atomic replacement: fsync the finished temporary file, rename it over `path`, fsync the directory.
 void commit_file(const std::string& tmp, const std::string& path);

@@ -31,7 +31,8 @@ series read_one(hid_t f, const std::string& name) {
   row_major_matrix m(n, cols);
   h5::read_rows(v, H5T_NATIVE_DOUBLE, m.data(), 0, static_cast<hsize_t>(-1));
   s.values = m;
-  if (h5::has_attr(grp, "unit")) s.unit = h5::read_attr_string(grp, "unit");
+  if (h5::has_attr(grp, "dimension")) s.unit = h5::read_attr_string(grp, "dimension");
+  else if (h5::has_attr(grp, "unit")) s.unit = h5::read_attr_string(grp, "unit");  // files before H5MD units
   if (h5::has_attr(grp, "description")) s.description = h5::read_attr_string(grp, "description");
   if (h5::has_attr(grp, "columns")) s.columns = h5::read_attr_strings(grp, "columns");
   if (!s.columns.empty() && static_cast<Eigen::Index>(s.columns.size()) != cols)

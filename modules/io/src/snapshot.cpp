@@ -1,6 +1,10 @@
 #include "edwards/io/snapshot.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -71,6 +75,37 @@ void read_frame_into(hid_t f, const std::string& g, hsize_t frame, hid_t mem, M&
   h5::read_rows(d, mem, out.data(), frame, 1);
 }
 
+// The box edges of one frame: the diagonal and the yz tilt. An H5MD time-dependent element
+// (group edges/{step,time,value}, value [frames, 3, 3], rows the edge vectors) is what edwards
+// writes; a fixed [3] dataset (no tilt: NaN) is what it wrote before, and is still read.
+// Only the yz tilt may be non-zero (flow y, gradient z: the Lees-Edwards offset).
+std::pair<std::array<double, 3>, double> read_edges(hid_t f, const std::string& path, hsize_t frame,
+                                                    std::int64_t step) {
+  h5::handle obj(H5Oopen(f, path.c_str(), H5P_DEFAULT), H5Oclose);
+  if (!obj.valid()) h5::fail(f, path, "missing; accepted: the box edges (H5MD time-dependent element)");
+  if (H5Iget_type(obj) != H5I_GROUP) {
+    const auto e = detail::read_doubles(f, path, 3);
+    return {{e[0], e[1], e[2]}, std::numeric_limits<double>::quiet_NaN()};  // no tilt recorded
+  }
+  const hsize_t frames = element_frames(f, path, {3, 3}, false);
+  const long long row = find_step(f, path, frames, frame, step);
+  if (row < 0) h5::fail(f, path + "/step", fmt::format("has no entry for step {} (the position frame)", step));
+  double m[9];
+  h5::handle d = h5::open_dataset(f, path + "/value");
+  h5::read_rows(d, H5T_NATIVE_DOUBLE, m, static_cast<hsize_t>(row), 1);
+  for (int k = 0; k < 9; ++k) {
+    if (k == 0 || k == 4 || k == 8 || k == 7) continue;
+    if (m[k] != 0.0)
+      h5::fail(f, path + "/value",
+               fmt::format("edge vector {} component {} = {} at step {}; accepted: 0 (rows a = (L, 0, 0), b = (0, L, "
+                           "0), c = (0, yz, L): only the yz tilt, flow y and gradient z)",
+                           k / 3, k % 3, m[k], step));
+  }
+  if (!std::isfinite(m[7]))
+    h5::fail(f, path + "/value", fmt::format("yz tilt {} at step {}; accepted: finite", m[7], step));
+  return {{m[0], m[4], m[8]}, m[7]};
+}
+
 lees_edwards_box read_box(hid_t f, const std::string& base, hsize_t frame, std::int64_t step) {
   const std::string bp = base + "/box";
   h5::handle box = h5::open_group(f, bp);
@@ -81,14 +116,16 @@ lees_edwards_box read_box(hid_t f, const std::string& base, hsize_t frame, std::
     h5::fail(f, bp + "@boundary", fmt::format("{} entries; accepted: 3 x \"periodic\"", boundary.size()));
   for (const auto& b : boundary)
     if (b != "periodic") h5::fail(f, bp + "@boundary", "value '" + b + "'; accepted: \"periodic\" in every direction");
-  const auto edges = detail::read_doubles(f, bp + "/edges", 3);
+  const auto [edges, tilt] = read_edges(f, bp + "/edges", frame, step);
   for (int k = 0; k < 3; ++k)
     if (!(std::isfinite(edges[k]) && edges[k] > 0.0))
       h5::fail(f, bp + "/edges", fmt::format("edge {} = {}; accepted: finite, > 0", k, edges[k]));
   if (std::abs(edges[1] - edges[0]) > 1e-12 * edges[0] || std::abs(edges[2] - edges[0]) > 1e-12 * edges[0])
     h5::fail(f, bp + "/edges", fmt::format("[{}, {}, {}] is not cubic; accepted: three equal edges", edges[0], edges[1],
                                            edges[2]));
-  double length = edges[0], strain = 0.0, rate = 0.0;
+  // A file from another program may have only the edges: the tilt is then the offset.
+  double length = edges[0], strain = std::isnan(tilt) ? 0.0 : std::fmod(tilt, length) / length, rate = 0.0;
+  if (strain < 0.0) strain += 1.0;
   const std::string le = bp + "/lees_edwards";
   if (h5::exists(f, le)) {
     const hsize_t frames = element_frames(f, le, {4}, false);
@@ -102,6 +139,16 @@ lees_edwards_box read_box(hid_t f, const std::string& base, hsize_t frame, std::
     rate = v[3];
     if (!(std::isfinite(length) && length > 0.0))
       h5::fail(f, le + "/value", fmt::format("length {} at step {}; accepted: finite, > 0", length, step));
+    if (std::abs(length - edges[0]) > 1e-12 * length)
+      h5::fail(f, le + "/value", fmt::format("length {} at step {} but box/edges has {}; accepted: the same", length,
+                                             step, edges[0]));
+    // The tilt is the offset up to whole periods (yz_tilt maps it into [-L/2, L/2]).
+    double apart = std::fmod(std::abs(tilt - v[1]), length);
+    apart = std::min(apart, length - apart);
+    if (!std::isnan(tilt) && std::isfinite(v[1]) && !(apart <= 1e-9 * length))
+      h5::fail(f, bp + "/edges/value", fmt::format("yz tilt {} at step {} but the Lees-Edwards offset is {}; accepted: "
+                                                   "the offset, modulo L = {}",
+                                                   tilt, step, v[1], length));
   } else {
     if (h5::has_attr(box, "strain")) strain = h5::read_attr_double(box, "strain");
     if (h5::has_attr(box, "shear_rate")) rate = h5::read_attr_double(box, "shear_rate");

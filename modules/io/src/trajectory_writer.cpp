@@ -55,11 +55,22 @@ struct trajectory_writer::impl {
       h5::create_extensible(file, g + "/step", H5T_NATIVE_INT64, {}, time_chunk);
       h5::create_extensible(file, g + "/time", H5T_NATIVE_DOUBLE, {}, time_chunk);
       const bool integer = std::string(name) == "image";
-      h5::handle v = h5::create_extensible(file, g + "/value", integer ? H5T_NATIVE_INT32 : H5T_NATIVE_DOUBLE,
-                                           {n, 3}, 1);
-      if (std::string(name) == "position") h5::write_attr(v, "unit", meta.length_unit_name);
+      // No unit attribute: the values are in reduced units, which /h5md/modules/units states
+      // (an H5MD unit attribute must be an SI expression, and readers refuse others, e.g.
+      // MDAnalysis: "length unit 'R_u' is not recognized").
+      h5::create_extensible(file, g + "/value", integer ? H5T_NATIVE_INT32 : H5T_NATIVE_DOUBLE, {n, 3}, 1);
     }
-    // Per frame: box length and the Lees-Edwards state, so a frame restores its box exactly.
+    // The H5MD box: edges as a time-dependent element (the offset changes every frame), its
+    // value the three edge vectors as rows: a = (L, 0, 0), b = (0, L, 0), c = (0, yz, L), the
+    // lattice LAMMPS writes (docs/lammps.md). Standard readers (MDAnalysis, VMD's plugin) build
+    // the triclinic cell from it.
+    const std::string edges = base + "/box/edges";
+    h5::create_extensible(file, edges + "/step", H5T_NATIVE_INT64, {}, time_chunk);
+    h5::create_extensible(file, edges + "/time", H5T_NATIVE_DOUBLE, {}, time_chunk);
+    h5::create_extensible(file, edges + "/value", H5T_NATIVE_DOUBLE, {3, 3}, time_chunk);
+    // Per frame, as extra data no standard reader needs: box length and the Lees-Edwards state
+    // (the strain is not recoverable from the tilt, which is taken modulo L), so a frame
+    // restores its box exactly.
     const std::string le = base + "/box/lees_edwards";
     h5::create_extensible(file, le + "/step", H5T_NATIVE_INT64, {}, time_chunk);
     h5::create_extensible(file, le + "/time", H5T_NATIVE_DOUBLE, {}, time_chunk);
@@ -127,9 +138,11 @@ void trajectory_writer::append(const particle_state& s, const lees_edwards_box& 
   const double le[4] = {box.length(), box.offset(), box.strain(), box.shear_rate()};
   add_value(m.base + "/box/lees_edwards", H5T_NATIVE_DOUBLE, le);
 
-  // The box attributes and edges describe the latest frame.
   const double L = box.length();
-  h5::write_dataset(m.file, m.base + "/box/edges", std::vector<double>{L, L, L}.data(), {3});
+  const double edges[9] = {L, 0.0, 0.0, 0.0, L, 0.0, 0.0, detail::yz_tilt(box), L};
+  add_value(m.base + "/box/edges", H5T_NATIVE_DOUBLE, edges);
+
+  // The box attributes describe the latest frame.
   h5::handle b = h5::open_group(m.file, m.base + "/box");
   h5::write_attr(b, "lees_edwards_offset", box.offset());
   h5::write_attr(b, "strain", box.strain());
@@ -158,8 +171,9 @@ void trajectory_writer::write_series(const series& s) {
   const auto values = row_major(n > 0 ? s.values : Eigen::MatrixXd(0, static_cast<Eigen::Index>(s.columns.size())));
   h5::handle v = h5::write_dataset(m.file, g + "/value", values.data(),
                                    {n, static_cast<hsize_t>(values.cols())});
-  h5::write_attr(v, "unit", s.unit);
-  h5::write_attr(grp, "unit", s.unit);
+  // The quantity's dimension in reduced units ("energy", "length", ...), not an H5MD unit
+  // attribute, which would have to be an SI expression (/h5md/modules/units says reduced).
+  h5::write_attr(grp, "dimension", s.unit);
   h5::write_attr(grp, "description", s.description);
   h5::write_attr(grp, "columns", s.columns);
   flush();
