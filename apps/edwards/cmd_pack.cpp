@@ -1,6 +1,7 @@
 // `edwards pack`: prepare a packing (random gas -> compression -> pressure servo -> at rest).
 #include <fmt/core.h>
 
+#include "edwards/io/lammps_data.hpp"
 #include "edwards/io/snapshot.hpp"
 #include "edwards/protocols/packing.hpp"
 #include "registry.hpp"
@@ -10,6 +11,7 @@ namespace {
 struct pack_options {
   edwards::packing_parameters p;
   std::string output = "packing.h5";
+  std::string lammps;  // also a LAMMPS data file, for `lmp` (docs/lammps.md)
 };
 
 const edwards::cli::registrar pack{{"pack", 10, [](CLI::App& app) -> std::function<int()> {
@@ -25,6 +27,8 @@ const edwards::cli::registrar pack{{"pack", 10, [](CLI::App& app) -> std::functi
   sub->add_option("--dt", opt->p.dt, "time step (0: t_c/50 at the target pressure)")->capture_default_str();
   sub->add_option("--max-steps", opt->p.max_steps, "give up after this many steps")->capture_default_str();
   sub->add_option("-o,--output", opt->output, "output file (H5MD)")->capture_default_str();
+  sub->add_option("--lammps", opt->lammps,
+                  "also write the packing as a LAMMPS data file (atom_style sphere, for read_data)");
   return [opt] {
     auto result = edwards::prepare_packing(opt->p, [](std::uint64_t step, double phi, double p) {
       fmt::print(stderr, "pack: step {:>8}  phi {:.4f}  pressure {:.4e}\n", step, phi, p);
@@ -41,6 +45,11 @@ const edwards::cli::registrar pack{{"pack", 10, [](CLI::App& app) -> std::functi
     record_packing(meta, opt->p, r);
     edwards::io::write_snapshot(opt->output, result.state, result.box, 0, 0.0, meta);
     fmt::print("written {}\n", opt->output);
+    if (!opt->lammps.empty()) {
+      edwards::io::write_lammps_data(opt->lammps, result.state, result.box,
+                                     fmt::format("edwards pack, seed {}, code {}", opt->p.seed, meta.code_version));
+      fmt::print("written {}\n", opt->lammps);
+    }
     if (!r.converged)
       fmt::print(stderr, "pack: the servo did not converge within --max-steps = {}; the packing was written anyway\n",
                  opt->p.max_steps);
