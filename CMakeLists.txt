@@ -56,6 +56,8 @@ foreach(module core geometry contact forces dynamics observables ensembles analy
 endforeach()
 
 add_subdirectory(apps)
+# `cmake --install`: the CMake package and pkg-config file for downstream projects.
+include(cmake/edwards_install.cmake)
 add_subdirectory(tests)
 if(EXISTS ${CMAKE_SOURCE_DIR}/examples/CMakeLists.txt)
   add_subdirectory(examples)
