@@ -139,7 +139,8 @@ lees_edwards_box read_box(hid_t f, const std::string& base, hsize_t frame, std::
     rate = v[3];
     if (!(std::isfinite(length) && length > 0.0))
       h5::fail(f, le + "/value", fmt::format("length {} at step {}; accepted: finite, > 0", length, step));
-    if (std::abs(length - edges[0]) > 1e-12 * length)
+    // (Only in the element layout: the old fixed edges described the latest frame alone.)
+    if (!std::isnan(tilt) && std::abs(length - edges[0]) > 1e-12 * length)
       h5::fail(f, le + "/value", fmt::format("length {} at step {} but box/edges has {}; accepted: the same", length,
                                              step, edges[0]));
     // The tilt is the offset up to whole periods (yz_tilt maps it into [-L/2, L/2]).
