@@ -28,12 +28,27 @@ foreach(module core geometry contact forces dynamics observables ensembles analy
   endforeach()
   list(APPEND interface_dirs "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
   set_property(TARGET ${t} PROPERTY INTERFACE_INCLUDE_DIRECTORIES "${interface_dirs}")
-  # A static library lists its private dependencies for linking; the warning flags are not one a
-  # user links against, so they stay out of the installed interface.
+  # A static library lists its private dependencies for linking ($<LINK_ONLY:...>). Those that
+  # are header-only interface targets with nothing to link (edwards_warnings' flags, a JSON
+  # library used inside a .cpp) give a user nothing but a package to find: they are left out.
   get_target_property(links ${t} INTERFACE_LINK_LIBRARIES)
   if(links)
-    list(REMOVE_ITEM links "$<LINK_ONLY:edwards_warnings>")
-    set_property(TARGET ${t} PROPERTY INTERFACE_LINK_LIBRARIES "${links}")
+    set(kept)
+    foreach(item IN LISTS links)
+      # (Two ifs: ${CMAKE_MATCH_1} in the same if() would be read before MATCHES sets it.)
+      if(item MATCHES "^[$]<LINK_ONLY:(.+)>$")
+        set(dep ${CMAKE_MATCH_1})
+        if(TARGET ${dep})
+          get_target_property(type ${dep} TYPE)
+          get_target_property(nested ${dep} INTERFACE_LINK_LIBRARIES)
+          if(type STREQUAL "INTERFACE_LIBRARY" AND NOT nested)
+            continue()
+          endif()
+        endif()
+      endif()
+      list(APPEND kept "${item}")
+    endforeach()
+    set_property(TARGET ${t} PROPERTY INTERFACE_LINK_LIBRARIES "${kept}")
   endif()
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/modules/${module}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(TARGETS ${t} EXPORT edwards_targets
