@@ -1,5 +1,5 @@
 # Standard H5MD readers open what `edwards` writes: every kind of trajectory file (pack, shear,
-# fdt, anneal, from short runs of the real program) through MDAnalysis' H5MDReader, checked
+# fdt, anneal, population, from short runs of the real program) through MDAnalysis' H5MDReader, checked
 # frame by frame against h5py. Skipped (exit 77) when Debian's python3-mdanalysis is absent.
 add_test(NAME test_h5md_mdanalysis
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_readers.sh $<TARGET_FILE:edwards> ${CMAKE_CURRENT_BINARY_DIR}/files

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Writes one file of each kind `edwards` writes (pack, shear, fdt, anneal: tiny runs of 64
+# Writes one file of each kind `edwards` writes (pack, shear, fdt, anneal, population: tiny runs of 64
 # grains, a few seconds in all), then check_mdanalysis.py opens each with MDAnalysis. Exit 77
 # (ctest's SKIP_RETURN_CODE) when Debian's python3 has no MDAnalysis.
 # Usage: run_readers.sh EDWARDS_BINARY WORK_DIR SOURCE_DIR
@@ -27,4 +27,8 @@ run fdt fdt -i pack.h5 -o fdt.h5 --rate 1e-2 --origins 2 --lags 8 --window-strai
   --no-figures --progress-seconds 0
 run anneal anneal -i shear.h5 -o anneal.h5 --t-dyn 1e-5 --equilibrate-steps 20 --anneal-steps 20 --path-steps 20 \
   --quench-steps 20 --no-figures --progress-seconds 0
-"$py" -W ignore "$here/check_mdanalysis.py" pack.h5 shear.h5 fdt.h5 anneal.h5
+# Population annealing of the auxiliary model from the sheared state (4 replicas, stages / 100;
+# the shear file is its own reference with T_dyn given).
+run population population -i shear.h5 -o population.h5 --t-dyn 1e-5 --replicas 4 --scale 0.01 --no-paper-paths \
+  --start shear --curve-points 2 --progress-seconds 0
+"$py" -W ignore "$here/check_mdanalysis.py" pack.h5 shear.h5 fdt.h5 anneal.h5 population.h5
