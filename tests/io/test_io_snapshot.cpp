@@ -5,9 +5,11 @@
 #include <unistd.h>
 
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "edwards/io/lammps_data.hpp"
 #include "edwards/io/snapshot.hpp"
@@ -210,6 +212,45 @@ TEST_CASE("read_packing tells HDF5 from LAMMPS text by content") {
   CHECK(read_packing(dir.file("b.h5")).state.x == s.x);
 }
 
+TEST_CASE("read_packing calls a file that is neither HDF5 nor LAMMPS text that, by its content") {
+  test::scratch_dir dir;
+  std::string junk(4096, '\0');
+  std::uint32_t r = 12345;  // fixed random bytes: the test does not depend on the run
+  for (auto& c : junk) {
+    r = r * 1664525u + 1013904223u;
+    c = static_cast<char>(r >> 24);
+  }
+  std::ofstream(dir.file("junk.h5"), std::ios::binary) << junk;
+  std::ofstream(dir.file("prose.data")) << "a title\nthis is not a data file\n1 2 3\n";
+  std::ofstream(dir.file("empty.data")).flush();
+  // Text with a LAMMPS header but a defect still gets the LAMMPS reader's own message.
+  std::ofstream(dir.file("no_z.data")) << "title\n\n1 atoms\n1 atom types\n0 4 xlo xhi\n0 4 ylo yhi\n\n"
+                                          "Atoms # sphere\n\n1 1 1.0 1.0 1.0 1.0 1.0\n";
+  for (const char* name : {"junk.h5", "prose.data", "empty.data"}) {
+    CAPTURE(name);
+    try {
+      (void)read_packing(dir.file(name));
+      FAIL("read");
+    } catch (const io_error& e) {
+      CAPTURE(e.what());
+      CHECK(e.file() == dir.file(name));
+      CHECK(e.field() == "file");
+      CHECK(std::string(e.what()).find("neither an HDF5 file") != std::string::npos);
+      CHECK(std::string(e.what()).find("nor a LAMMPS data file") != std::string::npos);
+    }
+  }
+  try {
+    (void)read_packing(dir.file("no_z.data"));
+    FAIL("read");
+  } catch (const io_error& e) {
+    CHECK(e.field() == "zlo zhi");
+  }
+  std::istringstream lammps_like("LAMMPS data file via write_data\n\n200 atoms\n");
+  CHECK(why_not_lammps_data(lammps_like).empty());
+  std::istringstream binary(std::string("title\n\x01\x02", 8));
+  CHECK(why_not_lammps_data(binary).find("byte 6 is 0x01") != std::string::npos);
+}
+
 TEST_CASE("write_snapshot output is readable by Debian's h5py with the H5MD layout") {
   const std::string py = std::string(EDWARDS_SOURCE_DIR) + "/scripts/python.sh";
   if (std::system((py + " -c 'import h5py' >/dev/null 2>&1").c_str()) != 0) {
@@ -238,7 +279,17 @@ TEST_CASE("write_snapshot output is readable by Debian's h5py with the H5MD layo
       "assert p['image/value'].shape == (1, 50, 3) and p['velocity/value'].shape == (1, 50, 3)\n"
       "assert p['box'].attrs['dimension'] == 3\n"
       "assert [str(b) for b in p['box'].attrs['boundary']] == ['periodic'] * 3\n"
-      "assert list(p['box/edges'][()]) == [" + std::to_string(L) + "] * 3\n"
+      // The H5MD box: edge vectors as rows, per frame, the offset as the yz tilt (0.3 L < L/2).
+      "e = p['box/edges/value']\n"
+      "assert e.shape == (1, 3, 3) and list(p['box/edges/step']) == [77] and list(p['box/edges/time']) == [1.5]\n"
+      "L = e[0, 0, 0]\n"
+      "assert abs(L - " + std::to_string(L) + ") < 1e-5 and e[0, 1, 1] == L and e[0, 2, 2] == L\n"
+      "assert e[0, 2, 1] == float.fromhex(sys.argv[3])\n"
+      "assert [e[0, i, j] for i in range(3) for j in range(3) if i != j and (i, j) != (2, 1)] == [0.0] * 5\n"
+      "assert p['box/lees_edwards/value'][0, 1] == float.fromhex(sys.argv[3])\n"
+      // No H5MD unit attributes on reduced quantities; the system is stated once.
+      "assert 'unit' not in p['position/value'].attrs and 'unit' not in p['velocity/value'].attrs\n"
+      "assert 'reduced' in f['h5md/modules/units'].attrs['system']\n"
       "assert p['box'].attrs['lees_edwards_offset'] == float.fromhex(sys.argv[3])\n"
       "assert p['box'].attrs['shear_direction'] == 'y' and p['box'].attrs['gradient_direction'] == 'z'\n"
       "assert p['species'].shape == (50,) and p['id'].shape == (50,)\n"
