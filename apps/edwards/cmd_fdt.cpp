@@ -2,6 +2,7 @@
 #include <fmt/core.h>
 
 #include "contact_options.hpp"
+#include "edwards/core/units.hpp"
 #include "edwards/io/snapshot.hpp"
 #include "edwards/protocols/fdt.hpp"
 #include "figures.hpp"
@@ -16,7 +17,20 @@ struct fdt_options_cli {
   bool figures = true;
   double t_min = 0.0;
   std::string restart;
+  std::string units = "reduced";
 };
+
+// --units paper: the rate, forces, dt and t_min were given in the paper's units (R_u = R1 + R2);
+// the run itself is in the toolkit's (R_u = R1), so they are converted once, here.
+void to_reduced_units(fdt_options_cli& o) {
+  const auto from = edwards::unit_system::named(o.units);
+  const edwards::unit_system to{};
+  const auto c = [&](double v, const char* dim) { return edwards::unit_system::convert(v, dim, from, to); };
+  o.p.shear_rate = c(o.p.shear_rate, "rate");
+  o.p.dt = c(o.p.dt, "time");
+  o.t_min = c(o.t_min, "time");
+  for (double& f : o.p.forces) f = c(f, "force");
+}
 
 const edwards::cli::registrar fdt{{"fdt", 30, [](CLI::App& app) -> std::function<int()> {
   auto opt = std::make_shared<fdt_options_cli>();
@@ -38,6 +52,15 @@ const edwards::cli::registrar fdt{{"fdt", 30, [](CLI::App& app) -> std::function
   sub->add_flag("--twin", opt->p.twin, "twin runs: chi from perturbed minus unperturbed displacement");
   sub->add_option("--seed", opt->p.seed, "seed of the random signs eps_i")
       ->capture_default_str()->check(edwards::cli::whole_number);
+  sub->add_option("--trajectories", opt->p.trajectories,
+                  "independent sheared trajectories, run on all threads (--threads) and pooled; errors over trajectories")
+      ->capture_default_str()->check(edwards::cli::whole_number);
+  sub->add_option("--trajectory-kick", opt->p.trajectory_kick,
+                  "sd of the random start velocity of trajectories 2.., in units of rate L / 2 (decorrelates them)")
+      ->capture_default_str();
+  sub->add_option("--units", opt->units,
+                  "units of --rate, --force, --dt, --t-min: reduced (R_u = R1) or paper (R_u = R1 + R2, docs/units.md)")
+      ->capture_default_str()->check(CLI::IsMember({"reduced", "paper"}));
   sub->add_option("--einstein-factor", opt->p.analysis.einstein_factor, "B = factor T chi (1-D Einstein: 2)")
       ->capture_default_str();
   sub->add_option("--t-min", opt->t_min, "start of the fit window in lag time (0: automatic rule)")
@@ -46,10 +69,12 @@ const edwards::cli::registrar fdt{{"fdt", 30, [](CLI::App& app) -> std::function
   sub->add_flag("!--no-figures", opt->figures, "do not draw the PNG figures");
   edwards::cli::add_contact_options(sub, opt->p.contact);
   return [opt] {
+    to_reduced_units(*opt);
     if (opt->t_min > 0.0) opt->p.analysis.window.t_min = opt->t_min;
     auto meta = edwards::io::run_metadata::from_command_line(edwards::cli::command_line().argc,
                                                             edwards::cli::command_line().argv, "fdt");
     meta.set("input", opt->input);
+    meta.set("input_units", opt->units);
     const auto summary = opt->restart.empty() ? edwards::run_fdt(edwards::io::read_packing(opt->input), opt->p, meta)
                                               : edwards::resume_fdt(opt->restart, opt->p, meta);
     fmt::print("{}", edwards::format_summary(summary));

@@ -13,6 +13,7 @@
 #include <fmt/ranges.h>
 
 #include "contact_options.hpp"
+#include "edwards/core/units.hpp"
 #include "edwards/io/snapshot.hpp"
 #include "edwards/io/trajectory_writer.hpp"
 #include "edwards/protocols/fdt.hpp"
@@ -35,7 +36,21 @@ struct sweep_options {
   std::string dir = "sweep";
   int jobs = 2;
   bool figures = true;
+  std::string units = "reduced";  // of --rate, --dt, --force and rate values; the table has both
 };
+
+// --units paper: rates, dt and forces given in the paper's units (R_u = R1 + R2) are converted
+// to the toolkit's (R_u = R1) once, before anything runs; pressures are in G in both.
+void to_reduced_units(sweep_options& o) {
+  const auto from = edwards::unit_system::named(o.units);
+  const edwards::unit_system to{};
+  const auto c = [&](double v, const char* dim) { return edwards::unit_system::convert(v, dim, from, to); };
+  o.fdt.shear_rate = c(o.fdt.shear_rate, "rate");
+  o.fdt.dt = c(o.fdt.dt, "time");
+  for (double& f : o.fdt.forces) f = c(f, "force");
+  if (o.parameter == "rate")
+    for (double& v : o.values) v = c(v, "rate");
+}
 
 const std::vector<std::string> parameters{"rate", "eta-n", "pressure", "friction", "restitution"};
 
@@ -227,10 +242,15 @@ const edwards::cli::registrar sweep{{"sweep", 45, [](CLI::App& app) -> std::func
   sub->add_option("--force,-f", base.fdt.forces, "force amplitude(s) f")->capture_default_str()->expected(1, -1);
   sub->add_flag("--twin", base.fdt.twin, "twin runs: chi from perturbed minus unperturbed displacement");
   sub->add_flag("!--no-figures", base.figures, "do not draw sweep.png");
+  sub->add_option("--units", base.units,
+                  "units of --rate, --dt, --force and rate values: reduced (R_u = R1) or paper (R_u = R1 + R2); "
+                  "the table gives temperatures in both")
+      ->capture_default_str()->check(CLI::IsMember({"reduced", "paper"}));
   edwards::cli::add_contact_options(sub, base.fdt.contact);
   return [opt] {
     auto& o = *opt;
     o.fdt.seed = o.pack.seed;
+    to_reduced_units(o);
     validate(o);
     fs::create_directories(o.dir);
     const auto at = [&](const std::string& name) { return (fs::path(o.dir) / name).string(); };
@@ -293,6 +313,14 @@ const edwards::cli::registrar sweep{{"sweep", 45, [](CLI::App& app) -> std::func
       }
       cols.push_back(std::move(c));
     };
+    const auto to_paper = [](double v, const char* dim) {
+      return edwards::unit_system::convert(v, dim, edwards::unit_system{}, edwards::unit_system::paper());
+    };
+    if (o.parameter == "rate") {
+      column c{"value_paper", "the swept rate in the paper's units (R_u = R1 + R2)", o.values};
+      for (double& v : c.values) v = to_paper(v, "rate");
+      cols.push_back(std::move(c));
+    }
     const auto& forces = o.fdt.forces;
     for (std::size_t j = 0; j < forces.size(); ++j) {
       const std::string suffix = forces.size() > 1 ? fmt::format("_f{}", j) : "";
@@ -300,8 +328,12 @@ const edwards::cli::registrar sweep{{"sweep", 45, [](CLI::App& app) -> std::func
       for (const auto& s : species) {
         add("T_dyn_" + s + suffix, fmt::format("Einstein temperature of species {} at f = {}", s, forces[j]),
             [&](const std::string& f) { return attribute(f, group + "/" + s, "T_dyn"); });
-        add("T_dyn_" + s + suffix + "_error", "its jackknife error over origins",
+        add("T_dyn_" + s + suffix + "_error", "its jackknife error",
             [&](const std::string& f) { return attribute(f, group + "/" + s, "T_dyn_error"); });
+        add("T_dyn_paper_" + s + suffix, "the same in the paper's units (R_u = R1 + R2)",
+            [&](const std::string& f) { return to_paper(attribute(f, group + "/" + s, "T_dyn"), "temperature"); });
+        add("T_dyn_paper_" + s + suffix + "_error", "its error in the paper's units",
+            [&](const std::string& f) { return to_paper(attribute(f, group + "/" + s, "T_dyn_error"), "temperature"); });
       }
       if (species.size() >= 2) {
         add("species_ratio" + suffix, fmt::format("T_dyn_{} / T_dyn_{}", species[0], species[1]),
@@ -333,6 +365,7 @@ const edwards::cli::registrar sweep{{"sweep", 45, [](CLI::App& app) -> std::func
     meta.set("base_friction", o.fdt.contact.friction).set("base_damping", o.fdt.contact.damping);
     meta.set("base_eta_n", o.fdt.contact.eta_n).set("base_restitution", o.fdt.contact.restitution);
     meta.set("species", fmt::format("{}", fmt::join(species, " ")));
+    meta.set("input_units", o.units).set("units", "reduced: G = 1, rho = 1, R_u = R1; *_paper columns: R_u = R1 + R2");
     {
       edwards::io::trajectory_writer h5(at("sweep.h5"), meta);
       for (const auto& c : cols) h5.write_dataset("/sweep/" + c.name, c.values, {{"description", c.description}});

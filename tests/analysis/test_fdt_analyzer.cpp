@@ -91,8 +91,11 @@ TEST_CASE("recovers T for two mobilities; jackknife error matches the scatter ov
       const auto& c = res.component(name);
       CAPTURE(name);
       CAPTURE(m);
-      CHECK(c.window.automatic);
-      CHECK(c.window.t_min >= 0.5 * o.dt * (o.K - 1) - 1e-12);
+      // The headline window is the fixed late one; the automatic one lies inside it.
+      CHECK_FALSE(c.window.automatic);
+      CHECK(c.window.t_min == doctest::Approx(0.5 * o.dt * (o.K - 1)).epsilon(0.02));
+      CHECK(c.automatic_window.automatic);
+      CHECK(c.automatic_window.t_min >= 0.5 * o.dt * (o.K - 1) - 1e-12);
       CHECK(std::abs(c.temperature.value - 1.0) < 5.0 * c.temperature.error);
     }
     t_small.push_back(res.component("small").temperature.value);
@@ -192,15 +195,20 @@ TEST_CASE("automatic window: a transient longer than min_fraction * t_max moves 
   o.window.min_fraction = 0.1;
   const auto res = fdt_analyzer{o}.analyze(deterministic(3.0, 1.5));
   const auto& c = res.component("g");
-  CHECK(c.window.settled);
-  CHECK(c.window.t_settle >= 4.2);
-  CHECK(c.window.t_settle <= 4.6);
-  CHECK(c.window.t_min == doctest::Approx(c.window.t_settle));
-  CHECK(c.window.t_max == doctest::Approx(10.0));
-  CHECK(c.temperature.error == doctest::Approx(0.0));
+  CHECK(c.automatic_window.settled);
+  CHECK(c.automatic_window.t_settle >= 4.2);
+  CHECK(c.automatic_window.t_settle <= 4.6);
+  CHECK(c.automatic_window.t_min == doctest::Approx(c.automatic_window.t_settle));
+  CHECK(c.automatic_window.t_max == doctest::Approx(10.0));
+  CHECK(c.automatic_temperature.error == doctest::Approx(0.0));
   // The residual transient in [4.3, 10] is (A / tau) e^{-t/tau} <= 0.11, i.e. at most a few % of
   // 2 T at the window start and much less on average.
-  CHECK(c.temperature.value == doctest::Approx(1.0).epsilon(0.02));
+  CHECK(c.automatic_temperature.value == doctest::Approx(1.0).epsilon(0.02));
+  // The fixed window [1, 10] (min_fraction 0.1) holds the transient: its estimate is off, and
+  // the two windows are flagged inconsistent (noise-free data, zero errors).
+  CHECK(c.window.t_min == doctest::Approx(1.0));
+  CHECK(c.temperature.value > 1.02);
+  CHECK_FALSE(c.window_consistent);
   // With the window forced into the transient, the estimate is clearly off.
   fdt_options early = o;
   early.window.t_min = 0.5;
@@ -217,9 +225,11 @@ TEST_CASE("automatic window: a transient into the reference window is flagged un
   // A = 30, tau = 5: local slope at t = 7.5 is 2 + 6 e^{-1.5} = 3.34 while the reference slope
   // over [7.5, 10] is about 3.05, further apart than 5 %: settled = false, window = reference.
   const auto c = fdt_analyzer{}.analyze(deterministic(30.0, 5.0)).component("g");
-  CHECK_FALSE(c.window.settled);
-  CHECK(c.window.t_min == doctest::Approx(7.5));
-  CHECK(c.window.t_max == doctest::Approx(10.0));
+  CHECK_FALSE(c.automatic_window.settled);
+  CHECK_FALSE(c.window.settled);  // the headline window carries the flag
+  CHECK(c.automatic_window.t_min == doctest::Approx(7.5));
+  CHECK(c.automatic_window.t_max == doctest::Approx(10.0));
+  CHECK(c.window.t_min == doctest::Approx(5.0));
 }
 
 TEST_CASE("explicit window bounds and einstein_factor are honoured") {

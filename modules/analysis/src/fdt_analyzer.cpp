@@ -68,6 +68,18 @@ Eigen::Index validate(const fdt_data& d) {
         throw std::invalid_argument(fmt::format("fdt_data: component '{}' {} has non-finite values", c.name, what));
     }
   }
+  if (!d.group.empty()) {
+    if (d.group.size() != static_cast<std::size_t>(r_count))
+      throw std::invalid_argument(fmt::format("fdt_data: group has {} entries, accepted: one per realisation ({})",
+                                              d.group.size(), r_count));
+    const std::size_t g_count = *std::max_element(d.group.begin(), d.group.end()) + 1;
+    std::vector<int> used(g_count, 0);
+    for (const auto g : d.group) used[g] = 1;
+    for (std::size_t g = 0; g < g_count; ++g)
+      if (!used[g])
+        throw std::invalid_argument(fmt::format(
+            "fdt_data: group {} has no realisation, accepted: groups numbered 0 .. G - 1, each non-empty", g));
+  }
   return r_count;
 }
 
@@ -154,6 +166,10 @@ fdt_result fdt_analyzer::analyze(const fdt_data& data) const {
   res.lag = data.lag;
   res.realisations = static_cast<int>(r_count);
   res.einstein_factor = o.einstein_factor;
+  const std::size_t g_count =
+      data.group.empty() ? static_cast<std::size_t>(r_count) : *std::max_element(data.group.begin(), data.group.end()) + 1;
+  res.groups = static_cast<int>(g_count);
+  res.error_over_groups = !data.group.empty() && g_count >= 4;
   const std::size_t k_count = data.lag.size();
   const std::size_t k_hi = fdt_detail::upper_index(data.lag, o.window.t_max);
   const int h = o.window.local_half_width > 0 ? o.window.local_half_width
@@ -186,16 +202,39 @@ fdt_result fdt_analyzer::analyze(const fdt_data& data) const {
       cr.local_slope_error[k] = jackknife_from_samples(local(0, kk), std::move(loo)).error;
     }
 
-    cr.window = fdt_detail::choose_window(data.lag, m, local, h, o.window);
+    // Group deletions (trajectories) only when groups are given and there are at least two.
+    const bool grouped = !data.group.empty() && g_count >= 2;
+    const auto mg = grouped ? fdt_detail::make_group_curves(c, data.group, g_count) : fdt_detail::mean_curves{};
+    const auto& primary = res.error_over_groups ? mg : m;
+    const double inv = 1.0 / o.einstein_factor;
+
+    // The automatic window, and the headline window fixed in advance (fdt_analyzer.hpp).
+    cr.automatic_window = fdt_detail::choose_window(data.lag, m, local, h, o.window);
+    if (o.window.t_min) {
+      cr.window = cr.automatic_window;
+    } else {
+      cr.window = fdt_detail::fixed_window(data.lag, o.window);
+      cr.window.settled = cr.automatic_window.settled;
+      cr.window.t_settle = cr.automatic_window.t_settle;
+      cr.window.reference_slope = cr.automatic_window.reference_slope;
+    }
     cr.long_time_fit = fit_rows(m, cr.window.first, cr.window.last);
-    cr.slope = fdt_detail::window_slope(m, cr.window.first, cr.window.last);
-    cr.temperature = scaled(cr.slope, 1.0 / o.einstein_factor);
+    cr.slope = fdt_detail::window_slope(primary, cr.window.first, cr.window.last);
+    cr.temperature = scaled(cr.slope, inv);
+    cr.error_by_realisation =
+        res.error_over_groups ? scaled(fdt_detail::window_slope(m, cr.window.first, cr.window.last), inv).error
+                              : cr.temperature.error;
+    cr.error_by_group = grouped ? scaled(fdt_detail::window_slope(mg, cr.window.first, cr.window.last), inv).error : nan;
+    cr.automatic_temperature =
+        scaled(fdt_detail::window_slope(primary, cr.automatic_window.first, cr.automatic_window.last), inv);
+    cr.window_consistent =
+        std::abs(cr.automatic_temperature.value - cr.temperature.value) <=
+        2.0 * std::hypot(cr.automatic_temperature.error, cr.temperature.error);
 
     cr.short_first = first_positive;
     cr.short_last = first_positive + n_short - 1;
     cr.short_time_fit = fit_rows(m, cr.short_first, cr.short_last);
-    cr.short_time_temperature =
-        scaled(fdt_detail::window_slope(m, cr.short_first, cr.short_last), 1.0 / o.einstein_factor);
+    cr.short_time_temperature = scaled(fdt_detail::window_slope(primary, cr.short_first, cr.short_last), inv);
     res.components.push_back(std::move(cr));
   }
   return res;

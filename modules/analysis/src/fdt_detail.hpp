@@ -19,6 +19,10 @@ struct mean_curves {
   [[nodiscard]] Eigen::Index realisations() const { return chi.rows() - 1; }
 };
 [[nodiscard]] mean_curves make_mean_curves(const fdt_component_data& c);
+// The same with one group of realisations deleted per row: row 1 + g = mean over the
+// realisations whose group is not g (group validated: size R, values in [0, groups), none empty).
+[[nodiscard]] mean_curves make_group_curves(const fdt_component_data& c, const std::vector<std::size_t>& group,
+                                            std::size_t groups);
 
 // Index of the last lag <= t_max (the last lag when not given).
 [[nodiscard]] std::size_t upper_index(const std::vector<double>& lag, const std::optional<double>& t_max);
@@ -32,6 +36,9 @@ struct mean_curves {
 // Local slopes over lags [k - h, k + h]: row 0 full, rows 1..R deletions; NaN where the block
 // does not fit in [0, k_hi].
 [[nodiscard]] row_matrix local_slopes(const mean_curves& m, int h, std::size_t k_hi);
+
+// The fixed late window [min_fraction t_hi, t_hi] (not automatic; no settle test).
+[[nodiscard]] fdt_window fixed_window(const std::vector<double>& lag, const fdt_window_options& o);
 
 // The window rule documented in fdt_analyzer.hpp.
 [[nodiscard]] fdt_window choose_window(const std::vector<double>& lag, const mean_curves& m,

@@ -43,6 +43,45 @@ mean_curves make_mean_curves(const fdt_component_data& c) {
   return m;
 }
 
+mean_curves make_group_curves(const fdt_component_data& c, const std::vector<std::size_t>& group, std::size_t groups) {
+  const Eigen::Index r_count = c.correlation.rows(), k_count = c.correlation.cols();
+  mean_curves m;
+  m.chi.resize(static_cast<Eigen::Index>(groups) + 1, k_count);
+  m.msd.resize(static_cast<Eigen::Index>(groups) + 1, k_count);
+  const Eigen::RowVectorXd sum_chi = c.response.colwise().sum(), sum_msd = c.correlation.colwise().sum();
+  m.chi.row(0) = sum_chi / static_cast<double>(r_count);
+  m.msd.row(0) = sum_msd / static_cast<double>(r_count);
+  for (std::size_t g = 0; g < groups; ++g) {
+    Eigen::RowVectorXd chi = sum_chi, msd = sum_msd;
+    double n = static_cast<double>(r_count);
+    for (Eigen::Index r = 0; r < r_count; ++r)
+      if (group[static_cast<std::size_t>(r)] == g) {
+        chi -= c.response.row(r);
+        msd -= c.correlation.row(r);
+        n -= 1.0;
+      }
+    m.chi.row(static_cast<Eigen::Index>(g) + 1) = chi / n;
+    m.msd.row(static_cast<Eigen::Index>(g) + 1) = msd / n;
+  }
+  return m;
+}
+
+fdt_window fixed_window(const std::vector<double>& lag, const fdt_window_options& o) {
+  fdt_window w;
+  w.automatic = false;
+  w.last = upper_index(lag, o.t_max);
+  w.first = first_at_or_after(lag, o.min_fraction * lag[w.last]);
+  if (w.first > w.last || w.last - w.first < 1)
+    throw std::invalid_argument(fmt::format(
+        "fdt window: the fixed window [{}, {}] holds fewer than 2 lags; lower min_fraction ({}) or give t_min",
+        o.min_fraction * lag[w.last], lag[w.last], o.min_fraction));
+  w.t_min = lag[w.first];
+  w.t_max = lag[w.last];
+  w.t_settle = w.t_min;
+  w.reference_slope = nan;
+  return w;
+}
+
 double slope(const double* x, const double* y, std::size_t n) {
   double xm = 0.0, ym = 0.0;
   for (std::size_t i = 0; i < n; ++i) {

@@ -19,13 +19,20 @@ double unit_system::to_si(double value, const std::string& dimension) const {
   if (dimension == "time") return value * time_s();
   if (dimension == "rate") return value / time_s();
   if (dimension == "force") return value * force_n();
-  if (dimension == "energy") return value * energy_j();
+  if (dimension == "energy" || dimension == "temperature") return value * energy_j();
   if (dimension == "pressure" || dimension == "stress") return value * pressure_pa();
   if (dimension == "velocity") return value * velocity_m_s();
   if (dimension == "mass") return value * mass_kg();
   throw std::invalid_argument("unit_system::to_si: unknown dimension '" + dimension +
-                              "' (accepted: length, time, rate, force, energy, pressure, stress, "
+                              "' (accepted: length, time, rate, force, energy, temperature, pressure, stress, "
                               "velocity, mass)");
+}
+
+unit_system unit_system::named(const std::string& name) {
+  if (name == "reduced" || name == "r1") return large_radius();
+  if (name == "paper") return paper();
+  throw std::invalid_argument("units = '" + name + "' is not accepted; accepted: reduced (R_u = R1 = 0.105 mm), "
+                              "paper (R_u = R1 + R2 = 0.18 mm)");
 }
 
 double unit_system::from_si(double value, const std::string& dimension) const {

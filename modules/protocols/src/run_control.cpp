@@ -1,5 +1,6 @@
 #include "edwards/protocols/run_control.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -45,13 +46,38 @@ bool run_control::checkpoint_due(std::uint64_t step) {
   return false;
 }
 
+bool run_control::checkpoint_due_now(std::uint64_t step) {
+  if (opt_.checkpoint_steps > 0 && step - last_checkpoint_step_ >= opt_.checkpoint_steps) return true;
+  return opt_.checkpoint_seconds > 0.0 &&
+         std::chrono::duration<double>(clock::now() - last_checkpoint_).count() >= opt_.checkpoint_seconds;
+}
+
+std::uint64_t run_control::steps_to_next_event(std::uint64_t step, std::uint64_t cap) const {
+  std::uint64_t n = cap;
+  if (opt_.checkpoint_steps > 0) {
+    const std::uint64_t next = last_checkpoint_step_ + opt_.checkpoint_steps;
+    n = std::min(n, next > step ? next - step : 1);
+  }
+  if (opt_.stop_after_steps > 0) {
+    const std::uint64_t stop = first_ + opt_.stop_after_steps;
+    n = std::min(n, stop > step ? stop - step : 1);
+  }
+  return std::max<std::uint64_t>(n, 1);
+}
+
+
 void run_control::checkpoint_written(std::uint64_t step) {
   last_checkpoint_step_ = step;
   last_checkpoint_ = clock::now();
 }
 
 void run_control::report(std::uint64_t step, double strain) {
-  if (opt_.progress_seconds <= 0.0 || (step & 1023U) != 0) return;
+  if ((step & 1023U) != 0) return;
+  report_now(step, strain);
+}
+
+void run_control::report_now(std::uint64_t step, double strain) {
+  if (opt_.progress_seconds <= 0.0) return;
   const auto now = clock::now();
   if (std::chrono::duration<double>(now - last_report_).count() < opt_.progress_seconds) return;
   last_report_ = now;

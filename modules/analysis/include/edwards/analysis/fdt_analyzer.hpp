@@ -53,6 +53,24 @@ namespace edwards {
 //     looks settled early; the settle test moves t_start later when the transient (ballistic
 //     motion, cage rattling) lasts beyond min_fraction * t_hi.
 // Explicit t_min (and/or t_max) override this: the window is then all lags in [t_min, t_hi].
+//
+// Which window gives the headline T_eff (the rule that keeps the sign from flipping on noise).
+// The automatic window is data-dependent: when the local slopes are noisy the settle test fails
+// somewhere and the window shrinks to the reference window (the last quarter), where chi has the
+// smallest range and the largest noise, so the slope of a ratio with a noisy denominator takes
+// either sign. Therefore:
+//  - the headline `temperature` is fitted over a window fixed before looking at the data: the
+//    late window [min_fraction t_hi, t_hi] (default: the last half of the lags), or the explicit
+//    [t_min, t_hi] when t_min is given;
+//  - the automatic window's estimate is reported beside it (`automatic_temperature`) as a test
+//    of straightness: `window_consistent` is false when the two differ by more than 2 combined
+//    errors, i.e. the curve is not yet straight over the last half (lengthen the windows).
+//
+// Errors: realisations may carry a group (fdt_data::group, e.g. the independent trajectory each
+// time origin was taken from). The jackknife is then done twice, deleting one realisation and
+// deleting one group; the headline error is the group jackknife when there are >= 4 groups (it
+// also covers correlations between origins of one trajectory), else the realisation jackknife.
+// Both are reported.
 struct fdt_window_options {
   std::optional<double> t_min;
   std::optional<double> t_max;
@@ -78,6 +96,9 @@ struct fdt_component_data {
 struct fdt_data {
   std::vector<double> lag;  // K lags, finite, >= 0, strictly increasing
   std::vector<fdt_component_data> components;
+  // Per realisation: its group (0, 1, ..., G - 1, every group non-empty), e.g. its trajectory.
+  // Empty: every realisation is its own group.
+  std::vector<std::size_t> group;
 
   // From one correlation and one response series per realisation, each with one column per
   // component (same names, same order) and the same number of samples. lag_k = time_k - origin_r
@@ -103,10 +124,16 @@ struct fdt_component_result {
   std::vector<double> local_slope, local_slope_error;            // per lag; NaN outside [h, K-1-h]
   int local_half_width = 0;
 
-  fdt_window window;
+  fdt_window window;               // the headline window: fixed late window, or explicit
   line_fit long_time_fit;          // of the mean curves on the window (use slope.error, not its errors)
-  resampled_estimate slope;        // dB/dchi on the window, jackknife over realisations
-  resampled_estimate temperature;  // slope / einstein_factor; samples = delete-one values
+  resampled_estimate slope;        // dB/dchi on the window, headline jackknife
+  resampled_estimate temperature;  // slope / einstein_factor; samples = delete-one values (headline jackknife)
+  double error_by_realisation = 0.0;  // the error of `temperature` by deleting one realisation
+  double error_by_group = 0.0;        // ... by deleting one group (NaN with fewer than 2 groups)
+
+  fdt_window automatic_window;               // the data-dependent rule above (= window when t_min is given)
+  resampled_estimate automatic_temperature;  // on automatic_window, headline jackknife
+  bool window_consistent = true;             // |T_auto - T| <= 2 sqrt(err_auto^2 + err^2)
 
   std::size_t short_first = 0, short_last = 0;  // lag indices of the short-time fit, inclusive
   line_fit short_time_fit;
@@ -122,6 +149,8 @@ struct fdt_comparison {
 struct fdt_result {
   std::vector<double> lag;
   int realisations = 0;
+  int groups = 0;                    // distinct groups (= realisations when fdt_data::group is empty)
+  bool error_over_groups = false;    // the headline errors delete one group (groups >= 4)
   double einstein_factor = 2.0;
   std::vector<fdt_component_result> components;
 
@@ -135,8 +164,10 @@ struct fdt_result {
   //                    local_slope, local_slope_error;
   //   "fdt_temperature_<c>": one row (step 0, time 0), columns T_eff, T_eff_error, T_eff_bias,
   //                    slope, slope_error, intercept, t_min, t_max, settled (0/1), t_settle,
-  //                    T_short, T_short_error;
-  // and "fdt_jackknife": one row per deleted realisation r (step = time = r), columns
+  //                    T_short, T_short_error, T_auto, T_auto_error, t_min_auto, window_consistent,
+  //                    T_eff_error_realisations, T_eff_error_groups;
+  // and "fdt_jackknife": one row per deletion r of the headline jackknife (a realisation or a
+  // group; step = time = r), columns
   //   T_eff/<c> and T_short/<c>, so ratios can be recomputed from the file.
   [[nodiscard]] std::vector<series> to_series() const;
   // A human-readable table: per component T_eff, T_short, window, and all pairwise ratios.

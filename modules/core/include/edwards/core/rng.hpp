@@ -55,6 +55,8 @@ inline constexpr std::uint64_t packing = 1;
 inline constexpr std::uint64_t langevin = 2;
 inline constexpr std::uint64_t response_signs = 3;
 inline constexpr std::uint64_t velocities = 4;
+inline constexpr std::uint64_t trajectory_kick = 5;   // fdt: the velocities that decorrelate trajectory k >= 1
+inline constexpr std::uint64_t trajectory_seed = 6;   // fdt: the sign seed of trajectory k >= 1
 }  // namespace rng_stream
 
 }  // namespace edwards

@@ -27,6 +27,21 @@ namespace edwards {
 // minus the unperturbed value. Both runs start from the same state with the same (deterministic)
 // dynamics, so the difference removes the zero-mean noise of the direct estimator until chaos
 // decorrelates the twins; it changes nothing in expectation.
+//
+// Independent trajectories (`trajectories` K). The protocol above runs K times, each trajectory
+// from the same packing with its own transient, its own signs (seed keyed by the trajectory
+// index; trajectory 0 uses `seed` itself, so K = 1 is the single-trajectory run) and, for
+// k >= 1, a small random velocity added at the start (`trajectory_kick`, a fraction of the
+// streaming velocity shear_rate L / 2, momentum-free) that the chaotic sheared dynamics
+// amplifies; the transient's strain then erases the common start. Trajectories run on all
+// threads (parallel_for; the numbers do not depend on the thread count). The per-origin B and
+// chi of all trajectories are pooled, and the jackknife is done both over origins and over
+// trajectories (fdt_analyzer.hpp: the headline error is over trajectories when K >= 4). Each
+// trajectory is analysed alone as well (the scatter of those estimates against their own
+// jackknife errors tests the error bars). Checkpoints hold every trajectory (its dynamics,
+// branch, observables and position) and are written between rounds of at most 2048 steps per
+// trajectory; with K >= 2 a stop after N steps or a checkpoint every N steps falls at the first
+// round boundary at or after N steps in all (exact for K = 1). A restart is bit for bit either way.
 struct fdt_parameters {
   contact_parameters contact{};
   double shear_rate = 1e-4;
@@ -37,7 +52,9 @@ struct fdt_parameters {
   std::size_t lags = 100;            // samples per window
   std::vector<double> forces = {1.7e-5, 2.6e-5};
   bool twin = false;
-  std::uint64_t seed = 1;            // signs eps_i
+  std::uint64_t seed = 1;            // signs eps_i, and the kicks of trajectories k >= 1
+  std::size_t trajectories = 1;      // independent sheared trajectories, pooled
+  double trajectory_kick = 0.1;      // sd of the decorrelating velocity of trajectory k >= 1, / (shear_rate L / 2)
   fdt_options analysis{};
   std::string output = "fdt.h5";
   std::string checkpoint;            // "": default_checkpoint_path(output), i.e. fdt.ckpt.h5
@@ -49,11 +66,21 @@ struct fdt_parameters {
 
 struct fdt_force_result {
   double force = 0.0;
-  fdt_result fdt;
+  fdt_result fdt;                       // all trajectories pooled
+  std::vector<fdt_result> trajectories;  // each trajectory alone (K >= 2, those with >= 2 origins)
 };
+
+// The error test of one species at one force: the scatter of the per-trajectory T_dyn against
+// their own (origin) jackknife errors. scatter / rms_error near 1 when the error bars are right.
+struct trajectory_scatter {
+  std::size_t count = 0;
+  double mean = 0.0, scatter = 0.0, rms_error = 0.0;  // scatter: sample sd of the K estimates
+};
+[[nodiscard]] trajectory_scatter scatter_of(const fdt_force_result& f, std::size_t component);
 
 struct fdt_summary {
   std::vector<std::string> species;
+  std::size_t trajectories = 1;
   std::vector<fdt_force_result> per_force;
   std::vector<double> kinetic_temperature_x;      // per species, over the unperturbed trajectory
   std::vector<double> kinetic_temperature_3d;
@@ -74,6 +101,7 @@ fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io
 // original's. The analysis options may differ (they act on the finished series only).
 fdt_summary resume_fdt(const std::string& checkpoint, const fdt_parameters& p, io::run_metadata meta);
 
+// The summary in reduced units (R_u = R1) and in the paper's units (R_u = R1 + R2, docs/units.md).
 std::string format_summary(const fdt_summary& s);
 
 }  // namespace edwards

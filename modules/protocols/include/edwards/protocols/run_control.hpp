@@ -24,9 +24,16 @@ class run_control {
 
   run_control(options o, std::uint64_t first_step, std::uint64_t last_step);
 
-  // Call once per step; true when a checkpoint is due now.
+  // Call once per step; true when a checkpoint is due now. (The clock is read every 256 steps.)
   bool checkpoint_due(std::uint64_t step);
   void report(std::uint64_t step, double strain);
+  // The same for loops that come back only every many steps (fdt's rounds of parallel
+  // trajectories): the clock is read at every call.
+  bool checkpoint_due_now(std::uint64_t step);
+  void report_now(std::uint64_t step, double strain);
+  // Steps from `step` to the next checkpoint by steps or to the stop after stop_after_steps,
+  // whichever comes first; `cap` when neither is set or both are farther.
+  [[nodiscard]] std::uint64_t steps_to_next_event(std::uint64_t step, std::uint64_t cap) const;
   void checkpoint_written(std::uint64_t step);
 
   // True when the run has taken stop_after_steps steps since this object was made.

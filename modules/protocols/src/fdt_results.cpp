@@ -1,0 +1,286 @@
+// run_fdt's results: the raw series of every trajectory, the pooled analysis per force, each
+// trajectory alone (for the error test), the background means, and the summary in both unit
+// systems. Main thread only (HDF5).
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <fmt/core.h>
+
+#include "edwards/core/units.hpp"
+#include "edwards/protocols/fdt.hpp"
+#include "edwards/protocols/series_tools.hpp"
+#include "fdt_trajectory.hpp"
+
+namespace edwards {
+
+namespace fdt_detail {
+
+namespace {
+
+std::string trajectory_prefix(std::size_t k) { return k == 0 ? std::string() : fmt::format("t{}_", k); }
+
+// The analysis input of force j from the trajectories listed, every origin of theirs that is
+// complete; realisations grouped by their position in `which`. Twins take B from the
+// unperturbed run and chi = perturbed - unperturbed.
+fdt_data force_data(const std::vector<fdt_measurements>& m, const std::vector<std::size_t>& which, std::size_t j,
+                    const fdt_parameters& p, const std::vector<std::string>& species) {
+  Eigen::Index cols = -1, rows = 0;
+  for (const auto t : which) {
+    const auto& ob = *m[t].observables;
+    const auto& b = p.twin ? ob.twin_msd.per_origin() : ob.channels[j].displacement.per_origin();
+    const auto& chi = ob.channels[j].perturbed.per_origin();
+    for (std::size_t k = 0; k < m[t].completed; ++k) {
+      const Eigen::Index c = std::min(chi[k].samples(), b[k].samples());
+      cols = cols < 0 ? c : std::min(cols, c);
+      ++rows;
+    }
+  }
+  fdt_data data;
+  const auto& first = m[which.front()].observables->channels[j].perturbed.per_origin().front();
+  data.lag.assign(first.time.begin(), first.time.begin() + cols);
+  for (std::size_t s = 0; s < species.size(); ++s)
+    data.components.push_back({species[s], Eigen::MatrixXd(rows, cols), Eigen::MatrixXd(rows, cols)});
+  Eigen::Index r = 0;
+  for (std::size_t g = 0; g < which.size(); ++g) {
+    const auto& ob = *m[which[g]].observables;
+    const auto& c = ob.channels[j];
+    const auto& b = p.twin ? ob.twin_msd.per_origin() : c.displacement.per_origin();
+    const auto& chi = c.perturbed.per_origin();
+    const auto& chi0 = c.unperturbed.per_origin();
+    for (std::size_t k = 0; k < m[which[g]].completed; ++k, ++r) {
+      for (std::size_t s = 0; s < species.size(); ++s) {
+        const auto col = static_cast<Eigen::Index>(s);
+        auto& comp = data.components[s];
+        comp.correlation.row(r) = b[k].values.col(col).head(cols).transpose();
+        comp.response.row(r) = chi[k].values.col(col).head(cols).transpose();
+        if (p.twin) comp.response.row(r) -= chi0[k].values.col(col).head(cols).transpose();
+      }
+      data.group.push_back(g);
+    }
+  }
+  return data;
+}
+
+// Mean and sd over every sample of one column of a background series, all trajectories.
+std::pair<double, double> pooled_mean(const std::vector<fdt_measurements>& m, const std::string& name,
+                                      const std::string& column_name, Eigen::Index column = -1) {
+  std::vector<double> v;
+  for (const auto& t : m) {
+    const auto bg = t.observables->background.result();
+    const auto& s = find_series(bg, name);
+    const Eigen::Index c = column >= 0 ? column : column_index(s, column_name);
+    for (Eigen::Index i = 0; i < s.samples(); ++i) v.push_back(s.values(i, c));
+  }
+  if (v.empty()) return {0.0, 0.0};
+  const double mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  double ss = 0.0;
+  for (const double x : v) ss += (x - mean) * (x - mean);
+  return {mean, v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0};
+}
+
+}  // namespace
+
+void write_raw_series(const std::vector<fdt_measurements>& m, io::trajectory_writer& w, const fdt_parameters& p) {
+  for (std::size_t t = 0; t < m.size(); ++t) {
+    const auto& ob = *m[t].observables;
+    const auto pre = trajectory_prefix(t);
+    for (const auto& s : ob.background.result()) w.write_series(renamed(s, pre));
+    for (std::size_t j = 0; j < ob.channels.size(); ++j) {
+      const auto& c = ob.channels[j];
+      const std::string prefix = pre + fmt::format("f{}_", j);
+      for (auto s : c.displacement.result()) w.write_series(renamed(std::move(s), prefix));
+      for (auto s : c.perturbed.result()) w.write_series(renamed(std::move(s), prefix));
+      if (p.twin)
+        for (auto s : c.unperturbed.result()) w.write_series(renamed(std::move(s), prefix + "unperturbed_"));
+    }
+    if (p.twin)
+      for (auto s : ob.twin_msd.result()) w.write_series(renamed(std::move(s), pre + "twin_"));
+  }
+}
+
+void analyse_and_write(const std::vector<fdt_measurements>& m, const fdt_parameters& p, io::trajectory_writer& w,
+                       fdt_summary& sum) {
+  const unit_system paper = unit_system::paper();
+  const auto to_paper = [&](double v) { return unit_system::convert(v, "temperature", unit_system{}, paper); };
+  std::size_t completed = 0;
+  std::vector<std::size_t> used;
+  for (std::size_t t = 0; t < m.size(); ++t) {
+    completed += m[t].completed;
+    if (m[t].completed > 0) used.push_back(t);
+  }
+  // The analysis takes complete origins only: an interrupted window has fewer lags than the others.
+  if (completed >= 2) {
+    const fdt_analyzer analyzer(p.analysis);
+    for (std::size_t j = 0; j < p.forces.size(); ++j) {
+      fdt_force_result fr{p.forces[j], analyzer.analyze(force_data(m, used, j, p, sum.species)), {}};
+      const auto group0 = fmt::format("/results/f{}", j);
+      for (auto s : fr.fdt.to_series()) w.write_series(renamed(std::move(s), fmt::format("f{}_", j)));
+      if (m.size() >= 2)
+        for (const auto t : used)
+          if (m[t].completed >= 2) fr.trajectories.push_back(analyzer.analyze(force_data(m, {t}, j, p, sum.species)));
+      for (std::size_t c = 0; c < fr.fdt.components.size(); ++c) {
+        const auto& comp = fr.fdt.components[c];
+        const auto group = group0 + "/" + comp.name;
+        w.set_attribute(group, "force", fr.force);
+        w.set_attribute(group, "T_dyn", comp.temperature.value);
+        w.set_attribute(group, "T_dyn_error", comp.temperature.error);
+        w.set_attribute(group, "T_dyn_error_origins", comp.error_by_realisation);
+        w.set_attribute(group, "T_dyn_error_trajectories", comp.error_by_group);
+        w.set_attribute(group, "T_dyn_paper", to_paper(comp.temperature.value));
+        w.set_attribute(group, "T_dyn_error_paper", to_paper(comp.temperature.error));
+        w.set_attribute(group, "T_dyn_auto", comp.automatic_temperature.value);
+        w.set_attribute(group, "T_dyn_auto_error", comp.automatic_temperature.error);
+        w.set_attribute(group, "T_dyn_auto_t_min", comp.automatic_window.t_min);
+        w.set_attribute(group, "t_min", comp.window.t_min);
+        w.set_attribute(group, "t_max", comp.window.t_max);
+        w.set_attribute(group, "window_consistent", static_cast<std::int64_t>(comp.window_consistent));
+        if (!fr.trajectories.empty()) {
+          const auto sc = scatter_of(fr, c);
+          w.set_attribute(group, "trajectory_count", static_cast<std::int64_t>(sc.count));
+          w.set_attribute(group, "trajectory_scatter", sc.scatter);
+          w.set_attribute(group, "trajectory_error_rms", sc.rms_error);
+        }
+      }
+      w.set_attribute(group0, "force", fr.force);
+      w.set_attribute(group0, "force_paper", unit_system::convert(fr.force, "force", unit_system{}, paper));
+      w.set_attribute(group0, "realisations", static_cast<std::int64_t>(fr.fdt.realisations));
+      w.set_attribute(group0, "trajectories", static_cast<std::int64_t>(fr.fdt.groups));
+      w.set_attribute(group0, "error_over_trajectories", static_cast<std::int64_t>(fr.fdt.error_over_groups));
+      if (fr.fdt.components.size() >= 2) {
+        const auto& a = fr.fdt.components[0];
+        const auto& b = fr.fdt.components[1];
+        const auto r = fr.fdt.temperature_ratio(a.name, b.name);
+        w.set_attribute(group0, "species_ratio", r.value);
+        w.set_attribute(group0, "species_ratio_error", r.error);
+        const auto ra = jackknife_ratio(a.automatic_temperature, b.automatic_temperature);
+        w.set_attribute(group0, "species_ratio_auto", ra.value);
+        w.set_attribute(group0, "species_ratio_auto_error", ra.error);
+      }
+      if (!fr.trajectories.empty()) {
+        series ts;
+        ts.name = fmt::format("f{}_fdt_trajectories", j);
+        ts.description = "each trajectory analysed alone: T_eff (fixed window) and its jackknife error over that "
+                         "trajectory's origins; step = trajectory index";
+        for (const auto& comp : fr.fdt.components)
+          for (const auto* col : {"T_eff/", "T_eff_error/", "T_auto/"}) ts.columns.push_back(col + comp.name);
+        for (std::size_t t = 0; t < fr.trajectories.size(); ++t) {
+          Eigen::RowVectorXd v(static_cast<Eigen::Index>(ts.columns.size()));
+          Eigen::Index i = 0;
+          for (const auto& comp : fr.trajectories[t].components) {
+            v(i++) = comp.temperature.value;
+            v(i++) = comp.temperature.error;
+            v(i++) = comp.automatic_temperature.value;
+          }
+          ts.append(static_cast<std::int64_t>(t), static_cast<double>(t), v);
+        }
+        w.write_series(ts);
+      }
+      sum.per_force.push_back(std::move(fr));
+    }
+  }
+  const auto n_species = static_cast<Eigen::Index>(sum.species.size());
+  for (Eigen::Index s = 0; s < n_species; ++s) {
+    sum.kinetic_temperature_x.push_back(pooled_mean(m, "kinetic_temperature_x", "", s).first);
+    sum.kinetic_temperature_3d.push_back(pooled_mean(m, "kinetic_temperature_3d", "", s).first);
+  }
+  std::tie(sum.energy_mean, sum.energy_sd) = pooled_mean(m, "energy", "E");
+  sum.pressure = pooled_mean(m, "pressure_tensor", "pressure").first;
+  for (std::size_t a = 0; a + 1 < sum.per_force.size(); ++a)
+    for (const auto& comp : sum.per_force[a].fdt.components) {
+      const auto cmp = compare_temperatures(comp, sum.per_force[a + 1].fdt.component(comp.name));
+      const auto group = fmt::format("/results/force_ratio_f{}_f{}/{}", a, a + 1, comp.name);
+      w.set_attribute(group, "ratio", cmp.ratio.value);
+      w.set_attribute(group, "ratio_error", cmp.ratio.error);
+      w.set_attribute(group, "z", cmp.difference.z);
+    }
+  for (std::size_t sp = 0; sp < sum.species.size() && sp < sum.kinetic_temperature_x.size(); ++sp) {
+    w.set_attribute("/results/kinetic/" + sum.species[sp], "T_kin_x", sum.kinetic_temperature_x[sp]);
+    w.set_attribute("/results/kinetic/" + sum.species[sp], "T_kin_3d", sum.kinetic_temperature_3d[sp]);
+    w.set_attribute("/results/kinetic/" + sum.species[sp], "T_kin_x_paper", to_paper(sum.kinetic_temperature_x[sp]));
+  }
+  w.set_attribute("/results", "energy_mean", sum.energy_mean);
+  w.set_attribute("/results", "energy_sd", sum.energy_sd);
+  w.set_attribute("/results", "energy_mean_paper", unit_system::convert(sum.energy_mean, "energy", unit_system{}, paper));
+  w.set_attribute("/results", "pressure", sum.pressure);
+  w.set_attribute("/results", "interrupted", static_cast<std::int64_t>(sum.interrupted));
+  w.set_attribute("/results", "completed_origins", static_cast<std::int64_t>(completed));
+  w.set_attribute("/results", "trajectories", static_cast<std::int64_t>(m.size()));
+  w.set_attribute("/results", "units", std::string("reduced: G = 1, rho = 1, R_u = R1 = 0.105 mm; *_paper: R_u = R1 + R2 = 0.18 mm"));
+}
+
+}  // namespace fdt_detail
+
+trajectory_scatter scatter_of(const fdt_force_result& f, std::size_t component) {
+  trajectory_scatter s;
+  std::vector<double> v, e;
+  for (const auto& t : f.trajectories) {
+    v.push_back(t.components.at(component).temperature.value);
+    e.push_back(t.components.at(component).temperature.error);
+  }
+  s.count = v.size();
+  if (s.count < 2) return s;
+  const double n = static_cast<double>(s.count);
+  s.mean = std::accumulate(v.begin(), v.end(), 0.0) / n;
+  double ss = 0.0, ee = 0.0;
+  for (std::size_t k = 0; k < s.count; ++k) {
+    ss += (v[k] - s.mean) * (v[k] - s.mean);
+    ee += e[k] * e[k];
+  }
+  s.scatter = std::sqrt(ss / (n - 1.0));
+  s.rms_error = std::sqrt(ee / n);
+  return s;
+}
+
+std::string format_summary(const fdt_summary& s) {
+  const unit_system paper = unit_system::paper();
+  const auto tp = [&](double v) { return unit_system::convert(v, "temperature", unit_system{}, paper); };
+  const auto fp = [&](double v) { return unit_system::convert(v, "force", unit_system{}, paper); };
+  std::string t = fmt::format("fdt: {} steps (dt = {:.4g}), {} trajectories, in {:.1f} s{}\n", s.steps_total, s.dt,
+                              s.trajectories, s.seconds, s.interrupted ? " (interrupted)" : "");
+  t += fmt::format("  <E> during shear {:.4e} (sd {:.2e}; paper units {:.4e}), pressure {:.4e} G\n", s.energy_mean,
+                   s.energy_sd, unit_system::convert(s.energy_mean, "energy", unit_system{}, paper), s.pressure);
+  t += "  reduced units R_u = R1 (0.105 mm) | paper units R_u = R1 + R2 (0.18 mm); T_dyn over the fixed late window,\n"
+       "  T_auto over the automatic window (fdt_analyzer.hpp)\n";
+  t += fmt::format("  {:>9} {:>7} {:>11} {:>9} {:>11} {:>9} | {:>9} {:>11} {:>9} | {:>10} {:>8}\n", "f", "species",
+                   "T_dyn", "error", "T_auto", "error", "f", "T_dyn", "error", "T_kin,x", "T/T_kin");
+  for (const auto& pf : s.per_force)
+    for (std::size_t c = 0; c < pf.fdt.components.size(); ++c) {
+      const auto& comp = pf.fdt.components[c];
+      const double tk = c < s.kinetic_temperature_x.size() ? s.kinetic_temperature_x[c] : 0.0;
+      t += fmt::format("  {:>9.3g} {:>7} {:>11.4e} {:>9.2e} {:>11.4e} {:>9.2e} | {:>9.3g} {:>11.4e} {:>9.2e} | {:>10.3e} "
+                       "{:>8.1f}{}\n",
+                       pf.force, comp.name, comp.temperature.value, comp.temperature.error,
+                       comp.automatic_temperature.value, comp.automatic_temperature.error, fp(pf.force),
+                       tp(comp.temperature.value), tp(comp.temperature.error), tk,
+                       tk > 0 ? comp.temperature.value / tk : 0.0, comp.window_consistent ? "" : " (windows differ)");
+    }
+  for (const auto& pf : s.per_force)
+    if (pf.fdt.components.size() >= 2) {
+      const auto& a = pf.fdt.components[0];
+      const auto& b = pf.fdt.components[1];
+      const auto r = pf.fdt.temperature_ratio(a.name, b.name);
+      const auto ra = jackknife_ratio(a.automatic_temperature, b.automatic_temperature);
+      t += fmt::format("  f = {:.3g} (paper {:.3g}): T_{} / T_{} = {:.3f} +- {:.3f} (automatic window {:.3f} +- {:.3f}); "
+                       "errors over {}\n",
+                       pf.force, fp(pf.force), a.name, b.name, r.value, r.error, ra.value, ra.error,
+                       pf.fdt.error_over_groups ? fmt::format("{} trajectories", pf.fdt.groups)
+                                                : fmt::format("{} origins", pf.fdt.realisations));
+      for (std::size_t c = 0; c < pf.fdt.components.size() && !pf.trajectories.empty(); ++c) {
+        const auto sc = scatter_of(pf, c);
+        t += fmt::format("    {}: {} trajectories alone: scatter of T_dyn {:.3e}, rms jackknife error {:.3e} (ratio {:.2f})\n",
+                         pf.fdt.components[c].name, sc.count, sc.scatter, sc.rms_error,
+                         sc.rms_error > 0 ? sc.scatter / sc.rms_error : 0.0);
+      }
+    }
+  for (std::size_t a = 0; a + 1 < s.per_force.size(); ++a)
+    for (std::size_t c = 0; c < s.per_force[a].fdt.components.size(); ++c) {
+      const auto cmp = compare_temperatures(s.per_force[a].fdt.components[c], s.per_force[a + 1].fdt.components[c]);
+      t += fmt::format("  {}: T(f={:.3g}) / T(f={:.3g}) = {:.3f} +- {:.3f} ({})\n", s.per_force[a].fdt.components[c].name,
+                       s.per_force[a].force, s.per_force[a + 1].force, cmp.ratio.value, cmp.ratio.error,
+                       cmp.difference.agree ? "agree" : "differ");
+    }
+  return t;
+}
+
+}  // namespace edwards

@@ -1,0 +1,301 @@
+#pragma once
+// Internals of run_fdt (not installed): one sheared trajectory of the Einstein-relation
+// experiment as a small state machine with named steps, its observables and its checkpoint.
+// Trajectories are independent of each other, so run_fdt advances them on all threads; only the
+// main thread touches HDF5.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <fmt/core.h>
+
+#include "edwards/core/rng.hpp"
+#include "edwards/io/trajectory_writer.hpp"
+#include "edwards/observables/energy.hpp"
+#include "edwards/observables/kinetic_temperature.hpp"
+#include "edwards/observables/msd.hpp"
+#include "edwards/observables/observable_set.hpp"
+#include "edwards/observables/pressure_tensor.hpp"
+#include "edwards/observables/response.hpp"
+#include "edwards/protocols/fdt.hpp"
+#include "edwards/protocols/numerical_health.hpp"
+#include "edwards/protocols/run_control.hpp"
+#include "edwards/protocols/sheared_checkpoint.hpp"
+#include "edwards/protocols/sheared_system.hpp"
+
+namespace edwards::fdt_detail {
+
+// The step counts of the experiment, fixed at the start and carried by the checkpoint.
+struct fdt_plan {
+  double dt = 0.0, energy_scale = 0.0;
+  std::uint64_t interval = 1, window = 1, transient = 0;
+  std::uint64_t total = 0;  // steps of all trajectories together, branches included
+  [[nodiscard]] std::uint64_t per_trajectory(std::size_t origins, std::size_t forces) const {
+    return transient + origins * window * (forces + 1);
+  }
+};
+
+// Where one trajectory stands, between two steps.
+struct fdt_position {
+  std::uint64_t done = 0;            // steps taken by this trajectory, branches included
+  std::uint64_t transient_step = 0;  // steps of the transient taken
+  std::uint64_t origin = 0;          // the current origin k
+  std::uint64_t origin_taken = 0;    // 1: origin k is in the observables
+  std::uint64_t phase = 0;           // < forces: branch of force `phase`; = forces: the unperturbed window
+  std::uint64_t window_step = 0;     // steps of the current phase taken
+  std::uint64_t completed = 0;       // origins with every window complete
+};
+
+// The named steps. Bookkeeping steps (take_origin, start_branch, end_branch, end_origin) take
+// no time step; the others advance one dynamics by one step.
+enum class fdt_step { transient, take_origin, start_branch, branch, end_branch, unperturbed, end_origin, finished };
+
+[[nodiscard]] inline fdt_step next_step(const fdt_position& x, const fdt_plan& q, std::size_t origins,
+                                        std::size_t forces, bool branch_exists) {
+  if (x.transient_step < q.transient) return fdt_step::transient;
+  if (x.origin >= origins) return fdt_step::finished;
+  if (!x.origin_taken) return fdt_step::take_origin;
+  if (x.phase < forces) {
+    if (x.window_step == q.window) return fdt_step::end_branch;
+    return branch_exists ? fdt_step::branch : fdt_step::start_branch;
+  }
+  return x.window_step == q.window ? fdt_step::end_origin : fdt_step::unperturbed;
+}
+
+// A branch exists between steps while a perturbed window is under way.
+[[nodiscard]] inline bool branch_active(const fdt_position& x, std::size_t forces) {
+  return x.origin_taken && x.phase < forces && x.window_step > 0;
+}
+
+// The sign seed of trajectory k: the run's seed for k = 0 (one trajectory is the protocol of a
+// single run, unchanged), an independent 64-bit draw keyed by (seed, k) otherwise.
+[[nodiscard]] inline std::uint64_t trajectory_seed(std::uint64_t seed, std::size_t k) {
+  if (k == 0) return seed;
+  const auto u = counter_rng(seed).uniform4(k, 0, rng_stream::trajectory_seed);
+  return static_cast<std::uint64_t>(u.u[0] * 0x1.0p53) ^ (static_cast<std::uint64_t>(u.u[1] * 0x1.0p53) << 11);
+}
+
+// Checkpoint keys: trajectory 0 keeps the keys of a single-trajectory run.
+[[nodiscard]] inline std::string trajectory_key(std::size_t k, const std::string& name) {
+  return k == 0 ? name : fmt::format("t{}.{}", k, name);
+}
+
+// Per force: the observables of its perturbed branches (and, for twins, of the unperturbed run).
+struct force_channel {
+  double force;
+  msd displacement;
+  response perturbed;
+  response unperturbed;  // twin runs only: same signs, measured on the unforced trajectory
+};
+
+// Everything one trajectory measures, as one value that the checkpoint saves and restores.
+struct fdt_observables {
+  observable_set background;
+  msd twin_msd;
+  std::vector<force_channel> channels;
+
+  fdt_observables(const fdt_parameters& p, const fdt_plan& plan, std::uint64_t seed) : twin_msd(plan.interval, p.lags) {
+    background.add(energy{});
+    background.add(kinetic_temperature{});
+    background.add(pressure_tensor{});
+    for (double f : p.forces)
+      channels.push_back({f, msd(plan.interval, p.lags), response(f, seed, plan.interval, p.lags),
+                          response(f, seed, plan.interval, p.lags)});
+  }
+  void save(archive& a, std::size_t k) const {
+    background.save(a, trajectory_key(k, "bg"));
+    twin_msd.save(a, trajectory_key(k, "twin"));
+    for (std::size_t j = 0; j < channels.size(); ++j) {
+      const auto key = trajectory_key(k, fmt::format("f{}", j));
+      channels[j].displacement.save(a, key + ".msd");
+      channels[j].perturbed.save(a, key + ".perturbed");
+      channels[j].unperturbed.save(a, key + ".unperturbed");
+    }
+  }
+  void restore(const archive& a, std::size_t k) {
+    background.restore(a, trajectory_key(k, "bg"));
+    twin_msd.restore(a, trajectory_key(k, "twin"));
+    for (std::size_t j = 0; j < channels.size(); ++j) {
+      const auto key = trajectory_key(k, fmt::format("f{}", j));
+      channels[j].displacement.restore(a, key + ".msd");
+      channels[j].perturbed.restore(a, key + ".perturbed");
+      channels[j].unperturbed.restore(a, key + ".unperturbed");
+    }
+  }
+};
+
+void save_position(const fdt_position& x, archive& a, std::size_t k);
+[[nodiscard]] fdt_position load_position(const archive& a, std::size_t k, const fdt_plan& plan, const fdt_parameters& p);
+
+// What the analysis takes of one trajectory.
+struct fdt_measurements {
+  const fdt_observables* observables;
+  std::uint64_t completed;  // origins with every window complete
+};
+// Every raw series (fdt_results.cpp): trajectory 0 under the names of a single run, trajectory
+// k >= 1 with the prefix "t<k>_". Main thread only (HDF5).
+void write_raw_series(const std::vector<fdt_measurements>& m, io::trajectory_writer& w, const fdt_parameters& p);
+// The pooled analysis per force, the per-trajectory analyses, the background means; into the
+// file's /results and the summary.
+void analyse_and_write(const std::vector<fdt_measurements>& m, const fdt_parameters& p, io::trajectory_writer& w,
+                       fdt_summary& sum);
+
+// A frame of the unperturbed trajectory at the end of an origin, kept for the main thread.
+struct pending_frame {
+  particle_state state;
+  lees_edwards_box box;
+  std::uint64_t step;
+  double time;
+};
+
+template <contact_law Law>
+class fdt_trajectory {
+ public:
+  fdt_trajectory(std::size_t index, sheared_dynamics<Law> md, const fdt_parameters& p, const fdt_plan& plan)
+      : index_(index), p_(&p), plan_(&plan), md_(std::move(md)), ob_(p, plan, trajectory_seed(p.seed, index)) {}
+
+  [[nodiscard]] fdt_step next() const {
+    return next_step(pos_, *plan_, p_->origins, p_->forces.size(), branch_.has_value());
+  }
+  [[nodiscard]] bool finished() const { return next() == fdt_step::finished; }
+
+  // Advances by up to `steps` time steps (bookkeeping steps are free); returns early when
+  // finished or when a stop was requested (signal), between two steps.
+  void run(std::uint64_t steps, const health_monitor& health) {
+    for (std::uint64_t n = 0; n < steps && !finished() && !run_control::stop_requested(); ++n) tick(health);
+  }
+
+  // One time step, with the bookkeeping due before it and after it (so that between ticks the
+  // position is canonical: a finished window is closed at once).
+  void tick(const health_monitor& health) {
+    for (;;) {
+      const auto s = next();
+      if (s == fdt_step::take_origin) take_origin();
+      else if (s == fdt_step::start_branch) start_branch();
+      else break;
+    }
+    switch (next()) {
+      case fdt_step::transient:
+        advance(md_, health);
+        ++pos_.transient_step;
+        break;
+      case fdt_step::branch: branch_step(health); break;
+      case fdt_step::unperturbed: unperturbed_step(health); break;
+      default: return;
+    }
+    if (next() == fdt_step::end_branch) end_branch();
+    else if (next() == fdt_step::end_origin) end_origin();
+  }
+
+  void save(io::checkpoint& c, archive& a) const {
+    if (index_ == 0) save_dynamics(md_, c);
+    else save_dynamics(md_, a, trajectory_key(index_, "md"));
+    if (branch_) save_dynamics(*branch_, a, trajectory_key(index_, "branch"));
+    ob_.save(a, index_);
+    save_position(pos_, a, index_);
+  }
+  // Trajectory k >= 1 from a copy of trajectory 0's dynamics; every trajectory's branch and observables.
+  void restore(const archive& a) {
+    pos_ = load_position(a, index_, *plan_, *p_);
+    if (index_ > 0) restore_dynamics(md_, a, trajectory_key(index_, "md"));
+    branch_.reset();
+    if (branch_active(pos_, p_->forces.size())) {
+      branch_.emplace(md_);
+      restore_dynamics(*branch_, a, trajectory_key(index_, "branch"));
+    }
+    ob_.restore(a, index_);
+  }
+
+  void full_check(const health_monitor& health) const {
+    if (branch_) health.full_check(branch_->state(), branch_->box(), branch_->totals(), branch_->step_count());
+    health.full_check(md_.state(), md_.box(), md_.totals(), md_.step_count());
+  }
+
+  [[nodiscard]] std::size_t index() const { return index_; }
+  [[nodiscard]] const sheared_dynamics<Law>& dynamics() const { return md_; }
+  [[nodiscard]] const fdt_observables& observables() const { return ob_; }
+  [[nodiscard]] const fdt_position& position() const { return pos_; }
+  [[nodiscard]] std::vector<pending_frame> take_frames() { return std::exchange(frames_, {}); }
+
+ private:
+  void advance(sheared_dynamics<Law>& dyn, const health_monitor& health) {
+    dyn.step();
+    ++pos_.done;
+    health.after_step(dyn.state(), dyn.box(), dyn.totals(), dyn.step_count());
+  }
+
+  // t_w: the unperturbed state becomes origin k of every observable.
+  void take_origin() {
+    const auto o = observe(md_);
+    if (p_->twin) ob_.twin_msd.add_origin(o);
+    for (auto& c : ob_.channels) {
+      c.displacement.add_origin(o);
+      c.perturbed.add_origin(o);
+      if (p_->twin) c.unperturbed.add_origin(o);
+    }
+    pos_.origin_taken = 1;
+    pos_.phase = 0;
+    pos_.window_step = 0;
+  }
+
+  // The force acts from t_w: it is added to the forces of step t_w, which the first half kick
+  // uses, and is in every later evaluation. No re-evaluation of step t_w: the branch shares the
+  // unperturbed run's forces there, springs and damping included.
+  void start_branch() {
+    auto& c = ob_.channels[pos_.phase];
+    branch_.emplace(md_);
+    auto& f = perturbation_of(*branch_);
+    f.set(c.force, 0, c.perturbed.signs(pos_.origin), branch_->step_count());
+    f.accumulate(branch_->state(), branch_->box(), branch_->dt(), branch_->step_count());
+  }
+
+  void branch_step(const health_monitor& health) {
+    auto& c = ob_.channels[pos_.phase];
+    advance(*branch_, health);
+    if (++pos_.window_step % plan_->interval == 0) {
+      const auto o = observe(*branch_);
+      c.displacement.sample(o);
+      c.perturbed.sample(o);
+    }
+  }
+
+  void end_branch() {
+    branch_.reset();
+    ++pos_.phase;
+    pos_.window_step = 0;
+  }
+
+  void unperturbed_step(const health_monitor& health) {
+    advance(md_, health);
+    if (++pos_.window_step % plan_->interval == 0) {
+      const auto o = observe(md_);
+      ob_.background.sample(o);
+      if (p_->twin) {
+        ob_.twin_msd.sample(o);
+        for (auto& c : ob_.channels) c.unperturbed.sample(o);
+      }
+    }
+  }
+
+  // The unperturbed window is complete: the origin is done; trajectory 0 leaves a frame.
+  void end_origin() {
+    ++pos_.completed;
+    if (index_ == 0) frames_.push_back({md_.state(), md_.box(), md_.step_count(), md_.time()});
+    ++pos_.origin;
+    pos_.origin_taken = 0;
+    pos_.phase = 0;
+    pos_.window_step = 0;
+  }
+
+  std::size_t index_;
+  const fdt_parameters* p_;
+  const fdt_plan* plan_;
+  sheared_dynamics<Law> md_;
+  std::optional<sheared_dynamics<Law>> branch_;
+  fdt_observables ob_;
+  fdt_position pos_;
+  std::vector<pending_frame> frames_;
+};
+
+}  // namespace edwards::fdt_detail
