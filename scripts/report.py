@@ -64,21 +64,54 @@ def unresolved(value, error):
     return ""
 
 
+# The paper's units (docs/units.md): R_u = R1 + R2 = 1.714 R1, same G and rho. Temperatures and
+# energies scale with R_u^3, forces with R_u^2.
+PAPER_LENGTH = 1.0 + 0.075 / 0.105
+
+
 def fdt_rows(path, label, paper):
+    """The T_dyn section: per force and species T_dyn over the fixed late window (the headline,
+    in reduced units R_u = R1, then in the paper's units R_u = R1 + R2 beside the paper's value),
+    the automatic window's estimate beside it, the species ratio with its error (both windows),
+    the error test over trajectories, the force ratios, T_kin, <E> and the pressure."""
     rows = []
     res = groups(path, "results")
     forces = sorted(g for g in res if g.startswith("f") and g[1:].isdigit())
     kinetic = {sp: attrs(path, f"results/kinetic/{sp}") for sp in groups(path, "results/kinetic")}
+    top = attrs(path, "results")
+    traj = int(top.get("trajectories", 1))
+    to_paper = PAPER_LENGTH ** -3
     for fg in forces:
         fa = attrs(path, f"results/{fg}")
-        f = fa.get("force", "?")
+        f = float(fa.get("force", float("nan")))
+        over = (f"jackknife over {int(fa.get('trajectories', traj))} trajectories" if int(fa.get("error_over_trajectories", 0))
+                else f"jackknife over {int(fa.get('realisations', 0))} origins")
         for sp in groups(path, f"results/{fg}"):
             a = attrs(path, f"results/{fg}/{sp}")
-            rows.append((f"{label}: T_dyn, {sp} grains, f = {float(f):.2g}", num(a.get("T_dyn")),
-                         num(a.get("T_dyn_error"), 1) + unresolved(a.get("T_dyn"), a.get("T_dyn_error")), paper))
+            t, e = a.get("T_dyn"), a.get("T_dyn_error")
+            rows.append((f"{label}: T_dyn, {sp} grains, f = {f:.2g}", num(t),
+                         num(e, 1) + unresolved(t, e), f"(R_u = R1; fixed window [{float(a.get('t_min', 0)):.0f}, "
+                         f"{float(a.get('t_max', 0)):.0f}], {over}; paper units below)"))
+            if "T_dyn_paper" in a:
+                rows.append((f"{label}: T_dyn in paper units (R_u = R1 + R2), {sp} grains, f = {f * PAPER_LENGTH ** -2:.2g}",
+                             num(a["T_dyn_paper"]), num(a["T_dyn_error_paper"], 1), paper))
+            if "T_dyn_auto" in a:
+                same = "consistent with the fixed window" if int(a.get("window_consistent", 1)) else \
+                    "differs from the fixed window by > 2 sigma: the curve is not straight over the last half"
+                rows.append((f"{label}: T_dyn over the automatic window (from t = {float(a['T_dyn_auto_t_min']):.0f}), "
+                             f"{sp} grains, f = {f:.2g}", num(a["T_dyn_auto"]),
+                             num(a["T_dyn_auto_error"], 1) + unresolved(a["T_dyn_auto"], a["T_dyn_auto_error"]), same))
+            if "trajectory_scatter" in a:
+                sc, rms = float(a["trajectory_scatter"]), float(a["trajectory_error_rms"])
+                rows.append((f"{label}: error test, {sp} grains, f = {f:.2g}: scatter of T_dyn over "
+                             f"{int(a['trajectory_count'])} trajectories / their rms jackknife error",
+                             f"{sc / rms:.2f}" if rms > 0 else "nan", "", "1 (within 1.5: errors trusted)"))
         if "species_ratio" in fa:
-            rows.append((f"{label}: T_dyn(large) / T_dyn(small), f = {float(f):.2g}", f"{fa['species_ratio']:.3f}",
-                         f"{fa['species_ratio_error']:.3f}", "1"))
+            rows.append((f"{label}: T_dyn(large) / T_dyn(small), f = {f:.2g}", f"{fa['species_ratio']:.3f}",
+                         f"{fa['species_ratio_error']:.3f}", "1 (the same in both unit systems)"))
+        if "species_ratio_auto" in fa:
+            rows.append((f"{label}: T_dyn(large) / T_dyn(small) over the automatic window, f = {f:.2g}",
+                         f"{fa['species_ratio_auto']:.3f}", f"{fa['species_ratio_auto_error']:.3f}", "1"))
     for g in groups(path, "results"):
         if g.startswith("force_ratio"):
             for sp in groups(path, f"results/{g}"):
@@ -86,11 +119,13 @@ def fdt_rows(path, label, paper):
                 rows.append((f"{label}: T_dyn(f_a) / T_dyn(f_b), {sp} grains ({g[12:]})", f"{a['ratio']:.3f}",
                              f"{a['ratio_error']:.3f}", "1"))
     for sp, a in kinetic.items():
-        rows.append((f"{label}: T_kin (x), {sp} grains", num(a.get("T_kin_x")), "", PAPER["T_kin"]))
-    r = attrs(path, "results")
+        rows.append((f"{label}: T_kin (x), {sp} grains", num(a.get("T_kin_x")),
+                     f"paper units {num(float(a.get('T_kin_x', 0)) * to_paper)}", PAPER["T_kin"]))
+    r = top
     if r:
-        rows.append((f"{label}: <E> during shear", num(r.get("energy_mean")), f"sd {num(r.get('energy_sd'), 1)}",
-                     PAPER["E_shear"] if label == "frictionless" else "(given for frictionless grains only)"))
+        rows.append((f"{label}: <E> during shear", num(r.get("energy_mean")),
+                     f"sd {num(r.get('energy_sd'), 1)}; paper units {num(float(r.get('energy_mean', 0)) * to_paper)}",
+                     PAPER["E_shear"] + " (paper units)" if label == "frictionless" else "(given for frictionless grains only)"))
         rows.append((f"{label}: pressure during shear (MPa)", f"{float(r.get('pressure', 0)) * G_PA / 1e6:.2f}", "", ""))
     return rows
 
@@ -197,7 +232,8 @@ def main(out):
     md = ["# Makse & Kurchan (2002) reproduced by edwards", "",
           f"Code version {timings.get('code_version', version)}, seed {timings.get('seed', '?')}, "
           f"{'quick' if timings.get('quick') else 'full'} run. Every number below was read from the stage files "
-          "in this directory; errors are one standard error (jackknife over time origins). A T_dyn marked "
+          "in this directory; errors are one standard error (jackknife over independent trajectories, or over time origins "
+          "for one trajectory). A T_dyn marked "
           "unresolved is noise, not a temperature (docs/tutorial.md, \"Choosing f\").", "",
           "| quantity | measured | error | paper |", "| --- | --- | --- | --- |"]
     md += [f"| {q} | {v} | {e} | {p} |" for q, v, e, p in rows]

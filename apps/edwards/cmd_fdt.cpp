@@ -52,6 +52,8 @@ const edwards::cli::registrar fdt{{"fdt", 30, [](CLI::App& app) -> std::function
   sub->add_flag("--twin", opt->p.twin, "twin runs: chi from perturbed minus unperturbed displacement");
   sub->add_option("--seed", opt->p.seed, "seed of the random signs eps_i")
       ->capture_default_str()->check(edwards::cli::whole_number);
+  sub->add_flag("--control-variate", opt->p.control_variate,
+                "with --twin: chi = chi_pert - beta(t) chi_unpert, beta the variance-minimising weight in [0, 1]");
   sub->add_option("--trajectories", opt->p.trajectories,
                   "independent sheared trajectories, run on all threads (--threads) and pooled; errors over trajectories")
       ->capture_default_str()->check(edwards::cli::whole_number);

@@ -24,17 +24,35 @@ struct reproduce_options {
   int grains = 200;
 };
 
-// Stage lengths. Full: the paper's 30 origins, windows of one strain unit. Quick: enough to see
-// every figure and table filled in under two minutes; its error bars are wide by design.
-struct stage_plan {
-  int origins, lags;
+// Stage lengths. The frictionless fdt stage carries the question of the paper (one T_dyn for both
+// species), so it gets independent trajectories run on both cores (pooled, errors over
+// trajectories; docs/tutorial.md, "Statistics"), each with a transient of one strain: the error
+// test (tests/experiments_fdt/test_fdt_errors.cpp) found trajectories from one packing still
+// correlated after 0.3 strain. The frictional stage runs beside it as one trajectory.
+struct fdt_stage {
+  int origins, lags, trajectories;
   double window, transient;
+  std::vector<std::string> forces;
+};
+
+struct stage_plan {
+  fdt_stage frictionless, frictional;
   std::string anneal_scale;
 };
 
+// Forces (reduced units, R_u = R1). The paper's 1.7e-5 and 2.6e-5 are in its own units, which
+// docs/units.md infers to be R_u = R1 + R2: they are 5.0e-5 and 7.6e-5 here, 5-8 % of the mean
+// contact force (9.5e-4). Their twin response is resolved only with many origins; the first
+// force, 1e-4 (10 %, still inside linear response: the drift f sqrt(B) over a window stays below
+// T_dyn / 3), is the best resolved and is the anneal's T_dyn (it reads f0). Quick: 1e-4 alone,
+// 4 trajectories x 8 origins of 0.3 strain (~1.5 M steps, ~50-60 s on 2 cores). Full: three
+// forces, 8 trajectories x 16 origins of 0.5 strain (~17 M steps). The frictional stage runs
+// beside it: 20 origins of one strain (3.9 M frictional steps; with 30 it took 14 min and held
+// the fdt part of the full run beyond 12 minutes on 2 cores).
 stage_plan plan(bool quick) {
-  if (quick) return {6, 50, 0.3, 0.2, "0.15"};
-  return {30, 100, 1.0, 1.0, "1"};
+  if (quick)
+    return {{8, 50, 4, 0.3, 1.0, {"1e-4"}}, {6, 50, 1, 0.3, 0.2, {"6e-4", "6e-5"}}, "0.15"};
+  return {{16, 100, 8, 0.5, 1.0, {"1e-4", "5e-5", "7.6e-5"}}, {20, 100, 1, 1.0, 1.0, {"6e-4", "6e-5"}}, "1"};
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -74,27 +92,25 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     timings.emplace_back("packing", seconds_since(t0));
 
     // 2 and 3. The two shear experiments, in parallel.
-    const auto fdt_args = [&](const std::string& out) {
-      return std::vector<std::string>{"fdt", "-i", at("packing.h5"), "-o", at(out), "--origins", std::to_string(p.origins),
-                                      "--lags", std::to_string(p.lags), "--window-strain", fmt::format("{}", p.window),
-                                      "--transient-strain", fmt::format("{}", p.transient), "--twin", "--seed",
-                                      std::to_string(opt->seed), "--progress-seconds", "30"};
+    const auto fdt_args = [&](const std::string& out, const fdt_stage& st, const char* mu) {
+      std::vector<std::string> a{"fdt", "-i", at("packing.h5"), "-o", at(out), "--origins", std::to_string(st.origins),
+                                 "--lags", std::to_string(st.lags), "--window-strain", fmt::format("{}", st.window),
+                                 "--transient-strain", fmt::format("{}", st.transient), "--twin", "--control-variate",
+                                 "--trajectories", std::to_string(st.trajectories), "--seed", std::to_string(opt->seed),
+                                 "--progress-seconds", "30", "--mu", mu, "-f"};
+      a.insert(a.end(), st.forces.begin(), st.forces.end());
+      return a;
     };
     std::vector<edwards::cli::child> shear(2);
-    // Forces: the paper's values (1.7e-5, 2.6e-5; 6e-5 with friction) are in its unstated force
-    // unit. Here they are 1.8 % of the mean contact force (0.4 % with friction, whose stress
-    // dilates ~15-fold), and the twin response's noise sqrt(2 B / N_s) / f then buries chi at 30
-    // origins (signal to noise ~2 at the window's end). So each run also takes forces ~5-10 % of
-    // its mean contact force, first (the anneal's T_dyn is f0's); linear response is checked by
-    // the T(f_a) / T(f_b) ratios. docs/tutorial.md, "Choosing f".
-    shear[0].args = fdt_args("fdt_frictionless.h5");
-    for (const char* a : {"--mu", "0", "-f", "5e-5", "1e-4", "1.7e-5", "2.6e-5"}) shear[0].args.emplace_back(a);
+    // Forces: plan() above; docs/tutorial.md, "Choosing f".
+    shear[0].args = fdt_args("fdt_frictionless.h5", p.frictionless, "0");
     shear[0].log = at("fdt_frictionless.log");
-    shear[1].args = fdt_args("fdt_frictional.h5");
-    for (const char* a : {"--mu", "0.3", "-f", "6e-4", "6e-5"}) shear[1].args.emplace_back(a);
+    shear[1].args = fdt_args("fdt_frictional.h5", p.frictional, "0.3");
     shear[1].log = at("fdt_frictional.log");
-    fmt::print(stderr, "reproduce: 2-3/4 frictionless and frictional shear ({} origins, window {} strain), logs in {}\n",
-               p.origins, p.window, opt->dir);
+    fmt::print(stderr,
+               "reproduce: 2-3/4 frictionless shear ({} trajectories x {} origins, window {} strain) and frictional "
+               "shear ({} origins), logs in {}\n",
+               p.frictionless.trajectories, p.frictionless.origins, p.frictionless.window, p.frictional.origins, opt->dir);
     t0 = std::chrono::steady_clock::now();
     std::vector<double> shear_seconds(2, 0.0);
     {

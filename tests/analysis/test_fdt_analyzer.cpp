@@ -344,3 +344,31 @@ TEST_CASE("bad input is rejected with a named field") {
     CHECK(std::string(e.what()).find("short_time_lags") != std::string::npos);
   }
 }
+
+TEST_CASE("groups: the jackknife over groups of realisations (independent trajectories)") {
+  // 20 realisations as 5 groups of 4: the headline error deletes one group (>= 4 groups); both
+  // errors are reported; the estimate itself does not depend on the grouping. With every
+  // realisation its own group the group jackknife is the realisation jackknife.
+  auto data = synthesize({small}, synth{}, 21);
+  const auto plain = fdt_analyzer{}.analyze(data);
+  for (std::size_t r = 0; r < 20; ++r) data.group.push_back(r / 4);
+  const auto grouped = fdt_analyzer{}.analyze(data);
+  CHECK(grouped.groups == 5);
+  CHECK(grouped.error_over_groups);
+  const auto& c = grouped.component("small");
+  CHECK(c.temperature.value == plain.component("small").temperature.value);
+  CHECK(c.temperature.samples.size() == 5);
+  CHECK(c.temperature.error == c.error_by_group);
+  CHECK(c.error_by_realisation == doctest::Approx(plain.component("small").temperature.error));
+  // Independent realisations: the two errors estimate the same thing (5 groups: within a factor 3).
+  CHECK(c.error_by_group / c.error_by_realisation > 1.0 / 3.0);
+  CHECK(c.error_by_group / c.error_by_realisation < 3.0);
+  for (std::size_t r = 0; r < 20; ++r) data.group[r] = r;
+  const auto own = fdt_analyzer{}.analyze(data).component("small");
+  CHECK(own.error_by_group == doctest::Approx(own.error_by_realisation));
+  // A group with no realisation is refused naming the field.
+  data.group.assign(20, 0);
+  data.group[0] = 2;
+  CHECK_THROWS_WITH_AS(fdt_analyzer{}.analyze(data), doctest::Contains("group 1 has no realisation"),
+                       std::invalid_argument);
+}

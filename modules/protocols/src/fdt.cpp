@@ -271,6 +271,7 @@ fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io
   meta.set("origins", static_cast<std::int64_t>(p.origins)).set("window_steps", static_cast<std::int64_t>(plan.window));
   meta.set("sample_interval", static_cast<std::int64_t>(plan.interval)).set("lags", static_cast<std::int64_t>(p.lags));
   meta.set("twin", static_cast<std::int64_t>(p.twin)).set("einstein_factor", p.analysis.einstein_factor);
+  meta.set("control_variate", static_cast<std::int64_t>(p.control_variate));
   meta.set("trajectories", static_cast<std::int64_t>(p.trajectories)).set("trajectory_kick", p.trajectory_kick);
   meta.set("fixed_window_fraction", p.analysis.window.min_fraction);
   for (std::size_t j = 0; j < p.forces.size(); ++j) meta.set(fmt::format("force_{}", j), p.forces[j]);

@@ -41,6 +41,9 @@ fdt_data force_data(const std::vector<fdt_measurements>& m, const std::vector<st
   data.lag.assign(first.time.begin(), first.time.begin() + cols);
   for (std::size_t s = 0; s < species.size(); ++s)
     data.components.push_back({species[s], Eigen::MatrixXd(rows, cols), Eigen::MatrixXd(rows, cols)});
+  std::vector<Eigen::MatrixXd> unperturbed;  // per species, R x K: chi of the unforced twin
+  if (p.twin)
+    for (std::size_t s = 0; s < species.size(); ++s) unperturbed.emplace_back(rows, cols);
   Eigen::Index r = 0;
   for (std::size_t g = 0; g < which.size(); ++g) {
     const auto& ob = *m[which[g]].observables;
@@ -54,11 +57,34 @@ fdt_data force_data(const std::vector<fdt_measurements>& m, const std::vector<st
         auto& comp = data.components[s];
         comp.correlation.row(r) = b[k].values.col(col).head(cols).transpose();
         comp.response.row(r) = chi[k].values.col(col).head(cols).transpose();
-        if (p.twin) comp.response.row(r) -= chi0[k].values.col(col).head(cols).transpose();
+        if (p.twin) unperturbed[s].row(r) = chi0[k].values.col(col).head(cols).transpose();
       }
       data.group.push_back(g);
     }
   }
+  // Twins: chi = chi_perturbed - beta(t) chi_unperturbed. beta = 1 is the plain twin
+  // difference; with control_variate, beta(t) = cov(chi_p, chi_u) / var(chi_u) over the
+  // realisations, clipped to [0, 1], the variance-minimising weight of a control variate whose
+  // mean is zero (the unforced grains' <eps x> has mean zero). While the twins are correlated
+  // beta ~ 1; once chaos has decorrelated them beta -> 0 and chi tends to the direct estimator,
+  // whose noise sqrt(B / N_s) / f is sqrt(2) below the twin difference's. beta is taken from all
+  // realisations pooled (not re-estimated per jackknife deletion): a bias O(1 / R), far below
+  // the errors.
+  if (p.twin)
+    for (std::size_t s = 0; s < species.size(); ++s) {
+      auto& chi_p = data.components[s].response;
+      const auto& chi_u = unperturbed[s];
+      for (Eigen::Index k = 0; k < cols; ++k) {
+        double beta = 1.0;
+        if (p.control_variate && rows >= 2) {
+          const Eigen::ArrayXd a = chi_p.col(k).array() - chi_p.col(k).mean();
+          const Eigen::ArrayXd b = chi_u.col(k).array() - chi_u.col(k).mean();
+          const double var = (b * b).sum();
+          beta = var > 0.0 ? std::clamp((a * b).sum() / var, 0.0, 1.0) : 1.0;
+        }
+        chi_p.col(k) -= beta * chi_u.col(k);
+      }
+    }
   return data;
 }
 

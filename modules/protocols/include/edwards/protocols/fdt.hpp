@@ -52,6 +52,10 @@ struct fdt_parameters {
   std::size_t lags = 100;            // samples per window
   std::vector<double> forces = {1.7e-5, 2.6e-5};
   bool twin = false;
+  // Twins only: chi = chi_pert - beta(t) chi_unpert with the variance-minimising beta(t) in
+  // [0, 1] per lag (a control variate; fdt_results.cpp) instead of beta = 1. Changes the
+  // analysis only, not the run.
+  bool control_variate = false;
   std::uint64_t seed = 1;            // signs eps_i, and the kicks of trajectories k >= 1
   std::size_t trajectories = 1;      // independent sheared trajectories, pooled
   double trajectory_kick = 0.1;      // sd of the decorrelating velocity of trajectory k >= 1, / (shear_rate L / 2)
