@@ -316,11 +316,6 @@ const edwards::cli::registrar sweep{{"sweep", 45, [](CLI::App& app) -> std::func
     const auto to_paper = [](double v, const char* dim) {
       return edwards::unit_system::convert(v, dim, edwards::unit_system{}, edwards::unit_system::paper());
     };
-    if (o.parameter == "rate") {
-      column c{"value_paper", "the swept rate in the paper's units (R_u = R1 + R2)", o.values};
-      for (double& v : c.values) v = to_paper(v, "rate");
-      cols.push_back(std::move(c));
-    }
     const auto& forces = o.fdt.forces;
     for (std::size_t j = 0; j < forces.size(); ++j) {
       const std::string suffix = forces.size() > 1 ? fmt::format("_f{}", j) : "";
@@ -350,6 +345,12 @@ const edwards::cli::registrar sweep{{"sweep", 45, [](CLI::App& app) -> std::func
         [](const std::string& f) { return attribute(f, "/results", "energy_mean"); });
     add("origins", "completed time origins",
         [](const std::string& f) { return attribute(f, "/results", "completed_origins"); });
+    // Last, so the table's first columns stay value, T_dyn_<species>, ...
+    if (o.parameter == "rate") {
+      column c{"value_paper", "the swept rate in the paper's units (R_u = R1 + R2)", o.values};
+      for (double& v : c.values) v = to_paper(v, "rate");
+      cols.push_back(std::move(c));
+    }
 
     print_table(cols, status);
     write_tables(o.dir, o.parameter, cols, status);
