@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "edwards/core/units.hpp"
 #include "edwards/io/snapshot.hpp"
 #include "edwards/protocols/population.hpp"
 #include "registry.hpp"
@@ -19,7 +20,23 @@ struct population_cli {
   int force_index = 0;
   double scale = 1.0;
   std::string restart;
+  std::string units = "reduced";
 };
+
+// --units paper: the temperatures were given in the paper's units (R_u = R1 + R2, docs/units.md).
+// T* is an energy (length^3 in units of G); T_aux is a force squared (length^4). The quench
+// temperature is a numerical device (T* = T_aux, tiny) and is taken as given.
+void to_reduced_units(population_cli& o) {
+  const auto from = edwards::unit_system::named(o.units);
+  const auto to = edwards::unit_system::large_radius();
+  auto& p = o.p;
+  const double energy = edwards::unit_system::convert(1.0, "temperature", from, to);
+  const double force = edwards::unit_system::convert(1.0, "force", from, to);
+  for (double* t : {&p.t_star_a, &p.t_star_b, &p.t_dyn}) *t *= energy;
+  for (double* t : {&p.t_aux_a, &p.t_aux_b, &p.t_aux_end, &p.t_aux_reweight}) *t *= force * force;
+  // t_melt is both T* and T_aux of the melt: an energy scale of the melted packing.
+  p.t_melt *= energy;
+}
 
 const edwards::cli::registrar population{{"population", 45, [](CLI::App& app) -> std::function<int()> {
   auto opt = std::make_shared<population_cli>();
@@ -38,6 +55,9 @@ const edwards::cli::registrar population{{"population", 45, [](CLI::App& app) ->
   sub->add_option("--start", p.start, "random, shear, or both (the ergodicity test)")->capture_default_str();
   sub->add_option("--replicas", p.replicas, "population size R per start")->capture_default_str();
   sub->add_option("--steps-per-level", p.steps_per_level, "sampler steps between reweightings")->capture_default_str();
+  sub->add_option("--units", opt->units,
+                  "units of the temperatures given: reduced (R_u = R1) or paper (R_u = R1 + R2, docs/units.md)")
+      ->capture_default_str();
   sub->add_option("--t-melt", p.t_melt, "random start: T* = T_aux while melting")->capture_default_str();
   sub->add_option("--t-star-a", p.t_star_a, "T* at A")->capture_default_str();
   sub->add_option("--t-aux-a", p.t_aux_a, "T_aux at A")->capture_default_str();
@@ -79,6 +99,7 @@ const edwards::cli::registrar population{{"population", 45, [](CLI::App& app) ->
     if (!(opt->scale > 0.0 && std::isfinite(opt->scale)))
       throw std::invalid_argument(fmt::format("population: scale = {} is out of range; accepted: finite, > 0", opt->scale));
     auto& q = opt->p;
+    to_reduced_units(*opt);
     for (auto* steps : {&q.melt_steps, &q.melt_to_a_steps, &q.equilibrate_steps, &q.a_to_b_steps, &q.hold_b_steps,
                         &q.path_steps, &q.hold_end_steps, &q.quench_steps})
       *steps = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(opt->scale * double(*steps))));
@@ -95,7 +116,7 @@ const edwards::cli::registrar population{{"population", 45, [](CLI::App& app) ->
     auto meta = edwards::io::run_metadata::from_command_line(edwards::cli::command_line().argc,
                                                             edwards::cli::command_line().argv, "population");
     meta.set("input", opt->input).set("reference_force", static_cast<std::int64_t>(opt->force_index));
-    meta.set("scale", opt->scale);
+    meta.set("scale", opt->scale).set("input_units", opt->units);
     if (q.t_dyn == 0.0 && !(reference.t_dyn.value > 0.0))
       throw std::invalid_argument(fmt::format("population: t_dyn = 0 and {} has no usable T_dyn; accepted: --t-dyn > 0, "
                                               "or a reference from `edwards fdt` that resolved T_dyn",

@@ -146,7 +146,8 @@ TEST_CASE("harmonic: ln Z and <E> along the schedule equal the Gaussian integral
   population_annealer<harmonic> pa(reps, log_boltzmann<harmonic>, o);
   const double t0 = 4.0, t1 = 0.05;
   std::vector<double> e_at_end;
-  pa.set_observer([&](const population_annealer<harmonic>& a, const population_level&) {
+  pa.set_observer([&](population_annealer<harmonic>& a, const population_level&) {
+    a.resample_now();
     e_at_end.clear();
     for (const auto& d : a.replicas()) e_at_end.push_back(d.energy());
   });
@@ -156,7 +157,7 @@ TEST_CASE("harmonic: ln Z and <E> along the schedule equal the Gaussian integral
   CHECK(pa.ln_z() == doctest::Approx(exact).epsilon(0.03));
   // <E> = (d/2) T at the end, over 256 samples: 3 T with relative error sqrt(2/6)/16 ~ 3.6 %.
   CHECK(mean(e_at_end) == doctest::Approx(3.0 * t1).epsilon(0.15));
-  for (const auto& l : pa.levels()) CHECK(l.effective_size > 0.5 * static_cast<double>(r_count));
+  for (const auto& l : pa.levels()) CHECK(l.effective_size > 0.3 * static_cast<double>(r_count));
   CHECK(pa.levels().size() == 61);
 }
 
@@ -177,6 +178,7 @@ TEST_CASE("double well: population annealing gets the well populations and ln Z 
   const auto stages = cooling<double_well>(t_hi, t_lo, 40 * 20, 200);
   population_annealer<double_well> pa(reps, log_boltzmann<double_well>, o);
   REQUIRE(pa.run(stages));
+  pa.resample_now();
   const auto exact_hi = integrate(reps[0], t_hi), exact_lo = integrate(reps[0], t_lo);
   CHECK(pa.ln_z() == doctest::Approx(exact_lo.ln_z - exact_hi.ln_z).epsilon(0.05));
   std::vector<double> e;
@@ -226,12 +228,34 @@ TEST_CASE("identical on 1 and 2 threads; a restart at a level boundary continues
   REQUIRE_FALSE(first.run(stages));
   CHECK(first.position() == population_position{0, 7});
   population_options o = first.options();
-  auto resumed = population_annealer<double_well>::restore(first.replicas(), first.families(), first.levels(),
+  auto resumed = population_annealer<double_well>::restore(first.replicas(), first.families(), first.log_weights(), first.levels(),
                                                            first.position(), log_boltzmann<double_well>, o);
   REQUIRE(resumed.run(stages));
-  for (std::size_t r = 0; r < reps.size(); ++r) CHECK(resumed.replicas()[r].x == one.replicas()[r].x);
+  for (std::size_t r = 0; r < reps.size(); ++r) {
+    CHECK(resumed.replicas()[r].x == one.replicas()[r].x);
+    CHECK(resumed.log_weights()[r] == one.log_weights()[r]);
+  }
   CHECK(resumed.ln_z() == one.ln_z());
   CHECK(resumed.levels().size() == one.levels().size());
+}
+
+TEST_CASE("resampling only below the effective-size threshold keeps families that resampling at every level loses") {
+  std::vector<double_well> reps(64);
+  for (std::size_t r = 0; r < reps.size(); ++r) reps[r].seed = 300 + r, reps[r].temperature = 1.0;
+  const auto stages = cooling<double_well>(1.0, 0.7, 2000, 10);
+  auto families_after = [&](double threshold) {
+    population_options o;
+    o.replicas = reps.size();
+    o.steps_per_level = 2;  // many small levels: weights stay nearly equal
+    o.seed = 9;
+    o.resample_below = threshold;
+    population_annealer<double_well> pa(reps, log_boltzmann<double_well>, o);
+    REQUIRE(pa.run(stages));
+    return pa.levels().back().families;
+  };
+  const auto adaptive = families_after(0.5), every = families_after(1.0);
+  CHECK(adaptive > every);
+  CHECK(adaptive >= 32);
 }
 
 TEST_CASE("fluctuation check: 1 on equilibrium data, fails on a run that lags behind its schedule") {

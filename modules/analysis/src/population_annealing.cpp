@@ -14,6 +14,9 @@ namespace edwards {
 void population_options::validate() const {
   if (replicas < 2)
     throw std::invalid_argument(fmt::format("population_annealer: replicas = {} is out of range; accepted: >= 2", replicas));
+  if (!(resample_below > 0.0 && resample_below <= 1.0))
+    throw std::invalid_argument(
+        fmt::format("population_annealer: resample_below = {} is out of range; accepted: (0, 1]", resample_below));
   if (steps_per_level < 1)
     throw std::invalid_argument(
         fmt::format("population_annealer: steps_per_level = {} is out of range; accepted: >= 1", steps_per_level));

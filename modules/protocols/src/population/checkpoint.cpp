@@ -44,6 +44,8 @@ void save_population(const annealer& pop, archive& a, const std::string& key) {
   std::vector<std::int64_t> fam(pop.families().begin(), pop.families().end());
   a.put_integers(key + ".families", fam);
   a.put(key + ".levels", levels_matrix(pop.levels()));
+  a.put(key + ".log_weights", Eigen::MatrixXd(Eigen::Map<const Eigen::MatrixXd>(
+                                  pop.log_weights().data(), 1, static_cast<Eigen::Index>(pop.log_weights().size()))));
   a.put_integers(key + ".position", {static_cast<std::int64_t>(pop.position().stage),
                                      static_cast<std::int64_t>(pop.position().level)});
 }
@@ -58,7 +60,9 @@ annealer restore_population(const archive& a, const std::string& key, const part
   const auto pos = a.get_integers(key + ".position");
   if (pos.size() != 2 || pos[0] < 0 || pos[1] < 0)
     throw std::invalid_argument("checkpoint: '" + key + ".position' is not [stage, level] >= 0");
-  return annealer::restore(std::move(reps), std::move(fam), levels_from(a.matrix(key + ".levels", -1, 8)),
+  const auto& lw = a.matrix(key + ".log_weights", 1, static_cast<Eigen::Index>(p.replicas));
+  std::vector<double> weights(lw.data(), lw.data() + lw.size());
+  return annealer::restore(std::move(reps), std::move(fam), std::move(weights), levels_from(a.matrix(key + ".levels", -1, 8)),
                            {static_cast<std::uint64_t>(pos[0]), static_cast<std::uint64_t>(pos[1])}, make_log_density(p),
                            options_of(p));
 }

@@ -4,6 +4,7 @@
 // Every step between two levels is a place to checkpoint; plan.cpp builds the stages,
 // measure.cpp and results.cpp make the numbers, checkpoint.cpp saves and restores, output.cpp
 // writes the files.
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/core.h>
@@ -95,7 +96,7 @@ class population_machine {
   bool advance(const std::vector<stage_t>& stages) {
     trunk_ = make_trunk(p_, start_name());
     auto& pop = *run_.current;
-    pop.set_observer([&](const annealer& a, const population_level& level) { after_level(a, level, stages); });
+    pop.set_observer([&](annealer& a, const population_level& level) { after_level(a, level, stages); });
     pop.set_stop([&](const population_position&) {
       if (run_control::stop_requested() || control_.stop_due(run_.replica_steps)) return stopped_ = true;
       if (control_.checkpoint_due(run_.replica_steps)) checkpoint();
@@ -106,7 +107,7 @@ class population_machine {
 
   // After each level: the count, health, progress, and the measurements at A (half-way through
   // the hold and at its end: the stationarity check).
-  void after_level(const annealer& a, const population_level& level, const std::vector<stage_t>& stages) {
+  void after_level(annealer& a, const population_level& level, const std::vector<stage_t>& stages) {
     const auto& st = stages[level.stage];
     const std::uint64_t k = level.level * p_.steps_per_level;
     run_.replica_steps += std::min(p_.steps_per_level, st.duration - k) * a.replicas().size();
@@ -115,18 +116,29 @@ class population_machine {
     trace(a, level);
     if (run_.at == phase::trunk && level.stage == trunk_.hold_a) {
       const auto n = population::level_count(st.duration, p_.steps_per_level);
-      if (level.level + 1 == std::max<std::uint64_t>(1, n / 2)) result().points.push_back(measure_population(a, "A_mid", p_));
+      // Measurements want an equally weighted population: resample first (a no-op when equal).
+      if (level.level + 1 == std::max<std::uint64_t>(1, n / 2)) {
+        a.resample_now();
+        result().points.push_back(measure_population(a, "A_mid", p_));
+      }
       if (level.level + 1 == n) {
+        a.resample_now();
         result().points.push_back(measure_population(a, "A", p_));
         out_.append(a.replicas().front().state(), packing_.box, run_.replica_steps, 0.0);
       }
     }
   }
 
+  // Weighted moments of the population at this level, for the figures.
   void trace(const annealer& a, const population_level& level) {
-    double e = 0.0, e2 = 0.0, eb = 0.0;
-    for (const auto& d : a.replicas()) e += d.energy(), e2 += d.energy() * d.energy(), eb += d.e_block();
-    const double n = static_cast<double>(a.replicas().size());
+    double e = 0.0, e2 = 0.0, eb = 0.0, n = 0.0;
+    const auto& lw = a.log_weights();
+    const double top = *std::max_element(lw.begin(), lw.end());
+    for (std::size_t r = 0; r < a.replicas().size(); ++r) {
+      const auto& d = a.replicas()[r];
+      const double w = std::exp(lw[r] - top);
+      e += w * d.energy(), e2 += w * d.energy() * d.energy(), eb += w * d.e_block(), n += w;
+    }
     e /= n;
     const double sd = std::sqrt(std::max(0.0, e2 / n - e * e));
     result().trace.push_back({run_.at == phase::trunk ? -1.0 : static_cast<double>(run_.branch), level.point.at("T_star"),
@@ -136,6 +148,7 @@ class population_machine {
 
   void finish_trunk() {
     auto& pop = *run_.current;
+    pop.resample_now();
     result().points.push_back(measure_population(pop, "B", p_));
     result().trunk_levels = pop.levels();
     result().branches.push_back(diagnose("trunk", pop.levels(), 0));
@@ -150,12 +163,14 @@ class population_machine {
     run_.at = phase::branch;
     run_.branch = k;
     const auto& b = *run_.at_b;
-    run_.current.emplace(annealer::restore(b.replicas(), b.families(), b.levels(), {}, make_log_density(p_), options_of(p_)));
+    run_.current.emplace(
+        annealer::restore(b.replicas(), b.families(), b.log_weights(), b.levels(), {}, make_log_density(p_), options_of(p_)));
   }
 
   void finish_branch() {
     const auto& e = run_.endpoints[run_.branch];
     auto& pop = *run_.current;
+    pop.resample_now();
     auto point = measure_quenched(pop, e.name, p_);
     point.t_star = e.t_star;
     result().points.push_back(std::move(point));

@@ -1,4 +1,5 @@
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -18,13 +19,17 @@ namespace edwards {
 // scheduler, for any schedulable dynamics that can be reseeded.
 //
 // A population of R replicas moves through a sequence of *levels* (parameter points). At each
-// level after the first, every replica is reweighted by p_new(x) / p_old(x), the ratio of the
-// unnormalised densities of the two levels at its configuration (for Boltzmann weights
-// exp(-beta* E - beta_aux E_block): exp(-(Delta beta*) E - (Delta beta_aux) E_block)); the
-// population is then resampled (systematic resampling: R copies, replica r copied about
-// R w_r / sum w times), every copy is given its own noise, and all replicas relax for
-// `steps_per_level` steps of the dynamics at the new level. The mean weight estimates the ratio
-// of partition functions, so ln Z(level) - ln Z(first level) accumulates along the way.
+// level after the first, every replica's weight is multiplied by p_new(x) / p_old(x), the ratio
+// of the unnormalised densities of the two levels at its configuration (for Boltzmann weights
+// exp(-beta* E - beta_aux E_block): exp(-(Delta beta*) E - (Delta beta_aux) E_block)). When the
+// effective size of the weighted population falls below resample_below x R, it is resampled
+// (systematic resampling: R copies, replica r copied about R w_r / sum w times) and the weights
+// are reset to 1. Resampling at every level, even with nearly equal weights, would lose a few
+// families each time: over hundreds of levels that drift alone leaves one family. Every replica
+// is given new noise at every level (so copies part), and all relax for `steps_per_level` steps
+// at the new level. The weighted mean of the ratio estimates the ratio of partition functions,
+// so ln Z(level) - ln Z(first level) accumulates along the way. resample_now() equalises the
+// weights on request (before a measurement that wants an unweighted population).
 //
 // Levels come from the stages: a stage of duration L steps holds levels at its clock points
 // k = 0, s, 2s, ... < L (s = steps_per_level), each level's parameters being the stage's
@@ -57,6 +62,7 @@ struct population_options {
   std::size_t replicas = 64;            // R >= 2
   std::uint64_t steps_per_level = 1000; // s >= 1
   std::uint64_t seed = 1;               // resampling and replica noise
+  double resample_below = 0.5;          // resample when the effective size < this x R; (0, 1]
   unsigned threads = 0;                 // 0: thread_count()
   void validate() const;
 };
@@ -66,8 +72,9 @@ struct population_level {
   std::uint64_t index = 0;              // level index over the whole run (0 = first level)
   parameter_point point;
   double ln_z = 0.0;                    // ln Z(point) - ln Z(first level)
-  double effective_size = 0.0;          // of the reweighting into this level (R at the first)
-  std::size_t families = 0;             // distinct families after resampling
+  double effective_size = 0.0;          // of the weighted population entering this level (R at the first)
+  std::size_t families = 0;             // distinct families after any resampling
+  bool resampled = false;
 };
 
 // Where a run stands: the next level to enter (stage, level inside it). A finished run has stage
@@ -100,8 +107,9 @@ class population_annealer {
  public:
   // log of the unnormalised density of a configuration at a level.
   using log_density_fn = std::function<double(const D&, const parameter_point&)>;
-  // Called after the replicas relaxed at a level (the level's record is the last of levels()).
-  using observer_fn = std::function<void(const population_annealer&, const population_level&)>;
+  // Called after the replicas relaxed at a level (the level's record is the last of levels()). It
+  // may call resample_now() to measure an equally weighted population.
+  using observer_fn = std::function<void(population_annealer&, const population_level&)>;
 
   population_annealer(std::vector<D> replicas, log_density_fn log_density, population_options options)
       : replicas_(std::move(replicas)), log_density_(std::move(log_density)), options_(options) {
@@ -111,17 +119,20 @@ class population_annealer {
                                   " replicas given, options.replicas = " + std::to_string(options_.replicas));
     families_.resize(replicas_.size());
     for (std::size_t r = 0; r < families_.size(); ++r) families_[r] = r;
+    log_weights_.assign(replicas_.size(), 0.0);
   }
 
   // A run saved at a level boundary: its replicas, families, ln Z, level records and position.
   static population_annealer restore(std::vector<D> replicas, std::vector<std::uint64_t> families,
-                                     std::vector<population_level> levels, population_position at,
-                                     log_density_fn log_density, population_options options) {
+                                     std::vector<double> log_weights, std::vector<population_level> levels,
+                                     population_position at, log_density_fn log_density, population_options options) {
     population_annealer a(std::move(replicas), std::move(log_density), options);
-    if (families.size() != a.replicas_.size())
-      throw std::invalid_argument("population_annealer::restore: " + std::to_string(families.size()) +
-                                  " families for " + std::to_string(a.replicas_.size()) + " replicas");
+    if (families.size() != a.replicas_.size() || log_weights.size() != a.replicas_.size())
+      throw std::invalid_argument("population_annealer::restore: " + std::to_string(families.size()) + " families and " +
+                                  std::to_string(log_weights.size()) + " weights for " +
+                                  std::to_string(a.replicas_.size()) + " replicas");
     a.families_ = std::move(families);
+    a.log_weights_ = std::move(log_weights);
     a.levels_ = std::move(levels);
     a.position_ = at;
     return a;
@@ -153,6 +164,15 @@ class population_annealer {
   [[nodiscard]] const std::vector<D>& replicas() const { return replicas_; }
   std::vector<D>& replicas() { return replicas_; }
   [[nodiscard]] const std::vector<std::uint64_t>& families() const { return families_; }
+  // ln of each replica's weight (0 after a resampling): measure with these, or resample_now().
+  [[nodiscard]] const std::vector<double>& log_weights() const { return log_weights_; }
+  // Resamples now by the current weights (a no-op when they are all equal), keyed by the last
+  // level's index on a stream of its own: a restart that repeats the call repeats the draw.
+  void resample_now() {
+    if (std::all_of(log_weights_.begin(), log_weights_.end(), [&](double w) { return w == log_weights_.front(); })) return;
+    resample(log_weights_, population::resampling_uniform(options_.seed ^ 0x6d65617375726520ULL, levels_.size()));
+    if (!levels_.empty()) levels_.back().families = population::distinct(families_);
+  }
   [[nodiscard]] const std::vector<population_level>& levels() const { return levels_; }
   [[nodiscard]] const population_position& position() const { return position_; }
   [[nodiscard]] const population_options& options() const { return options_; }
@@ -198,15 +218,21 @@ class population_annealer {
       const parameter_point& previous = levels_.back().point;
       std::vector<double> log_w(n);
       parallel_for(n, threads(), [&](std::size_t r) {
-        log_w[r] = log_density_(replicas_[r], point) - log_density_(replicas_[r], previous);
+        log_w[r] = log_weights_[r] + log_density_(replicas_[r], point) - log_density_(replicas_[r], previous);
       });
       for (double w : log_w)
         if (!std::isfinite(w))
           throw std::invalid_argument("population_annealer: a non-finite log weight entering level " +
                                       std::to_string(rec.index) + " of stage " + std::to_string(stage_index));
-      rec.ln_z = levels_.back().ln_z + population::log_mean_exp(log_w);
+      // Z_new / Z_old = sum W w / sum W, W the weights carried in.
+      rec.ln_z = levels_.back().ln_z + population::log_mean_exp(log_w) - population::log_mean_exp(log_weights_);
       rec.effective_size = population::effective_size(log_w);
-      resample(log_w, rec.index);
+      if (rec.effective_size < options_.resample_below * static_cast<double>(n)) {
+        resample(log_w, population::resampling_uniform(options_.seed, rec.index));
+        rec.resampled = true;
+      } else {
+        log_weights_ = std::move(log_w);
+      }
     }
     for (std::size_t r = 0; r < n; ++r) {
       replicas_[r].reseed(population::replica_seed(options_.seed, rec.index, r));
@@ -216,8 +242,8 @@ class population_annealer {
     levels_.push_back(std::move(rec));
   }
 
-  void resample(const std::vector<double>& log_w, std::uint64_t level_index) {
-    const auto parents = population::systematic_resample(log_w, population::resampling_uniform(options_.seed, level_index));
+  void resample(const std::vector<double>& log_w, double u) {
+    const auto parents = population::systematic_resample(log_w, u);
     std::vector<D> next;
     next.reserve(replicas_.size());
     std::vector<std::uint64_t> next_families(replicas_.size());
@@ -227,6 +253,7 @@ class population_annealer {
     }
     replicas_ = std::move(next);
     families_ = std::move(next_families);
+    std::fill(log_weights_.begin(), log_weights_.end(), 0.0);
   }
 
   void relax(std::uint64_t steps) {
@@ -239,6 +266,7 @@ class population_annealer {
 
   std::vector<D> replicas_;
   std::vector<std::uint64_t> families_;
+  std::vector<double> log_weights_;
   log_density_fn log_density_;
   population_options options_;
   std::vector<population_level> levels_;
