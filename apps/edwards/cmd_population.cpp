@@ -124,9 +124,7 @@ const edwards::cli::registrar population{{"population", 45, [](CLI::App& app) ->
     const auto summary = opt->restart.empty() ? edwards::run_population(start, reference, q, meta)
                                               : edwards::resume_population(opt->restart, reference, q, meta);
     fmt::print("{}", edwards::format_summary(summary));
-    fmt::print("  output          {} (summary: {})\n", q.output,
-               q.output.size() > 3 && q.output.ends_with(".h5") ? q.output.substr(0, q.output.size() - 3) + ".summary.json"
-                                                                 : q.output + ".summary.json");
+    fmt::print("  output          {} (summary: {})\n", q.output, edwards::population_summary_path(q.output));
     return summary.interrupted ? edwards::run_control::interrupted_exit_code() : 0;
   };
 }}};

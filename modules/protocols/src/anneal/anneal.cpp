@@ -29,10 +29,7 @@ anneal_summary start_summary(const anneal_parameters& p, const shear_reference& 
   sum.parameters = p;
   sum.reference = reference;
   sum.grains = grains;
-  sum.t_dyn = p.t_dyn > 0.0 ? estimate{p.t_dyn, 0.0} : reference.t_dyn;
-  if (!(sum.t_dyn.value > 0.0))
-    throw std::invalid_argument("anneal: t_dyn = 0 and the shear reference has no usable T_dyn (none, or a "
-                                "combined value <= 0); accepted: give t_dyn > 0, or a reference file from `edwards fdt`");
+  sum.t_dyn = endpoint_t_dyn(p.t_dyn, reference, "anneal");
   return sum;
 }
 

@@ -201,4 +201,12 @@ edwards_temperature find_edwards_temperature(const std::vector<double>& t_star, 
   return r;
 }
 
+estimate endpoint_t_dyn(double option, const shear_reference& reference, const std::string& protocol) {
+  const estimate t = option > 0.0 ? estimate{option, 0.0} : reference.t_dyn;
+  if (!(t.value > 0.0))
+    throw std::invalid_argument(protocol + ": t_dyn = 0 and the shear reference has no usable T_dyn (none, or a "
+                                "combined value <= 0); accepted: give t_dyn > 0, or a reference file from `edwards fdt`");
+  return t;
+}
+
 }  // namespace edwards

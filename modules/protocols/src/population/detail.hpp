@@ -115,6 +115,5 @@ void restore_run(population_run& run, const io::checkpoint& c, const population_
 void write_results(io::trajectory_writer& out, const population_summary& s);
 // summary.json beside the output (docs/reference/summary.md), written atomically.
 void write_summary_json(const std::string& path, const population_summary& s, const io::run_metadata& meta);
-std::string summary_json_path(const std::string& output);
 
 }  // namespace edwards::population_detail

@@ -69,25 +69,22 @@ void flat_measure(population_point& pt, const Eigen::MatrixXd& samples, const po
   const auto full = weighted(used);
   pt.flat_states = used.size();
   pt.flat_effective = full[1];
-  // Bootstrap over the families of the rows used.
+  // Bootstrap over the families of the rows used (statistics.hpp's bootstrap, families as blocks).
   std::map<double, std::vector<Eigen::Index>> by_family;
   for (auto r : used) by_family[samples(r, col_family)].push_back(r);
   std::vector<const std::vector<Eigen::Index>*> fam;
   for (const auto& [id, rows] : by_family) fam.push_back(&rows);
   double error = std::nan("");
   if (fam.size() >= 2) {
-    const counter_rng rng(p.seed + 21);
-    std::vector<double> boot;
-    for (int b = 0; b < p.bootstrap_resamples; ++b) {
-      std::vector<Eigen::Index> rows;
-      for (std::size_t k = 0; k < fam.size(); ++k) {
-        const auto u = rng.uniform4(static_cast<std::uint64_t>(b), k, bootstrap_stream).u[0];
-        const auto& pick = *fam[std::min(fam.size() - 1, static_cast<std::size_t>(u * static_cast<double>(fam.size())))];
-        rows.insert(rows.end(), pick.begin(), pick.end());
-      }
-      boot.push_back(weighted(rows)[0]);
-    }
-    error = std::sqrt(variance(boot));
+    const auto boot = bootstrap(
+        static_cast<int>(fam.size()),
+        [&](const std::vector<int>& pick) {
+          std::vector<Eigen::Index> rows;
+          for (int k : pick) rows.insert(rows.end(), fam[static_cast<std::size_t>(k)]->begin(), fam[static_cast<std::size_t>(k)]->end());
+          return weighted(rows)[0];
+        },
+        p.bootstrap_resamples, counter_rng(p.seed + 21));
+    error = boot.error;
   }
   pt.energy_flat = {full[0], error};
 }

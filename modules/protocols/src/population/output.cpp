@@ -40,13 +40,21 @@ struct paper_units {
 
 }  // namespace
 
-std::string summary_json_path(const std::string& output) {
+}  // namespace edwards::population_detail
+
+namespace edwards {
+
+std::string population_summary_path(const std::string& output) {
   const std::string ext = ".h5";
   std::string base = output;
   if (base.size() > ext.size() && base.compare(base.size() - ext.size(), ext.size(), ext) == 0)
     base.resize(base.size() - ext.size());
   return base + ".summary.json";
 }
+
+}  // namespace edwards
+
+namespace edwards::population_detail {
 
 void write_results(io::trajectory_writer& out, const population_summary& s) {
   out.set_attribute("/results", "T_dyn", s.t_dyn.value);

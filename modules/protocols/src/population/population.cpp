@@ -30,10 +30,7 @@ population_summary start_summary(const population_parameters& p, const shear_ref
   s.parameters = p;
   s.reference = reference;
   s.grains = grains;
-  s.t_dyn = p.t_dyn > 0.0 ? estimate{p.t_dyn, 0.0} : reference.t_dyn;
-  if (!(s.t_dyn.value > 0.0))
-    throw std::invalid_argument("population: t_dyn = 0 and the shear reference has no usable T_dyn; accepted: give "
-                                "t_dyn > 0, or a reference file from `edwards fdt`");
+  s.t_dyn = endpoint_t_dyn(p.t_dyn, reference, "population");
   return s;
 }
 
@@ -239,7 +236,7 @@ population_summary finish(population_run& run, run_output& out, const population
   sum.seconds = seconds;
   write_results(out.writer(), sum);
   out.finish();
-  write_summary_json(summary_json_path(p.output), sum, meta);
+  write_summary_json(population_summary_path(p.output), sum, meta);
   if (sum.interrupted)
     spdlog::warn("population: {} after {} replica-steps: checkpoint and output written; continue with --restart {}",
                  run_control::stop_signal() ? fmt::format("signal {} received", run_control::stop_signal())

@@ -74,7 +74,6 @@ struct population_level {
   double ln_z = 0.0;                    // ln Z(point) - ln Z(first level)
   double effective_size = 0.0;          // of the weighted population entering this level (R at the first)
   std::size_t families = 0;             // distinct families after any resampling
-  bool resampled = false;
 };
 
 // Where a run stands: the next level to enter (stage, level inside it). A finished run has stage
@@ -229,7 +228,6 @@ class population_annealer {
       rec.effective_size = population::effective_size(log_w);
       if (rec.effective_size < options_.resample_below * static_cast<double>(n)) {
         resample(log_w, population::resampling_uniform(options_.seed, rec.index));
-        rec.resampled = true;
       } else {
         log_weights_ = std::move(log_w);
       }

@@ -99,6 +99,10 @@ struct shear_reference {
   [[nodiscard]] double percentile(double e) const;  // % of shear samples below e
 };
 
+// The T_dyn the T* endpoints of an Edwards experiment are built around: `option` when > 0, else
+// the reference's. Throws std::invalid_argument (naming `protocol`) when neither is usable.
+estimate endpoint_t_dyn(double option, const shear_reference& reference, const std::string& protocol);
+
 // From energy samples (and optional per-species T_dyn): mean, sd, batch-means error, tau_int.
 // T_dyn combines the species with weights 1/error^2; its error is the same weighted mean of the
 // species' errors (exact for fully correlated errors: both species come from the same origins).

@@ -178,5 +178,7 @@ population_summary resume_population(const std::string& checkpoint, const shear_
                                      const population_parameters& p, io::run_metadata meta);
 
 std::string format_summary(const population_summary& s);
+// <output> with ".h5" replaced by ".summary.json" (or ".summary.json" appended).
+std::string population_summary_path(const std::string& output);
 
 }  // namespace edwards
