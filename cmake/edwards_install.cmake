@@ -54,9 +54,6 @@ foreach(module core geometry contact forces dynamics observables ensembles analy
   install(TARGETS ${t} EXPORT edwards_targets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endforeach()
-# The generated header with the code version.
-install(FILES ${PROJECT_BINARY_DIR}/modules/core/include/edwards/core/version.hpp
-  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/edwards/core)
 install(TARGETS edwards RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 install(EXPORT edwards_targets NAMESPACE edwards:: FILE edwardsTargets.cmake DESTINATION ${edwards_install_cmakedir})
