@@ -71,6 +71,11 @@ const edwards::cli::registrar population{{"population", 45, [](CLI::App& app) ->
   sub->add_option("--t-dyn", p.t_dyn, "centre of the T* curve (0: T_dyn of the reference file)")->capture_default_str();
   sub->add_option("--curve-points", p.curve_points, "endpoints T_dyn x span^u, u evenly in [-1, 1]")->capture_default_str();
   sub->add_option("--curve-span", p.curve_span, "largest curve endpoint / T_dyn")->capture_default_str();
+  sub->add_option("--curve-from", p.curve_from,
+                  "A: the curve's branches leave from A (T* set, then T_aux -> 0 at fixed T*); B: from B, like the paper's paths")
+      ->capture_default_str();
+  sub->add_option("--t-aux-ramp-steps", p.t_aux_ramp_steps, "branches from A: steps of the ramp T_aux_A -> t_aux_end")
+      ->capture_default_str();
   sub->add_flag("!--no-paper-paths", p.paper_paths, "skip the paper's paths 2 (T_dyn / 8.2) and 3 (T* held at T*_B)");
   sub->add_option("--path2-factor", p.path2_factor, "path-2 endpoint is T_dyn / factor")->capture_default_str();
   sub->add_option("--melt-steps", p.melt_steps, "random start: steps at t_melt")->capture_default_str();
@@ -78,7 +83,7 @@ const edwards::cli::registrar population{{"population", 45, [](CLI::App& app) ->
   sub->add_option("--equilibrate-steps", p.equilibrate_steps, "steps held at A")->capture_default_str();
   sub->add_option("--a-to-b-steps", p.a_to_b_steps, "steps of the anneal A -> B")->capture_default_str();
   sub->add_option("--hold-b-steps", p.hold_b_steps, "steps held at B")->capture_default_str();
-  sub->add_option("--path-steps", p.path_steps, "steps of each branch from B")->capture_default_str();
+  sub->add_option("--path-steps", p.path_steps, "steps of each branch from B (from A: of its T* ramp)")->capture_default_str();
   sub->add_option("--hold-end-steps", p.hold_end_steps, "steps held at each branch's end")->capture_default_str();
   sub->add_option("--quench-steps", p.quench_steps, "steps of each replica's final quench")->capture_default_str();
   sub->add_option("--scale", opt->scale, "multiplies every stage length")->capture_default_str();
@@ -101,7 +106,7 @@ const edwards::cli::registrar population{{"population", 45, [](CLI::App& app) ->
     auto& q = opt->p;
     to_reduced_units(*opt);
     for (auto* steps : {&q.melt_steps, &q.melt_to_a_steps, &q.equilibrate_steps, &q.a_to_b_steps, &q.hold_b_steps,
-                        &q.path_steps, &q.hold_end_steps, &q.quench_steps})
+                        &q.path_steps, &q.hold_end_steps, &q.quench_steps, &q.t_aux_ramp_steps})
       *steps = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(opt->scale * double(*steps))));
     const auto start = edwards::io::read_packing(opt->input);
     const auto recorded = [&](const char* name, double& into, const CLI::Option* given) {

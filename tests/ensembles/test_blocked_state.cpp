@@ -47,7 +47,24 @@ TEST_CASE("A compressed cubic lattice is blocked with z = 6, also under a Lees-E
     CHECK(r.max_force_ratio < 1e-12);  // balanced by symmetry, to round-off
     CHECK(r.unbalanced_fraction == 0.0);
     CHECK(r.blocked());
+    CHECK(r.backbone_contacts == 81);
+    CHECK(r.jammed());  // 81 >= 3 (27 - 1) + 1 = 79
   }
+}
+
+TEST_CASE("A balanced periodic chain is blocked but not jammed: every grain a rattler, no rigid network") {
+  // Grains on a line with the cell's period: two contacts each, balanced by symmetry.
+  particle_state s;
+  s.species_table = {species::sphere("a", 1.0, 1.0)};
+  s.resize({0, 0, 0});
+  const double a = 1.98;
+  for (int k = 0; k < 3; ++k) s.x.col(k) = vec3((k + 0.5) * a, 1.5 * a, 1.5 * a);
+  const auto r = report_blocked_state(s, lees_edwards_box(3 * a));
+  CHECK(r.contacts == 3);
+  CHECK(r.blocked());
+  CHECK(r.rattlers == 3);
+  CHECK(r.backbone_contacts == 0);
+  CHECK_FALSE(r.jammed());
 }
 
 TEST_CASE("An interstitial grain without contacts is a rattler and counts as balanced") {
@@ -59,6 +76,7 @@ TEST_CASE("An interstitial grain without contacts is a rattler and counts as bal
   CHECK(r.mean_coordination == doctest::Approx(2.0 * 81 / 28));
   CHECK(r.mean_coordination_without_rattlers == doctest::Approx(6.0));
   CHECK(r.blocked());
+  CHECK(r.jammed());  // the rattler is left out of the count
 }
 
 TEST_CASE("A displaced grain unbalances itself and its six neighbours") {

@@ -50,6 +50,7 @@ population_parameters small_protocol(double f_mean, double e0, const std::string
   p.a_to_b_steps = 400;
   p.hold_b_steps = 100;
   p.path_steps = 300;
+  p.t_aux_ramp_steps = 300;
   p.hold_end_steps = 100;
   p.quench_steps = 2000;
   p.bootstrap_resamples = 50;
@@ -115,13 +116,30 @@ TEST_CASE("Scaled-down population run: both starts, every point, the curve, its 
       CHECK(pt.samples.rows() == 6);
       CHECK(pt.samples.allFinite());
       CHECK(pt.energy.mean.value > 0.0);
+      for (Eigen::Index k = 0; k < pt.samples.rows(); ++k) {
+        const double jammed = pt.samples(k, col_jammed);
+        CHECK((jammed == 0.0 || jammed == 1.0));
+        CHECK(pt.samples(k, col_rattlers) >= 0.0);
+        CHECK(pt.samples(k, col_rattlers) <= double(f.start.state.n()));
+      }
+      CHECK(pt.jammed_fraction == doctest::Approx(pt.samples.col(col_jammed).mean()));
     }
+    // The curve's branches leave from A (T* ramp at T_aux_A, then T_aux -> 0 at fixed T*), the
+    // paper's paths from B: a curve branch's first level has A's temperatures.
+    for (const auto& row : r.trace)
+      if (row[0] == 0.0) {
+        CHECK(row[1] == doctest::Approx(p.t_star_a));
+        CHECK(row[2] == doctest::Approx(p.t_aux_a));
+        break;
+      }
     // The trunk's levels: every stage in steps of 50, the random start with its melt.
     CHECK(r.trunk_levels.size() == (r.start == "random" ? 8u + 8 : 0u) + 8 + 8 + 2);
     CHECK(!r.trace.empty());
   }
   CHECK(s.ergodicity.size() == 11 * 4);
-  CHECK(s.replica_steps == 6 * ((800 + 800 + 100) + 800 + 100 + 2 * 8 * 400));
+  // Trunks (random: melt, melt -> A, hold A, A -> B, hold B; shear: from hold A), then per start
+  // six curve branches from A (300 + 300 + 100) and two paper paths from B (300 + 100).
+  CHECK(s.replica_steps == 6 * ((800 + 800 + 100) + 800 + 100 + 2 * (6 * 700 + 2 * 400)));
   // The files: HDF5 results and summary.json with the documented keys.
   CHECK(std::filesystem::exists(p.output));
   std::ifstream js(f.dir.file("pop.summary.json"));
@@ -151,8 +169,9 @@ TEST_CASE("Population run stopped at a level boundary continues bit for bit from
   set_thread_count(2);
   auto p = f.params("whole.h5");
   const auto whole = f.run(p);
-  // Stops inside the shear start's trunk, then inside a branch of it.
-  for (std::uint64_t stop : {6u * 2000u, 6u * 4200u}) {
+  // Stops inside the random start's hold at A, inside its second branch (from A, with the
+  // populations at A and B saved), and inside the shear start's trunk.
+  for (std::uint64_t stop : {6u * 1000u, 6u * 3000u, 6u * 7000u}) {
     INFO("stop after " << stop << " replica-steps");
     auto q = f.params("part.h5");
     q.control.stop_after_steps = stop;
@@ -178,4 +197,7 @@ TEST_CASE("Population parameters: bad values are named with their accepted range
   p = {};
   p.t_aux_end = 1.0;
   CHECK_THROWS_WITH_AS(p.validate(), doctest::Contains("t_aux_end"), std::invalid_argument);
+  p = {};
+  p.curve_from = std::string(1, 'C');  // (not = "C": g++ 12 -O3 warns -Wrestrict on that, a known false positive)
+  CHECK_THROWS_WITH_AS(p.validate(), doctest::Contains("curve_from = 'C'"), std::invalid_argument);
 }

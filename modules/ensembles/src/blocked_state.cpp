@@ -40,6 +40,7 @@ blocked_state_report report_blocked_state(const auxiliary_field& field) {
   std::size_t live = 0;
   for (char a : active) live += a ? 1 : 0;
   r.rattlers = r.grains - live;
+  r.backbone_contacts = live_contacts;
   r.mean_coordination_without_rattlers =
       live ? 2.0 * static_cast<double>(live_contacts) / static_cast<double>(live) : 0.0;
   return r;

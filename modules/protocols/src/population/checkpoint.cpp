@@ -111,6 +111,8 @@ restart_parameters restart_key(const population_parameters& p, double t_dyn) {
   r.push_back({"t_dyn", "--t-dyn, or the T_dyn of --reference", t_dyn});
   r.push_back({"curve_points", "--curve-points", static_cast<std::int64_t>(p.curve_points)});
   r.push_back({"curve_span", "--curve-span", p.curve_span});
+  r.push_back({"curve_from", "--curve-from", p.curve_from});
+  r.push_back({"t_aux_ramp_steps", "--t-aux-ramp-steps", static_cast<std::int64_t>(p.t_aux_ramp_steps)});
   r.push_back({"paper_paths", "--paper-paths", static_cast<std::int64_t>(p.paper_paths)});
   r.push_back({"path2_factor", "--path2-factor", p.path2_factor});
   r.push_back({"replicas", "--replicas", static_cast<std::int64_t>(p.replicas)});
@@ -144,9 +146,10 @@ void save_run(const population_run& run, io::checkpoint& c, const io::loaded_pac
   a.put_integers("population.where", {static_cast<std::int64_t>(run.start_index), static_cast<std::int64_t>(run.at),
                                       static_cast<std::int64_t>(run.branch), static_cast<std::int64_t>(run.replica_steps),
                                       run.current ? 1 : 0, run.at_b ? 1 : 0,
-                                      static_cast<std::int64_t>(run.results.size())});
+                                      static_cast<std::int64_t>(run.results.size()), run.at_a ? 1 : 0});
   if (run.current) save_population(*run.current, a, "population.current");
   if (run.at_b) save_population(*run.at_b, a, "population.at_b");
+  if (run.at_a) save_population(*run.at_a, a, "population.at_a");
   for (std::size_t s = 0; s < run.results.size(); ++s) {
     const auto& r = run.results[s];
     const std::string key = fmt::format("population.result{}", s);
@@ -179,7 +182,7 @@ void save_run(const population_run& run, io::checkpoint& c, const io::loaded_pac
 void restore_run(population_run& run, const io::checkpoint& c, const population_parameters& p) {
   const archive a = archive_of(c);
   const auto w = a.get_integers("population.where");
-  if (w.size() != 7 || w[0] < 0 || w[1] < 0 || w[1] > 2 || w[2] < 0 || w[3] < 0 || w[6] < 0)
+  if (w.size() != 8 || w[0] < 0 || w[1] < 0 || w[1] > 2 || w[2] < 0 || w[3] < 0 || w[6] < 0)
     throw std::invalid_argument("checkpoint: 'population.where' is not a position of this experiment");
   run.start_index = static_cast<std::size_t>(w[0]);
   run.at = static_cast<phase>(w[1]);
@@ -189,6 +192,7 @@ void restore_run(population_run& run, const io::checkpoint& c, const population_
     throw std::invalid_argument("checkpoint: 'population.where' names a start or branch this plan does not have");
   if (w[4]) run.current.emplace(restore_population(a, "population.current", c.state, p));
   if (w[5]) run.at_b.emplace(restore_population(a, "population.at_b", c.state, p));
+  if (w[7]) run.at_a.emplace(restore_population(a, "population.at_a", c.state, p));
   run.results.clear();
   for (std::int64_t s = 0; s < w[6]; ++s) {
     const std::string key = fmt::format("population.result{}", s);

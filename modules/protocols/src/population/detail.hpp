@@ -25,6 +25,7 @@ struct endpoint_plan {
   std::string name, description;
   double t_star = 0.0;
   bool on_curve = false;  // one of the E_blocked(T*) curve's points
+  bool from_a = false;    // leaves the trunk at A (else at B)
 };
 
 // The endpoints: the curve (curve1..curveK, T_dyn x span^u), then path2 and path3.
@@ -38,13 +39,14 @@ struct trunk_plan {
   std::size_t hold_a = 0;
 };
 trunk_plan make_trunk(const population_parameters& p, const std::string& start);
-// B -> (T*_k, t_aux_end), then a hold there.
+// From A: T*_A -> T*_k at T_aux_A, T_aux_A -> t_aux_end at T*_k; from B: B -> (T*_k, t_aux_end).
+// Then a hold there.
 std::vector<stage_t> make_branch(const population_parameters& p, const endpoint_plan& e);
 // The per-replica quench at T* = T_aux = quench_temperature.
 stage_t make_quench(const population_parameters& p);
 // Steps of a stage list, and the replica-steps of a whole run (for progress and the ETA).
 std::uint64_t steps_of(const std::vector<stage_t>& stages);
-std::uint64_t total_replica_steps(const population_parameters& p, std::size_t endpoints);
+std::uint64_t total_replica_steps(const population_parameters& p, const std::vector<endpoint_plan>& endpoints);
 
 auxiliary_field make_field(const population_parameters& p);
 // The population annealer's options: replicas, steps per level, seed (threads: the process's).
@@ -96,7 +98,8 @@ struct population_run {
   phase at = phase::trunk;
   std::size_t branch = 0;               // under way, in phase::branch
   std::optional<annealer> current;      // the population stepping now
-  std::optional<annealer> at_b;         // the start's population at B, source of every branch
+  std::optional<annealer> at_a;         // the start's population at A, source of the branches from A
+  std::optional<annealer> at_b;         // the start's population at B, source of the others
   std::vector<population_start_result> results;  // one per start begun
   std::uint64_t replica_steps = 0;
 };

@@ -31,6 +31,8 @@ Eigen::MatrixXd measure_rows(const std::vector<sampler>& states, const std::vect
     rows(i, col_blocked) = rep.contacts > 0 && rep.max_force_ratio <= blocked_tolerance ? 1.0 : 0.0;
     rows(i, col_family) = static_cast<double>(families[r]);
     rows(i, col_energy_before_quench) = before[r].energy();
+    rows(i, col_jammed) = rep.jammed() ? 1.0 : 0.0;
+    rows(i, col_rattlers) = static_cast<double>(rep.rattlers);
     if (hessian) {
       const auto sp = analyse_hessian(energy_hessian(d.field(), d.state().n()));
       rows(i, col_log_det) = sp.log_pseudo_determinant;
@@ -111,6 +113,7 @@ population_point make_point(std::string name, double t_star, double t_aux, Eigen
   pt.pressure = moments_over_blocks(column(col_pressure), family, p.bootstrap_resamples, p.seed + 13);
   pt.coordination = moments_over_blocks(column(col_coordination), family, p.bootstrap_resamples, p.seed + 14);
   pt.blocked_fraction = samples.col(col_blocked).mean();
+  pt.jammed_fraction = samples.col(col_jammed).mean();
   pt.families = pt.energy.blocks;
   flat_measure(pt, samples, p);
   pt.samples = std::move(samples);

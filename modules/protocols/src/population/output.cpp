@@ -71,7 +71,7 @@ void write_results(io::trajectory_writer& out, const population_summary& s) {
   out.set_attribute("/results", "replica_steps", static_cast<std::int64_t>(s.replica_steps));
   out.set_attribute("/results", "columns",
                     std::string("E,E_block,pressure,coordination,blocked,family,E_before_quench,"
-                                "ln_det_H,nonzero_modes,negative_modes"));
+                                "ln_det_H,nonzero_modes,negative_modes,jammed,rattlers"));
   for (const auto& r : s.starts) {
     const std::string g = "/results/" + r.start;
     out.write_dataset(g + "/levels", levels_table(r.trunk_levels),
@@ -93,6 +93,7 @@ void write_results(io::trajectory_writer& out, const population_summary& s) {
       out.set_attribute(pg, "E_variance", pt.energy.variance.value);
       out.set_attribute(pg, "E_variance_error", pt.energy.variance.error);
       out.set_attribute(pg, "blocked_fraction", pt.blocked_fraction);
+      out.set_attribute(pg, "jammed_fraction", pt.jammed_fraction);
       out.set_attribute(pg, "families", static_cast<std::int64_t>(pt.families));
       out.set_attribute(pg, "E_flat_measure", pt.energy_flat.value);
       out.set_attribute(pg, "E_flat_measure_error", pt.energy_flat.error);
@@ -155,6 +156,7 @@ void write_summary_json(const std::string& path, const population_summary& s, co
                 {"variance", number(pt.energy.variance.value)},
                 {"variance_error", number(pt.energy.variance.error)},
                 {"blocked_fraction", pt.blocked_fraction},
+                {"jammed_fraction", pt.jammed_fraction},
                 {"families", pt.families},
                 {"mean_flat", number(pt.energy_flat.value)},
                 {"error_flat", number(pt.energy_flat.error)},
@@ -179,6 +181,7 @@ void write_summary_json(const std::string& path, const population_summary& s, co
                         {"pressure", value_error(pt.pressure.mean)},
                         {"coordination", value_error(pt.coordination.mean)},
                         {"blocked_fraction", pt.blocked_fraction},
+                        {"jammed_fraction", pt.jammed_fraction},
                         {"families", pt.families}});
     js["points"] = points;
     json branches = json::array();

@@ -33,11 +33,11 @@ std::vector<endpoint_plan> make_endpoints(const population_parameters& p, double
   for (std::size_t k = 0; k < p.curve_points; ++k) {
     const double u = -1.0 + 2.0 * static_cast<double>(k) / static_cast<double>(p.curve_points - 1);
     e.push_back({fmt::format("curve{}", k + 1), fmt::format("T* -> T_dyn x {:g}^{:+.2f}", p.curve_span, u),
-                 t_dyn * std::pow(p.curve_span, u), true});
+                 t_dyn * std::pow(p.curve_span, u), true, p.curve_from == "A"});
   }
   if (p.paper_paths) {
-    e.push_back({"path2", fmt::format("T* -> T_dyn / {:g} (paper path 2)", p.path2_factor), t_dyn / p.path2_factor, false});
-    e.push_back({"path3", "T* held at T*_B (paper path 3)", p.t_star_b, false});
+    e.push_back({"path2", fmt::format("T* -> T_dyn / {:g} (paper path 2)", p.path2_factor), t_dyn / p.path2_factor, false, false});
+    e.push_back({"path3", "T* held at T*_B (paper path 3)", p.t_star_b, false, false});
   }
   return e;
 }
@@ -63,6 +63,11 @@ trunk_plan make_trunk(const population_parameters& p, const std::string& start) 
 }
 
 std::vector<stage_t> make_branch(const population_parameters& p, const endpoint_plan& e) {
+  if (e.from_a)
+    return {make_stage("A_to_" + e.name, p.path_steps, ramp(p.t_star_a, e.t_star, p.path_steps), constant_schedule(p.t_aux_a)),
+            make_stage("T_aux_to_end_" + e.name, p.t_aux_ramp_steps, constant_schedule(e.t_star),
+                       ramp(p.t_aux_a, p.t_aux_end, p.t_aux_ramp_steps)),
+            make_stage("hold_" + e.name, p.hold_end_steps, constant_schedule(e.t_star), constant_schedule(p.t_aux_end))};
   return {make_stage("B_to_" + e.name, p.path_steps, ramp(p.t_star_b, e.t_star, p.path_steps),
                      ramp(p.t_aux_b, p.t_aux_end, p.path_steps)),
           make_stage("hold_" + e.name, p.hold_end_steps, constant_schedule(e.t_star), constant_schedule(p.t_aux_end))};
@@ -81,10 +86,11 @@ std::uint64_t steps_of(const std::vector<stage_t>& stages) {
   return n;
 }
 
-std::uint64_t total_replica_steps(const population_parameters& p, std::size_t endpoints) {
+std::uint64_t total_replica_steps(const population_parameters& p, const std::vector<endpoint_plan>& endpoints) {
+  std::uint64_t branches = 0;
+  for (const auto& e : endpoints) branches += steps_of(make_branch(p, e));
   std::uint64_t per_replica = 0;
-  for (const auto& start : make_starts(p))
-    per_replica += steps_of(make_trunk(p, start).stages) + endpoints * (p.path_steps + p.hold_end_steps);
+  for (const auto& start : make_starts(p)) per_replica += steps_of(make_trunk(p, start).stages) + branches;
   return per_replica * p.replicas;
 }
 

@@ -42,7 +42,7 @@ class population_machine {
       : run_(run), out_(out), packing_(packing), p_(p), meta_(meta), sum_(sum),
         ckpt_path_(p.checkpoint.empty() ? default_checkpoint_path(p.output) : p.checkpoint),
         health_(p.health, 0.0, "population"),
-        control_(control_options(p), run.replica_steps, total_replica_steps(p, run.endpoints.size())) {}
+        control_(control_options(p), run.replica_steps, total_replica_steps(p, run.endpoints)) {}
 
   // Runs until done or stopped; true when done.
   bool run() {
@@ -122,6 +122,9 @@ class population_machine {
         a.resample_now();
         result().points.push_back(measure_population(a, "A", p_));
         out_.append(a.replicas().front().state(), packing_.box, run_.replica_steps, 0.0);
+        if (std::any_of(run_.endpoints.begin(), run_.endpoints.end(), [](const endpoint_plan& e) { return e.from_a; }))
+          run_.at_a.emplace(annealer::restore(a.replicas(), a.families(), a.log_weights(), a.levels(), {},
+                                              make_log_density(p_), options_of(p_)));
       }
     }
   }
@@ -155,11 +158,17 @@ class population_machine {
     start_branch(0);
   }
 
-  // A branch starts from a copy of the population at B, at the first level of its stages.
+  // The population a branch leaves from: at A or at B.
+  [[nodiscard]] const annealer& source_of(const endpoint_plan& e) const {
+    if (e.from_a && !run_.at_a) throw std::logic_error("population: a branch from A without the population at A");
+    return e.from_a ? *run_.at_a : *run_.at_b;
+  }
+
+  // A branch starts from a copy of its source population, at the first level of its stages.
   void start_branch(std::size_t k) {
     run_.at = phase::branch;
     run_.branch = k;
-    const auto& b = *run_.at_b;
+    const auto& b = source_of(run_.endpoints[k]);
     run_.current.emplace(
         annealer::restore(b.replicas(), b.families(), b.log_weights(), b.levels(), {}, make_log_density(p_), options_of(p_)));
   }
@@ -171,7 +180,7 @@ class population_machine {
     auto point = measure_quenched(pop, e.name, p_);
     point.t_star = e.t_star;
     result().points.push_back(std::move(point));
-    result().branches.push_back(diagnose(e.name, pop.levels(), run_.at_b->levels().size()));
+    result().branches.push_back(diagnose(e.name, pop.levels(), source_of(e).levels().size()));
     spdlog::info("population: {} start, {}: T* = {:.3g}, <E> blocked = {:.5g} +- {:.2g}, blocked {:.0f} %, families {}",
                  start_name(), e.name, e.t_star, result().points.back().energy.mean.value,
                  result().points.back().energy.mean.error, 100.0 * result().points.back().blocked_fraction,
@@ -186,6 +195,7 @@ class population_machine {
   }
 
   void next_start() {
+    run_.at_a.reset();
     run_.at_b.reset();
     ++run_.start_index;
     run_.at = phase::trunk;
@@ -271,6 +281,8 @@ void population_parameters::validate() const {
   require(positive(t_aux_reweight), "t_aux_reweight", t_aux_reweight, "finite, > 0");
   require(positive(quench_temperature), "quench_temperature", quench_temperature, "finite, > 0");
   require(t_dyn >= 0.0 && std::isfinite(t_dyn), "t_dyn", t_dyn, "finite, >= 0 (0: from the shear reference)");
+  if (curve_from != "A" && curve_from != "B")
+    throw std::invalid_argument("population: curve_from = '" + curve_from + "' is unknown; accepted: A, B");
   require(curve_points >= 2, "curve_points", static_cast<double>(curve_points), ">= 2");
   require(positive(curve_span) && curve_span > 1.0, "curve_span", curve_span, "finite, > 1");
   require(positive(path2_factor), "path2_factor", path2_factor, "finite, > 0");
@@ -279,7 +291,8 @@ void population_parameters::validate() const {
   for (const auto& [name, v] : {std::pair{"melt_steps", melt_steps}, std::pair{"melt_to_a_steps", melt_to_a_steps},
                                 std::pair{"equilibrate_steps", equilibrate_steps}, std::pair{"a_to_b_steps", a_to_b_steps},
                                 std::pair{"hold_b_steps", hold_b_steps}, std::pair{"path_steps", path_steps},
-                                std::pair{"hold_end_steps", hold_end_steps}, std::pair{"quench_steps", quench_steps}})
+                                std::pair{"hold_end_steps", hold_end_steps}, std::pair{"quench_steps", quench_steps},
+                                std::pair{"t_aux_ramp_steps", t_aux_ramp_steps}})
     require(v >= 1 && static_cast<double>(v) <= max_run_steps, name, static_cast<double>(v), ">= 1");
   require(positive(dt), "dt", dt, "finite, > 0");
   require(gamma >= 0.0 && std::isfinite(gamma), "gamma", gamma, "finite, >= 0");

@@ -32,8 +32,14 @@ namespace edwards {
 // distributions of E, E_block, pressure and coordination are compared at A, B and every endpoint.
 //
 // Schedule from A (both starts): hold A (equilibrate_steps), A -> B geometric in both
-// temperatures, hold B; then the population is copied into one branch per endpoint T*_k: B ->
-// (T*_k, t_aux_end) geometric, a hold there, and a per-replica quench at T* = T_aux =
+// temperatures, hold B. Then the population is copied into one branch per endpoint T*_k.
+// The curve's branches (curve_from = "A", the default) leave from A: T* from T*_A to T*_k at
+// T_aux_A (path_steps), then T_aux from T_aux_A to t_aux_end at T*_k (t_aux_ramp_steps): T_aux is
+// annealed to 0 at fixed T*, which is what the measure at T* means, and T* acts while the
+// population can still move (at B, T_aux is at the freeze-out of E_block, where the
+// configurations no longer change: branches from B all end where B was, whatever their T*,
+// docs/tutorial.md). The paper's paths (and the curve with curve_from = "B") leave from B: B ->
+// (T*_k, t_aux_end) geometric. Every branch ends with a hold and a per-replica quench at T* = T_aux =
 // quench_temperature (damped descent of E + E_block to the nearest blocked state, where
 // E_block ~ 0; not reweighted: it is a map from the sampled states to blocked ones, as in the
 // paper). Endpoints: `curve_points` values T_dyn x curve_span^u, u evenly in [-1, 1] (the
@@ -75,6 +81,7 @@ struct population_parameters {
   double t_dyn = 0.0;                         // centre of the curve; 0: from the shear reference
   std::size_t curve_points = 7;
   double curve_span = 30.0;
+  std::string curve_from = "A";               // A or B: where the curve's branches leave the trunk
   bool paper_paths = true;
   double path2_factor = 8.2;
 
@@ -83,6 +90,7 @@ struct population_parameters {
   std::uint64_t melt_steps = 20'000, melt_to_a_steps = 20'000;
   std::uint64_t equilibrate_steps = 40'000, a_to_b_steps = 60'000, hold_b_steps = 5'000;
   std::uint64_t path_steps = 30'000, hold_end_steps = 5'000, quench_steps = 20'000;
+  std::uint64_t t_aux_ramp_steps = 60'000;    // branches from A: T_aux_A -> t_aux_end at T*_k
 
   double dt = 0.2, gamma = 0.02, quench_gamma = 0.0, dt_safety = 1.0;
   std::uint64_t seed = 1;
@@ -103,10 +111,10 @@ struct population_parameters {
 
 // The columns of a measurement: one row per replica.
 // After a quench, with `hessian`: ln |det' H| of the Hessian of E, its non-zero and negative modes
-// (0 elsewhere).
+// (0 elsewhere). jammed: a rigid backbone (blocked_state_report::jammed, rattlers peeled off).
 enum population_column : int { col_energy = 0, col_e_block, col_pressure, col_coordination, col_blocked, col_family,
                                col_energy_before_quench, col_log_det, col_nonzero_modes, col_negative_modes,
-                               population_columns };
+                               col_jammed, col_rattlers, population_columns };
 
 // One measured point of one start.
 struct population_point {
@@ -115,6 +123,7 @@ struct population_point {
   Eigen::MatrixXd samples;   // replicas x population_columns
   block_moments energy, e_block, pressure, coordination;
   double blocked_fraction = 0.0;
+  double jammed_fraction = 0.0;
   std::size_t families = 0;
   // Edwards' flat measure over the blocked states (with `hessian`): each replica reweighted by
   // |det' H| relative to the auxiliary model's 1 / |det' H|, among the replicas with the most
