@@ -51,22 +51,24 @@ def population_sections(out):
           f"T_dyn {ve(s.get('t_dyn'))}.", ""]
     for st in s.get("starts", []):
         md += [f"### {st['start']} start{'' if st.get('finished') else ' (not finished)'}", "",
-               "| T* | <E> blocked | error | Var(E) | fluctuation ratio | blocked | families | <E>, flat measure |",
-               "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+               "| T* | <E> blocked | error | Var(E) | fluctuation ratio | blocked | jammed | families | <E>, flat measure |",
+               "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
         for c in st.get("e_blocked_curve", []):
             ratio = f"{fmt(c.get('fluctuation_ratio'))} +- {fmt(c.get('fluctuation_ratio_error'), 2)}"
             md.append(f"| {fmt(c['t_star'])} | {fmt(c.get('mean'), 5)} | {fmt(c.get('error'), 2)} | "
-                      f"{fmt(c.get('variance'))} | {ratio} | {100 * c.get('blocked_fraction', 0):.0f} % | {c.get('families')} | "
+                      f"{fmt(c.get('variance'))} | {ratio} | {100 * c.get('blocked_fraction', 0):.0f} % | "
+                      f"{100 * c.get('jammed_fraction', 0):.0f} % | {c.get('families')} | "
                       f"{fmt(c.get('mean_flat'), 5)} +- {fmt(c.get('error_flat'), 2)} |")
         if "t_edw_flat_measure" in st:
             md += ["", f"T_Edw with the auxiliary model's measure: {ve(st.get('t_edw'))} ({st.get('t_edw_note') or 'found'}); "
                        f"with the flat measure (reweighted by |det' H|): {ve(st.get('t_edw_flat_measure'))} "
                        f"({st.get('t_edw_flat_measure_note') or 'found'})."]
-        md += ["", "| point | T* | T_aux | E | pressure | coordination | blocked | families |",
-               "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+        md += ["", "| point | T* | T_aux | E | pressure | coordination | blocked | jammed | families |",
+               "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
         for p in st.get("points", []):
             md.append(f"| {p['name']} | {fmt(p['t_star'])} | {fmt(p['t_aux'])} | {ve(p['energy'])} | {ve(p['pressure'])} | "
-                      f"{ve(p['coordination'])} | {100 * p['blocked_fraction']:.0f} % | {p['families']} |")
+                      f"{ve(p['coordination'])} | {100 * p['blocked_fraction']:.0f} % | "
+                      f"{100 * p.get('jammed_fraction', 0):.0f} % | {p['families']} |")
         md += ["", "| branch | ln Z | min effective size | min families |", "| --- | --- | --- | --- |"]
         md += [f"| {b['name']} | {fmt(b['ln_z'], 5)} | {fmt(b['effective_size_min'])} | {b['families_min']} |"
                for b in st.get("branches", [])]

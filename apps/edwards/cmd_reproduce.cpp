@@ -57,8 +57,8 @@ stage_plan plan(bool quick) {
                                                   "--no-paper-paths", "--bootstrap", "100"};
   const std::vector<std::string> population_full{
       "--replicas", "64", "--melt-steps", "10000", "--melt-to-a-steps", "30000", "--equilibrate-steps", "30000",
-      "--a-to-b-steps", "50000", "--hold-b-steps", "2000", "--path-steps", "15000", "--hold-end-steps", "2000",
-      "--quench-steps", "5000"};
+      "--a-to-b-steps", "50000", "--hold-b-steps", "2000", "--path-steps", "10000", "--t-aux-ramp-steps", "20000",
+      "--hold-end-steps", "2000", "--quench-steps", "5000", "--curve-points", "6"};
   if (quick)
     return {{8, 50, 4, 0.3, 1.0, {"1e-4"}}, {6, 50, 1, 0.3, 0.2, {"6e-4", "6e-5"}}, "0.15", population_quick};
   return {{16, 100, 8, 0.5, 1.0, {"1e-4", "5e-5", "7.6e-5"}}, {20, 100, 1, 1.0, 1.0, {"6e-4", "6e-5"}}, "1",
