@@ -157,4 +157,8 @@ TEST_CASE("compare: z-score and agreement flag") {
   CHECK(c.agree);
   CHECK_FALSE(compare({1.0, 0.03}, {0.5, 0.04}, 3.0).agree);
   CHECK_THROWS_AS((void)compare({1, 1}, {1, 1}, 0.0), std::invalid_argument);
+  // An error that is not available: no verdict (not an infinite z).
+  const auto none = compare({1.0, std::nan("")}, {0.5, 0.1});
+  CHECK(std::isnan(none.z));
+  CHECK_FALSE(none.agree);
 }

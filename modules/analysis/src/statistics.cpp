@@ -147,6 +147,12 @@ comparison compare(estimate a, estimate b, double k_sigma) {
   c.difference = a.value - b.value;
   c.error = std::hypot(a.error, b.error);
   c.k_sigma = k_sigma;
+  if (std::isnan(c.error)) {
+    // An error that cannot be given (one block, one family): no verdict either way.
+    c.z = std::numeric_limits<double>::quiet_NaN();
+    c.agree = false;
+    return c;
+  }
   if (c.error > 0.0) {
     c.z = c.difference / c.error;
   } else {

@@ -6,6 +6,7 @@
 #include <fmt/core.h>
 
 #include "detail.hpp"
+#include "edwards/core/parallel.hpp"
 #include "edwards/core/rng.hpp"
 
 namespace edwards::population_detail {
@@ -142,6 +143,28 @@ particle_state random_configuration(const particle_state& grains, const lees_edw
   return s;
 }
 
+namespace {
+
+// A random configuration starts with overlaps up to 0.45 of a radius, far above any melt
+// temperature: undamped, that energy turns into collisions that can push a pair beyond the
+// health check's overlap bound before the bath takes it out. A short, heavily damped run at the
+// melt temperature (friction 1 per unit time: a few steps' relaxation) drains it; it prepares
+// the start, like the random placement, and is not part of the schedule (its steps are not
+// counted). Then the replicas get the schedule's friction back and fresh Maxwell velocities.
+void settle(std::vector<sampler>& reps, const population_parameters& p) {
+  constexpr std::uint64_t settle_steps = 500;
+  parallel_for(reps.size(), [&](std::size_t r) {
+    auto& d = reps[r];
+    d.set_parameter("gamma", 1.0);
+    for (std::uint64_t k = 0; k < settle_steps; ++k) d.step();
+    d.set_parameter("gamma", p.gamma);
+    d.set_clock(0, 0.0);
+    d.draw_velocities(d.parameters().seed);
+  });
+}
+
+}  // namespace
+
 std::vector<sampler> make_replicas(const population_parameters& p, const std::string& start,
                                    const io::loaded_packing& packing) {
   const auto trunk = make_trunk(p, start);
@@ -163,6 +186,7 @@ std::vector<sampler> make_replicas(const population_parameters& p, const std::st
     reps.back().set_clock(0, 0.0);
     reps.back().draw_velocities(lp.seed);
   }
+  if (start == "random") settle(reps, p);
   return reps;
 }
 

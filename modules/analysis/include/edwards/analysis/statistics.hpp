@@ -134,6 +134,7 @@ struct line_fit {
 [[nodiscard]] resampled_estimate jackknife_ratio(const resampled_estimate& a, const resampled_estimate& b);
 
 // Difference of two independent estimates: z = (a - b) / sqrt(sa^2 + sb^2); agree when |z| <= k_sigma.
+// An error that is NaN (not available) gives z = NaN and agree = false: no verdict.
 struct comparison {
   double difference = 0.0;
   double error = 0.0;
