@@ -1,0 +1,123 @@
+#pragma once
+// A LAMMPS backend: the toolkit's `dynamics` concept implemented by LAMMPS through its library
+// interface. The same packing, contact law (pair_style granular hertz/material + mindlin +
+// viscoelastic damping) and Lees-Edwards shear (fix deform yz erate, remap v), with LAMMPS' own
+// domain decomposition when the program runs under mpirun (every rank constructs the same
+// lammps_dynamics; LAMMPS splits the box over MPI_COMM_WORLD). docs/lammps.md, "The LAMMPS
+// backend", says what is gathered when and which conventions differ from dem_dynamics.
+//
+// Laziness, which is what makes the backend fast: step() only counts; the steps are run in one
+// `run N` when something needs the state (state(), totals(), a perturbation change, a parameter
+// change). The state is gathered from all ranks only when state() is called for a new step, i.e.
+// when an observable samples. Running N steps at once or one by one gives the same bits (the runs
+// share fix deform's start step and skip the setup between them).
+//
+// Collective: on several ranks every call that runs or gathers must happen on every rank in the
+// same order (as it does when every rank runs the same program).
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "edwards/contact/contact_parameters.hpp"
+#include "edwards/core/state.hpp"
+#include "edwards/dynamics/dynamics.hpp"
+#include "edwards/forces/force_field.hpp"
+#include "edwards/geometry/lees_edwards_box.hpp"
+
+namespace edwards {
+
+struct lammps_options {
+  contact_parameters contact{};  // damping none or viscoelastic (what pair_style granular shares with us)
+  double dt = 0.0;               // > 0
+  double skin = 0.0;             // neighbour skin; 0: 0.1 x the largest radius, as make_sheared_dynamics
+  // Reneighbour (and so remap grains into the cell) every step, as dem_dynamics wraps every step.
+  // Costs speed; the cross-check uses it so that LAMMPS' pair order and images match ours.
+  bool reneighbor_every_step = false;
+  std::string log = "none";      // LAMMPS log file ("none": no log)
+  bool screen = false;           // LAMMPS' screen output
+
+  // Throws std::invalid_argument naming the field, its value and the accepted range.
+  void validate() const;
+};
+
+namespace lammps_detail {
+struct engine;  // the LAMMPS handle and what its callback reads (src/lammps_dynamics.cpp)
+}
+
+class lammps_dynamics {
+ public:
+  // Starts LAMMPS with the packing `s` (velocities and image counters included) in `box`
+  // (its shear rate drives fix deform). Grain i is LAMMPS atom i + 1; s.id is kept for output.
+  lammps_dynamics(const particle_state& s, const lees_edwards_box& box, const lammps_options& options);
+  ~lammps_dynamics();
+  lammps_dynamics(lammps_dynamics&&) noexcept;
+  lammps_dynamics& operator=(lammps_dynamics&&) noexcept;
+  lammps_dynamics(const lammps_dynamics&) = delete;
+  lammps_dynamics& operator=(const lammps_dynamics&) = delete;
+
+  // --- the dynamics concept ---
+  void step() { advance(1); }
+  void advance(std::uint64_t steps);
+  // The state after step_count() steps, gathered from LAMMPS (all ranks) on the first call after
+  // the clock moved; cheap afterwards. Positions are brought into the cube [0, L)^3 as
+  // dem_dynamics keeps them (LAMMPS holds them in its tilted cell and remaps only on
+  // reneighbouring steps); forces and torques are LAMMPS' of the last step (perturbation included).
+  [[nodiscard]] const particle_state& state() const;
+  [[nodiscard]] const lees_edwards_box& box() const { return box_; }
+  [[nodiscard]] double time() const { return time_; }
+  [[nodiscard]] std::uint64_t step_count() const { return step_; }
+  [[nodiscard]] double dt() const { return options_.dt; }
+
+  // Energy (Hertz normal, from the gathered positions), the virial (LAMMPS' compute pressure,
+  // symmetric) and contacts of the current step, for the energy and pressure observables.
+  [[nodiscard]] const force_totals& totals() const;
+  // Contacts per grain (overlapping pairs in the gathered positions), indexed like state().
+  [[nodiscard]] const std::vector<int>& contact_numbers() const;
+
+  // --- parametrized: shear_rate and dt, between steps (a new fix deform / timestep) ---
+  void set_parameter(std::string_view name, double value);
+  [[nodiscard]] double parameter(std::string_view name) const;
+
+  // The response perturbation through LAMMPS (fix external, fed per local atom by id): from
+  // start_step on, a force amplitude eps_i along `axis` on grain i (state() order). The same
+  // contract and checks as perturbation_force::set.
+  void set_perturbation(double amplitude, int axis, std::vector<double> eps, std::uint64_t start_step);
+  void clear_perturbation();
+
+  // Restart support, as dem_dynamics::set_clock (LAMMPS' timestep follows).
+  void set_clock(std::uint64_t step, double time);
+
+  // MPI_COMM_WORLD as LAMMPS sees it (0 and 1 without mpirun).
+  [[nodiscard]] int rank() const;
+  [[nodiscard]] int ranks() const;
+  // Any LAMMPS input line (an escape hatch for tests and experiments); runs pending steps first.
+  void command(const std::string& line);
+
+ private:
+  void flush() const;   // runs the pending steps
+  void gather() const;  // state_ <- LAMMPS, if stale
+  void measure() const; // totals_ and contact numbers, if stale
+
+  lammps_options options_;
+  lees_edwards_box box_;
+  std::uint64_t step_ = 0;
+  double time_ = 0.0;
+  // Mutable: state() is const in the concept, and gathering is what makes it current.
+  mutable std::unique_ptr<lammps_detail::engine> engine_;
+  mutable particle_state state_;
+  mutable std::uint64_t gathered_step_ = ~std::uint64_t{0};
+  mutable std::uint64_t measured_step_ = ~std::uint64_t{0};
+  mutable force_totals totals_;
+  mutable std::vector<int> contact_numbers_;
+};
+
+static_assert(dynamics<lammps_dynamics>);
+static_assert(parametrized<lammps_dynamics>);
+
+// The LAMMPS input lines that set up the contact law of `c` (pair_style and pair_coeff),
+// checked: damping must be none or viscoelastic. Exposed for tests and docs.
+[[nodiscard]] std::vector<std::string> lammps_pair_commands(const contact_parameters& c);
+
+}  // namespace edwards
