@@ -10,3 +10,14 @@ edwards_test(test_lammps_backend test_lammps_backend.cpp
   LIBS edwards::lammps edwards::analysis edwards::observables edwards::io fmt::fmt TIMEOUT 300)
 set_tests_properties(test_lammps_backend PROPERTIES LABELS "oracle;integration")
 target_compile_definitions(test_lammps_backend PRIVATE ORACLE_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/oracle/data")
+# The same cross-checks with LAMMPS' domain decomposition over two MPI ranks (every rank runs the
+# test program; LAMMPS splits the box between them). OpenMPI refuses root without the two
+# variables below (CI containers run as root); they change nothing for other users.
+find_program(EDWARDS_MPIEXEC NAMES mpirun mpiexec)
+if(EDWARDS_MPIEXEC)
+  add_test(NAME test_lammps_backend_mpi2 COMMAND ${EDWARDS_MPIEXEC} -np 2 --oversubscribe
+    $<TARGET_FILE:test_lammps_backend>
+    "--test-case=*ranks mpirun started*,*positions after 1000 steps*,*perturbing force*,*batched steps*")
+  set_tests_properties(test_lammps_backend_mpi2 PROPERTIES LABELS "oracle;integration;mpi" TIMEOUT 300
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+endif()

@@ -3,6 +3,8 @@
 // checks. The convention differences are bridged as tests/oracle does (docs/lammps.md).
 #include <doctest/doctest.h>
 
+#include <cstdlib>
+
 #include "backend_support.hpp"
 #include "edwards/lammps/lammps_dynamics.hpp"
 
@@ -59,6 +61,18 @@ TEST_CASE("the backend models the dynamics concept and runs lazily: batched step
   CHECK(one.totals().energy > 0.0);
   CHECK(one.totals().virial.trace() > 0.0);
   CHECK(one.contact_numbers().size() == start.state.size());
+}
+
+TEST_CASE("LAMMPS runs on the ranks mpirun started (domain decomposition), or on one") {
+  // OpenMPI's mpirun tells each process the size of its world; without mpirun there is one rank.
+  const char* size = std::getenv("OMPI_COMM_WORLD_SIZE");
+  const int expected = size ? std::atoi(size) : 1;
+  const auto start = sheared_start(0.0, rate);
+  const lammps_dynamics lmp(start.state, start.box, options_for(0.0, false, false));
+  CHECK(lmp.ranks() == expected);
+  CHECK(lmp.rank() >= 0);
+  CHECK(lmp.rank() < expected);
+  MESSAGE(fmt::format("rank {} of {}", lmp.rank(), lmp.ranks()));
 }
 
 TEST_CASE("step-0 contact forces agree with the native engine to 1e-10 of the contact-force scale") {
