@@ -2,7 +2,8 @@
 # its subcommand with the registry at static-initialisation time, so adding a subcommand is
 # adding a file.
 file(GLOB edwards_commands CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/edwards/cmd_*.cpp)
-add_executable(edwards edwards/main.cpp edwards/registry.cpp edwards/figures.cpp edwards/subprocess.cpp ${edwards_commands})
+add_executable(edwards edwards/main.cpp edwards/registry.cpp edwards/figures.cpp edwards/subprocess.cpp
+  edwards/shear_lammps.cpp ${edwards_commands})
 target_compile_definitions(edwards PRIVATE EDWARDS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_include_directories(edwards PRIVATE edwards)
 target_link_libraries(edwards PRIVATE edwards_warnings CLI11::CLI11 fmt::fmt spdlog::spdlog
@@ -10,4 +11,9 @@ target_link_libraries(edwards PRIVATE edwards_warnings CLI11::CLI11 fmt::fmt spd
   $<TARGET_NAME_IF_EXISTS:edwards::io> $<TARGET_NAME_IF_EXISTS:edwards::protocols>
   $<TARGET_NAME_IF_EXISTS:edwards::observables> $<TARGET_NAME_IF_EXISTS:edwards::analysis>
   $<TARGET_NAME_IF_EXISTS:edwards::ensembles>)
+# The LAMMPS backend (`shear --backend lammps`) when modules/lammps was built.
+if(TARGET edwards::lammps)
+  target_link_libraries(edwards PRIVATE edwards::lammps)
+  target_compile_definitions(edwards PRIVATE EDWARDS_HAVE_LAMMPS)
+endif()
 set_target_properties(edwards PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

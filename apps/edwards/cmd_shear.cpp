@@ -6,6 +6,7 @@
 #include "edwards/protocols/shear.hpp"
 #include "registry.hpp"
 #include "run_options.hpp"
+#include "shear_lammps.hpp"
 
 namespace {
 
@@ -13,6 +14,7 @@ struct shear_options {
   edwards::shear_parameters p;
   std::string input = "packing.h5";
   std::string restart;
+  std::string backend = "native";
 };
 
 const edwards::cli::registrar shear{{"shear", 20, [](CLI::App& app) -> std::function<int()> {
@@ -33,11 +35,16 @@ const edwards::cli::registrar shear{{"shear", 20, [](CLI::App& app) -> std::func
   sub->add_option("--profile-bins", opt->p.profile_bins, "bins of the velocity profile v_y(z)")
       ->capture_default_str()->check(edwards::cli::whole_number);
   sub->add_flag("--keep-velocities", opt->p.keep_velocities, "start from the file's velocities, not the linear profile");
+  sub->add_option("--backend", opt->backend,
+                  "dynamics: native, or lammps (LAMMPS through its library; run under mpirun -np K for its "
+                  "domain decomposition; no checkpoints; docs/lammps.md)")
+      ->capture_default_str()->check(CLI::IsMember({"native", "lammps"}));
   edwards::cli::add_run_options(sub, opt->p.checkpoint, opt->restart, opt->p.control, opt->p.health);
   edwards::cli::add_contact_options(sub, opt->p.contact);
   return [opt] {
     auto meta = edwards::io::run_metadata::from_command_line(edwards::cli::command_line().argc, edwards::cli::command_line().argv, "shear");
     meta.set("input", opt->input);
+    if (opt->backend == "lammps") return edwards::cli::shear_with_lammps(opt->input, opt->p, opt->restart, meta);
     const auto summary = opt->restart.empty()
                              ? edwards::run_shear(edwards::io::read_packing(opt->input), opt->p, meta)
                              : edwards::resume_shear(opt->restart, opt->p, meta);

@@ -10,6 +10,19 @@ edwards_test(test_lammps_backend test_lammps_backend.cpp
   LIBS edwards::lammps edwards::analysis edwards::observables edwards::io fmt::fmt TIMEOUT 300)
 set_tests_properties(test_lammps_backend PROPERTIES LABELS "oracle;integration")
 target_compile_definitions(test_lammps_backend PRIVATE ORACLE_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/oracle/data")
+# The program through the backend: `edwards shear --backend lammps` on the oracle's packing, on one
+# rank and under mpirun on two (rank 0 alone prints the summary, once).
+set(shear_args shear -i ${CMAKE_SOURCE_DIR}/tests/oracle/data/packing-200.data --rate 1e-3 --steps 400
+  --sample-every 20 --backend lammps)
+add_test(NAME test_lammps_backend_cli COMMAND edwards ${shear_args} -o ${CMAKE_CURRENT_BINARY_DIR}/cli-1.h5)
+set_tests_properties(test_lammps_backend_cli PROPERTIES LABELS "oracle;integration" TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "backend +LAMMPS on 1 MPI rank")
+# --restart has no meaning without checkpoints: refused, naming the option and what is accepted.
+add_test(NAME test_lammps_backend_cli_restart COMMAND edwards ${shear_args} -o ${CMAKE_CURRENT_BINARY_DIR}/cli-r.h5
+  --restart ${CMAKE_SOURCE_DIR}/tests/oracle/data/packing-200.data)
+set_tests_properties(test_lammps_backend_cli_restart PROPERTIES LABELS "oracle;integration" TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "--restart = .* with --backend lammps \\(accepted: no restart")
+
 # The same cross-checks with LAMMPS' domain decomposition over two MPI ranks (every rank runs the
 # test program; LAMMPS splits the box between them). OpenMPI refuses root without the two
 # variables below (CI containers run as root); they change nothing for other users.
@@ -20,4 +33,9 @@ if(EDWARDS_MPIEXEC)
     "--test-case=*ranks mpirun started*,*positions after 1000 steps*,*perturbing force*,*batched steps*")
   set_tests_properties(test_lammps_backend_mpi2 PROPERTIES LABELS "oracle;integration;mpi" TIMEOUT 300
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  add_test(NAME test_lammps_backend_cli_mpi2 COMMAND ${EDWARDS_MPIEXEC} -np 2 --oversubscribe $<TARGET_FILE:edwards>
+    ${shear_args} -o ${CMAKE_CURRENT_BINARY_DIR}/cli-2.h5)
+  set_tests_properties(test_lammps_backend_cli_mpi2 PROPERTIES LABELS "oracle;integration;mpi" TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "backend +LAMMPS on 2 MPI ranks"
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endif()
