@@ -63,6 +63,27 @@ TEST_CASE("the backend models the dynamics concept and runs lazily: batched step
   CHECK(one.contact_numbers().size() == start.state.size());
 }
 
+TEST_CASE("the state is gathered only when an observable samples, and steps between samples run as one run") {
+  const auto start = sheared_start(0.0, 1e-3);
+  lammps_dynamics d(start.state, start.box, options_for(0.0, true, false));
+  const auto runs0 = d.run_count();  // the setup run
+  CHECK(runs0 == 1);
+  CHECK(d.gather_count() == 0);
+  msd b(100, 0);
+  b.add_origin(look(d));
+  CHECK(d.gather_count() == 1);
+  for (int k = 1; k <= 1000; ++k) {
+    d.step();
+    if (k % 100 == 0) b.sample(look(d));
+  }
+  CHECK(d.gather_count() == 11);           // the origin and ten samples
+  CHECK(d.run_count() == runs0 + 10);      // one run of 100 steps per sample
+  (void)d.state();
+  (void)d.totals();
+  CHECK(d.gather_count() == 11);           // cached at the same step
+  CHECK(b.result().front().samples() == 11);
+}
+
 TEST_CASE("LAMMPS runs on the ranks mpirun started (domain decomposition), or on one") {
   // OpenMPI's mpirun tells each process the size of its world; without mpirun there is one rank.
   const char* size = std::getenv("OMPI_COMM_WORLD_SIZE");

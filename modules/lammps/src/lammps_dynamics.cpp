@@ -48,6 +48,7 @@ struct engine {
   std::uint64_t lammps_step = 0;   // LAMMPS' timestep
   std::uint64_t deform_start = 0;  // the `start` of every run since fix deform was (re)defined
   std::uint64_t pending = 0;       // steps asked for and not yet run
+  std::uint64_t runs = 0;          // `run` commands issued
   bool needs_setup = true;         // the next run does LAMMPS' setup (pre yes)
   bool shearing = false;           // fix deform defined
   pair_force_field<hertz_only> contacts;
@@ -184,6 +185,7 @@ void lammps_dynamics::flush() const {
   e.command(fmt::format("run {} start {} stop {} pre {} post no", e.pending, e.deform_start, stop_step,
                         e.needs_setup ? "yes" : "no"));
   e.lammps_step += e.pending;
+  ++e.runs;
   e.pending = 0;
   e.needs_setup = false;
 }
@@ -236,6 +238,7 @@ void lammps_dynamics::gather() const {
     for (int k = 0; k < 3; ++k) state_.image(k, i) = im[k];
   }
   gathered_step_ = step_;
+  ++gathers_;
 }
 
 const particle_state& lammps_dynamics::state() const {
@@ -348,6 +351,8 @@ void lammps_dynamics::set_clock(std::uint64_t step, double time) {
   time_ = time;
   gathered_step_ = measured_step_ = ~std::uint64_t{0};
 }
+
+std::uint64_t lammps_dynamics::run_count() const { return engine_->runs; }
 
 int lammps_dynamics::rank() const { return lammps_extract_setting(engine_->lmp, "world_rank"); }
 int lammps_dynamics::ranks() const { return lammps_extract_setting(engine_->lmp, "world_size"); }

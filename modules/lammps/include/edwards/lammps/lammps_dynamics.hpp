@@ -92,6 +92,10 @@ class lammps_dynamics {
   // MPI_COMM_WORLD as LAMMPS sees it (0 and 1 without mpirun).
   [[nodiscard]] int rank() const;
   [[nodiscard]] int ranks() const;
+  // How many times the state was gathered from LAMMPS, and how many `run` commands were issued
+  // (the cost model above, checked by the tests).
+  [[nodiscard]] std::uint64_t gather_count() const { return gathers_; }
+  [[nodiscard]] std::uint64_t run_count() const;
   // Any LAMMPS input line (an escape hatch for tests and experiments); runs pending steps first.
   void command(const std::string& line);
 
@@ -111,6 +115,7 @@ class lammps_dynamics {
   mutable std::uint64_t measured_step_ = ~std::uint64_t{0};
   mutable force_totals totals_;
   mutable std::vector<int> contact_numbers_;
+  mutable std::uint64_t gathers_ = 0;
 };
 
 static_assert(dynamics<lammps_dynamics>);
