@@ -35,7 +35,10 @@ struct lammps_options {
   // Reneighbour (and so remap grains into the cell) every step, as dem_dynamics wraps every step.
   // Costs speed; the cross-check uses it so that LAMMPS' pair order and images match ours.
   bool reneighbor_every_step = false;
-  std::string log = "none";      // LAMMPS log file ("none": no log)
+  // LAMMPS' log file. "none": log.lammps in the backend's scratch directory, removed with the
+  // backend (this LAMMPS build has no exceptions: an error inside LAMMPS ends the process, and
+  // its message is then in that file, left behind, and on the screen if `screen`).
+  std::string log = "none";
   bool screen = false;           // LAMMPS' screen output
 
   // Throws std::invalid_argument naming the field, its value and the accepted range.
