@@ -80,6 +80,36 @@ def main(path):
     out = os.path.splitext(path)[0] + "_fig3.png"
     fig.savefig(out, dpi=110)
     print(f"plot_population: wrote {out}")
+    plot_forces(path, res, starts, t_dyn)
+
+
+def plot_forces(path, res, starts, t_dyn):
+    """P(f / <f>) of the shear's inherent structures beside each start's curve point nearest T_dyn."""
+    if "shear_inherent" not in res:
+        return
+    width = float(attr(res, "force_bin_width", 0.2))
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    p = res["shear_inherent/force_distribution"][()].ravel()
+    x = (np.arange(len(p)) + 0.5) * width
+    ax.plot(x, p, "k-", lw=2, label=f"shear inherent structures (E {attr(res['shear_inherent'], 'E'):.3g})")
+    for s in starts:
+        g = res[s]
+        curve = [n for n in g if n.startswith("curve")]
+        if not curve or not np.isfinite(t_dyn):
+            continue
+        n = min(curve, key=lambda c: abs(np.log(attr(g[c], "T_star") / t_dyn)))
+        if "force_distribution" in g[n]:
+            ax.plot(x, g[n]["force_distribution"][()].ravel(), "o-",
+                    label=f"{s} start, {n} (T* {attr(g[n], 'T_star'):.2g}, E {attr(g[n], 'E'):.3g})")
+    ax.set_yscale("log")
+    ax.set_xlabel("f / <f> (last bin: everything above)")
+    ax.set_ylabel("P(f / <f>)")
+    ax.set_title("contact forces of blocked states")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    out = os.path.splitext(path)[0] + "_forces.png"
+    fig.savefig(out, dpi=110)
+    print(f"plot_population: wrote {out}")
 
 
 if __name__ == "__main__":

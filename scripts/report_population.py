@@ -73,6 +73,19 @@ def population_sections(out):
         md += [f"| {b['name']} | {fmt(b['ln_z'], 5)} | {fmt(b['effective_size_min'])} | {b['families_min']} |"
                for b in st.get("branches", [])]
         md += [""]
+    inh = s.get("shear_inherent_structures")
+    if inh:
+        md += ["### Inherent structures of the shear against the endpoints", "",
+               f"{inh['frames']} frames of the sheared trajectory quenched like the endpoints: E {ve(inh['energy'])}, "
+               f"pressure {ve(inh['pressure'])}, coordination {ve(inh['coordination'])}, "
+               f"jammed {100 * inh.get('jammed_fraction', 0):.0f} %.", "",
+               "| endpoint | quantity | endpoint value | inherent structures | z | agree (2 sigma) |",
+               "| --- | --- | --- | --- | --- | --- |"]
+        md += [f"| {c['point']} | {c['quantity']} | {ve(c['endpoint'])} | {ve(c['shear_inherent'])} | {fmt(c.get('z'))} | "
+               f"{'yes' if c.get('agree_2_sigma') else 'no'} |" for c in s.get("inherent_comparison", [])]
+        width = s.get("force_bin_width", 0.2)
+        md += ["", "P(f / <f>) (bins of " + f"{width:g}" + "): inherent structures "
+               + " ".join(f"{x:.2f}" for x in inh.get("force_distribution", [])), ""]
     ergo = s.get("ergodicity", [])
     if ergo:
         md += ["### Ergodicity: random start against sheared start", "",

@@ -99,6 +99,10 @@ const edwards::cli::registrar population{{"population", 45, [](CLI::App& app) ->
   sub->add_flag("!--no-hessian", p.hessian,
                 "skip ln |det' H| of the quenched states (and the flat-measure curve; saves 0.1-0.2 s per state)");
   sub->add_option("--bootstrap", p.bootstrap_resamples, "bootstrap resamples over families")->capture_default_str();
+  sub->add_option("--shear-frames", p.shear_frames,
+                  "frames of the input quenched to the shear's inherent structures (E, pressure, z, P(f) against the "
+                  "endpoints; 0: none)")
+      ->capture_default_str();
   edwards::cli::add_run_options(sub, p.checkpoint, opt->restart, p.control, p.health);
   return [opt, modulus, poisson] {
     if (!(opt->scale > 0.0 && std::isfinite(opt->scale)))
@@ -109,6 +113,7 @@ const edwards::cli::registrar population{{"population", 45, [](CLI::App& app) ->
                         &q.path_steps, &q.hold_end_steps, &q.quench_steps, &q.t_aux_ramp_steps})
       *steps = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(opt->scale * double(*steps))));
     const auto start = edwards::io::read_packing(opt->input);
+    if (q.shear_frames > 0) q.shear_trajectory = opt->input;
     const auto recorded = [&](const char* name, double& into, const CLI::Option* given) {
       if (given->count() > 0) return;
       if (const auto* v = start.meta.find(name))

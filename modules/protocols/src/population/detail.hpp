@@ -74,6 +74,9 @@ population_point make_point(std::string name, double t_star, double t_aux, Eigen
 // Quenches copies of the replicas (in parallel) and measures the blocked states.
 population_point measure_quenched(const annealer& pop, const std::string& name, const population_parameters& p);
 population_point measure_population(const annealer& pop, const std::string& name, const population_parameters& p);
+// The inherent structures of the shear: frames of p.shear_trajectory quenched and measured like
+// the endpoints (each frame its own family).
+population_point measure_shear_inherent(const population_parameters& p);
 population_branch_diagnostics diagnose(const std::string& name, const std::vector<population_level>& levels,
                                        std::size_t from_level);
 
@@ -86,6 +89,8 @@ void analyse_start(population_start_result& r, const std::vector<endpoint_plan>&
 void analyse_flat(population_start_result& r, double energy_shear);
 // The two starts against each other at every common point; the combined T_Edw.
 void compare_starts(population_summary& s);
+// Each start's curve point nearest T_dyn against the shear's inherent structures.
+void compare_inherent(population_summary& s);
 
 // The run between two levels ---------------------------------------------------------------------
 

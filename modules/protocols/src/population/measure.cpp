@@ -11,6 +11,9 @@
 #include "edwards/core/parallel.hpp"
 #include "edwards/ensembles/blocked_state.hpp"
 #include "edwards/ensembles/hessian.hpp"
+#include "edwards/io/snapshot.hpp"
+
+#include <fmt/core.h>
 
 namespace edwards::population_detail {
 
@@ -33,6 +36,11 @@ Eigen::MatrixXd measure_rows(const std::vector<sampler>& states, const std::vect
     rows(i, col_energy_before_quench) = before[r].energy();
     rows(i, col_jammed) = rep.jammed() ? 1.0 : 0.0;
     rows(i, col_rattlers) = static_cast<double>(rep.rattlers);
+    if (rep.mean_contact_force > 0.0)
+      for (const auto& c : d.field().contacts()) {
+        const int bin = std::min(force_bins - 1, static_cast<int>(c.force / rep.mean_contact_force / force_bin_width));
+        rows(i, col_force_histogram + bin) += 1.0;
+      }
     if (hessian) {
       const auto sp = analyse_hessian(energy_hessian(d.field(), d.state().n()));
       rows(i, col_log_det) = sp.log_pseudo_determinant;
@@ -114,6 +122,9 @@ population_point make_point(std::string name, double t_star, double t_aux, Eigen
   pt.coordination = moments_over_blocks(column(col_coordination), family, p.bootstrap_resamples, p.seed + 14);
   pt.blocked_fraction = samples.col(col_blocked).mean();
   pt.jammed_fraction = samples.col(col_jammed).mean();
+  const Eigen::VectorXd counts = samples.middleCols(col_force_histogram, force_bins).colwise().sum().transpose();
+  pt.force_distribution = counts.sum() > 0.0 ? Eigen::VectorXd(counts / (counts.sum() * force_bin_width))
+                                              : Eigen::VectorXd::Zero(force_bins);
   pt.families = pt.energy.blocks;
   flat_measure(pt, samples, p);
   pt.samples = std::move(samples);
@@ -136,6 +147,40 @@ population_point measure_quenched(const annealer& pop, const std::string& name, 
   const auto& last = pop.levels().back().point;
   return make_point(name, last.at("T_star"), last.at("T_aux"),
                     measure_rows(quenched, pop.families(), pop.replicas(), p.blocked_tolerance, p.hessian), p);
+}
+
+population_point measure_shear_inherent(const population_parameters& p) {
+  const int frames = io::snapshot_frames(p.shear_trajectory);
+  std::vector<int> pick;
+  const int usable = frames - 1;  // frame 0 is where the shear started
+  const int k = static_cast<int>(std::min<std::size_t>(p.shear_frames, static_cast<std::size_t>(std::max(0, usable))));
+  for (int j = 0; j < k; ++j) pick.push_back(1 + static_cast<int>((static_cast<long>(j) * usable) / k));
+  if (pick.size() < 2)
+    throw std::invalid_argument(fmt::format("population: shear_trajectory '{}' has {} frames; the inherent structures need "
+                                            "at least 3 (frame 0 is left out); accepted: an fdt or shear file, or "
+                                            "shear_frames = 0", p.shear_trajectory, frames));
+  std::vector<sampler> reps;
+  std::vector<std::uint64_t> family;
+  for (std::size_t j = 0; j < pick.size(); ++j) {
+    auto frame = io::read_snapshot(p.shear_trajectory, pick[j]);
+    auxiliary_langevin_parameters lp;
+    lp.t_star = lp.t_aux = p.quench_temperature;
+    lp.dt = p.dt;
+    lp.gamma = p.quench_gamma > 0.0 ? p.quench_gamma : p.gamma;
+    lp.dt_safety = p.dt_safety;
+    lp.seed = population::replica_seed(p.seed, 3, j);
+    frame.state.v.setZero();  // the grains' shear velocities are not the sampler's: start at rest
+    frame.box.set_shear_rate(0.0);
+    reps.emplace_back(std::move(frame.state), frame.box, make_field(p), lp);
+    family.push_back(j);
+  }
+  const std::vector<sampler> before = reps;
+  const std::vector<stage_t> quench{make_quench(p)};
+  parallel_for(reps.size(), [&](std::size_t r) {
+    annealing_scheduler<sampler> s;
+    s.run(reps[r], quench);
+  });
+  return make_point("shear_inherent", 0.0, 0.0, measure_rows(reps, family, before, p.blocked_tolerance, p.hessian), p);
 }
 
 population_branch_diagnostics diagnose(const std::string& name, const std::vector<population_level>& levels,

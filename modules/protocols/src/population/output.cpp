@@ -71,7 +71,21 @@ void write_results(io::trajectory_writer& out, const population_summary& s) {
   out.set_attribute("/results", "replica_steps", static_cast<std::int64_t>(s.replica_steps));
   out.set_attribute("/results", "columns",
                     std::string("E,E_block,pressure,coordination,blocked,family,E_before_quench,"
-                                "ln_det_H,nonzero_modes,negative_modes,jammed,rattlers"));
+                                "ln_det_H,nonzero_modes,negative_modes,jammed,rattlers," +
+                                [] {
+                                  std::string c;
+                                  for (int b = 0; b < force_bins; ++b) c += fmt::format("{}f_bin{}", b ? "," : "", b);
+                                  return c;
+                                }()));
+  out.set_attribute("/results", "force_bin_width", force_bin_width);
+  if (s.shear_inherent) {
+    const auto& is = *s.shear_inherent;
+    out.write_dataset("/results/shear_inherent/samples", is.samples);
+    out.write_dataset("/results/shear_inherent/force_distribution", Eigen::MatrixXd(is.force_distribution));
+    out.set_attribute("/results/shear_inherent", "E", is.energy.mean.value);
+    out.set_attribute("/results/shear_inherent", "E_error", is.energy.mean.error);
+    out.set_attribute("/results/shear_inherent", "jammed_fraction", is.jammed_fraction);
+  }
   for (const auto& r : s.starts) {
     const std::string g = "/results/" + r.start;
     out.write_dataset(g + "/levels", levels_table(r.trunk_levels),
@@ -86,6 +100,7 @@ void write_results(io::trajectory_writer& out, const population_summary& s) {
     for (const auto& pt : r.points) {
       const std::string pg = g + "/" + pt.name;
       out.write_dataset(pg + "/samples", pt.samples);
+      out.write_dataset(pg + "/force_distribution", Eigen::MatrixXd(pt.force_distribution));
       out.set_attribute(pg, "T_star", pt.t_star);
       out.set_attribute(pg, "T_aux", pt.t_aux);
       out.set_attribute(pg, "E", pt.energy.mean.value);
@@ -213,6 +228,30 @@ void write_summary_json(const std::string& path, const population_summary& s, co
     ergo.push_back({{"point", c.point}, {"quantity", c.quantity}, {"random", value_error(c.random)},
                     {"shear", value_error(c.shear)}, {"z", number(c.z.z)}, {"agree_2_sigma", c.z.agree}});
   j["ergodicity"] = ergo;
+  auto distribution = [](const Eigen::VectorXd& v) {
+    json a = json::array();
+    for (Eigen::Index b = 0; b < v.size(); ++b) a.push_back(v[b]);
+    return a;
+  };
+  j["force_bin_width"] = force_bin_width;
+  if (s.shear_inherent) {
+    const auto& is = *s.shear_inherent;
+    j["shear_inherent_structures"] = {{"frames", is.samples.rows()},
+                                      {"energy", value_error(is.energy.mean)},
+                                      {"pressure", value_error(is.pressure.mean)},
+                                      {"coordination", value_error(is.coordination.mean)},
+                                      {"jammed_fraction", is.jammed_fraction},
+                                      {"blocked_fraction", is.blocked_fraction},
+                                      {"force_distribution", distribution(is.force_distribution)}};
+  }
+  json inh = json::array();
+  for (const auto& c : s.inherent_comparison)
+    inh.push_back({{"point", c.point}, {"quantity", c.quantity}, {"endpoint", value_error(c.random)},
+                   {"shear_inherent", value_error(c.shear)}, {"z", number(c.z.z)}, {"agree_2_sigma", c.z.agree}});
+  j["inherent_comparison"] = inh;
+  for (std::size_t k = 0; k < s.starts.size(); ++k)
+    for (std::size_t q = 0; q < s.starts[k].points.size(); ++q)
+      j["starts"][k]["points"][q]["force_distribution"] = distribution(s.starts[k].points[q].force_distribution);
   j["replica_steps"] = s.replica_steps;
   j["seconds"] = s.seconds;
   j["interrupted"] = s.interrupted;

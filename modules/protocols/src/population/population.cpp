@@ -242,6 +242,9 @@ population_summary finish(population_run& run, run_output& out, const population
   for (auto& r : run.results) analyse_start(r, run.endpoints, sum.reference.energy_mean.value, sum.t_dyn.value, p);
   sum.starts = run.results;
   compare_starts(sum);
+  // Deterministic and cheap (a quench per frame): computed at the end, not checkpointed.
+  if (done && !p.shear_trajectory.empty() && p.shear_frames > 0) sum.shear_inherent = measure_shear_inherent(p);
+  compare_inherent(sum);
   sum.replica_steps = run.replica_steps;
   sum.seconds = seconds;
   write_results(out.writer(), sum);

@@ -151,6 +151,27 @@ void compare_starts(population_summary& s) {
   s.t_edw_over_t_dyn = ratio(s.t_edw, s.t_dyn);
 }
 
+void compare_inherent(population_summary& s) {
+  s.inherent_comparison.clear();
+  if (!s.shear_inherent) return;
+  const auto& is = *s.shear_inherent;
+  for (const auto& r : s.starts) {
+    if (r.curve.empty()) continue;
+    // The curve point nearest T_dyn in ln T* (T_Edw when the curve crosses there).
+    std::size_t best = r.curve.front();
+    for (auto k : r.curve)
+      if (std::abs(std::log(r.points[k].t_star / s.t_dyn.value)) < std::abs(std::log(r.points[best].t_star / s.t_dyn.value)))
+        best = k;
+    const auto& pt = r.points[best];
+    const std::pair<const char*, std::pair<const block_moments*, const block_moments*>> q[] = {
+        {"E", {&pt.energy, &is.energy}}, {"pressure", {&pt.pressure, &is.pressure}},
+        {"coordination", {&pt.coordination, &is.coordination}}};
+    for (const auto& [name, ab] : q)
+      s.inherent_comparison.push_back({r.start + ":" + pt.name, name, ab.first->mean, ab.second->mean,
+                                       compare(ab.first->mean, ab.second->mean)});
+  }
+}
+
 }  // namespace edwards::population_detail
 
 namespace edwards {

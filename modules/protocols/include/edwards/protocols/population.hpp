@@ -2,6 +2,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -97,6 +98,11 @@ struct population_parameters {
   double shear_modulus = 1.0, poisson_ratio = 0.2;
   double blocked_tolerance = 1e-3;
   bool hessian = true;                        // ln |det' H| of every quenched state; the flat measure
+  // Inherent structures of the shear: up to shear_frames frames of shear_trajectory (the fdt
+  // file; frame 0, the state the shear started from, left out) quenched as the endpoints are and
+  // measured the same way, the stronger ergodicity test (E, pressure, coordination, P(f)).
+  std::string shear_trajectory;               // "": none
+  std::size_t shear_frames = 16;
   std::size_t reference_batches = 10;
   double reference_skip = 0.0;
   int bootstrap_resamples = 400;
@@ -112,9 +118,14 @@ struct population_parameters {
 // The columns of a measurement: one row per replica.
 // After a quench, with `hessian`: ln |det' H| of the Hessian of E, its non-zero and negative modes
 // (0 elsewhere). jammed: a rigid backbone (blocked_state_report::jammed, rattlers peeled off).
+// Then the replica's contact forces f / <f> counted in force_bins bins of force_bin_width from
+// 0, the last bin open-ended: P(f), pooled over replicas per point.
+inline constexpr int force_bins = 20;
+inline constexpr double force_bin_width = 0.2;
 enum population_column : int { col_energy = 0, col_e_block, col_pressure, col_coordination, col_blocked, col_family,
                                col_energy_before_quench, col_log_det, col_nonzero_modes, col_negative_modes,
-                               col_jammed, col_rattlers, population_columns };
+                               col_jammed, col_rattlers, col_force_histogram,
+                               population_columns = col_force_histogram + force_bins };
 
 // One measured point of one start.
 struct population_point {
@@ -125,6 +136,7 @@ struct population_point {
   double blocked_fraction = 0.0;
   double jammed_fraction = 0.0;
   std::size_t families = 0;
+  Eigen::VectorXd force_distribution;  // P(f / <f>) per bin (a density: sums to 1 / force_bin_width)
   // Edwards' flat measure over the blocked states (with `hessian`): each replica reweighted by
   // |det' H| relative to the auxiliary model's 1 / |det' H|, among the replicas with the most
   // common number of non-zero modes (a different count is a different dimension of the Gaussian
@@ -172,6 +184,10 @@ struct population_summary {
   std::size_t grains = 0;
   std::vector<population_start_result> starts;
   std::vector<population_comparison> ergodicity;     // with both starts
+  // The shear's inherent structures (shear_trajectory), and each start's curve point nearest
+  // T_dyn against them ("random"/"shear" hold the start's value and the inherent structures').
+  std::optional<population_point> shear_inherent;
+  std::vector<population_comparison> inherent_comparison;
   estimate t_edw, t_edw_over_t_dyn;                  // combined over the finished starts
   bool t_edw_found = false;
   std::string t_edw_note;
