@@ -19,7 +19,8 @@ import numpy as np  # noqa: E402
 
 
 def series(f, name):
-    g = f["observables"][name]
+    """A series from /observables (run time series) or /results/series (the others, e.g. shear_energy)."""
+    g = f["observables"][name] if name in f.get("observables", {}) else f["results/series"][name]
     cols = [c.decode() if isinstance(c, bytes) else str(c) for c in g.attrs["columns"]]
     v = g["value"][()]
     if v.ndim == 1:

@@ -7,8 +7,8 @@
                    the fitted line B = a + 2 T chi over the fit window and T_dyn in the legend.
 
 Both are written next to the HDF5 file (fdt.h5 -> fdt_fig1.png, fdt_fig2.png) unless --out-dir
-is given. Everything is read from the file (H5MD observables /observables/<name>/{step,time,value}
-with a `columns` attribute; fits in f<j>_fdt_temperature_<species>; /results and /parameters).
+is given. Everything is read from the file (series <group>/<name>/{step,time,value} with a `columns`
+attribute, in /observables when sampled along the run, in /results/series when a function of the lag; fits in f<j>_fdt_temperature_<species>; /results and /parameters).
 Usage: scripts/python.sh scripts/plot_fdt.py FILE.h5 [--out-dir DIR] [--dpi N]
 """
 import argparse
@@ -31,9 +31,10 @@ def text(v):
 
 
 def series(f, name):
-    """One H5MD observable as (time, {column: values}), or None when absent."""
-    path = f"observables/{name}"
-    if path not in f:
+    """One series as (time, {column: values}), or None when absent: run time series are in
+    /observables, lag series and fits in /results/series (older files: all in /observables)."""
+    path = next((p for p in (f"observables/{name}", f"results/series/{name}") if p in f), None)
+    if path is None:
         return None
     g = f[path]
     value = np.asarray(g["value"][()], dtype=float)
@@ -51,7 +52,7 @@ def load(path):
     """Per force j: amplitude, and per species the curve and the fit (None if not analysed)."""
     with h5py.File(path, "r") as f:
         params = attrs(f, "parameters")
-        names = sorted(f["observables"].keys()) if "observables" in f else []
+        names = sorted(set().union(*(f[g].keys() for g in ("observables", "results/series") if g in f)))
         forces = {}
         for n in names:
             m = CURVE.match(n)

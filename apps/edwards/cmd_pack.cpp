@@ -4,6 +4,7 @@
 #include "edwards/io/lammps_data.hpp"
 #include "edwards/io/snapshot.hpp"
 #include "edwards/protocols/packing.hpp"
+#include "edwards/protocols/summary.hpp"
 #include "registry.hpp"
 
 namespace {
@@ -44,7 +45,8 @@ const edwards::cli::registrar pack{{"pack", 10, [](CLI::App& app) -> std::functi
     meta.seed = opt->p.seed;
     record_packing(meta, opt->p, r);
     edwards::io::write_snapshot(opt->output, result.state, result.box, 0, 0.0, meta);
-    fmt::print("written {}\n", opt->output);
+    edwards::write_packing_summary(opt->output, r, meta);
+    fmt::print("written {} and {}\n", opt->output, edwards::summary_path(opt->output));
     if (!opt->lammps.empty()) {
       edwards::io::write_lammps_data(opt->lammps, result.state, result.box,
                                      fmt::format("edwards pack, seed {}, code {}", opt->p.seed, meta.code_version));

@@ -10,6 +10,7 @@
 #include "edwards/core/version.hpp"
 #include "edwards/io/snapshot.hpp"
 #include "edwards/protocols/packing.hpp"
+#include "edwards/protocols/summary.hpp"
 #include "figures.hpp"
 #include "registry.hpp"
 #include "subprocess.hpp"
@@ -99,6 +100,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     meta.seed = opt->seed;
     edwards::record_packing(meta, pp, pk.report);
     edwards::io::write_snapshot(at("packing.h5"), pk.state, pk.box, 0, 0.0, meta);
+    edwards::write_packing_summary(at("packing.h5"), pk.report, meta);
     timings.emplace_back("packing", seconds_since(t0));
 
     // 2 and 3. The two shear experiments, in parallel.
@@ -173,6 +175,26 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
         js << fmt::format("    {{\"stage\": \"{}\", \"seconds\": {:.2f}}}{}\n", timings[k].first, timings[k].second,
                           k + 1 < timings.size() ? "," : "");
       js << "  ]\n}\n";
+    }
+    // summary.json: the whole run, every stage's summary embedded; the report is rendered from it.
+    {
+      auto rm = edwards::io::run_metadata::from_command_line(edwards::cli::command_line().argc,
+                                                            edwards::cli::command_line().argv, "reproduce");
+      rm.seed = opt->seed;
+      rm.set("quick", static_cast<std::int64_t>(opt->quick)).set("grains", static_cast<std::int64_t>(opt->grains));
+      rm.set("jobs", static_cast<std::int64_t>(opt->jobs)).set("output_dir", opt->dir);
+      edwards::summary_writer w(rm);
+      w.flag("/quick", opt->quick);
+      for (const auto& [stage, file] : std::vector<std::pair<std::string, std::string>>{
+               {"packing", "packing.h5"}, {"fdt_frictionless", "fdt_frictionless.h5"},
+               {"fdt_frictional", "fdt_frictional.h5"}, {"anneal", "anneal.h5"}, {"population", "population.h5"}}) {
+        w.embed("/stages/" + stage, edwards::summary_path(at(file)));
+        w.text("/stages/" + stage + "/output", file);
+      }
+      for (std::size_t k = 0; k < timings.size(); ++k)
+        w.text(fmt::format("/timings/{}/stage", k), timings[k].first).number(fmt::format("/timings/{}/seconds", k),
+                                                                              timings[k].second);
+      w.write(at("summary.json"));
     }
     const bool ok = edwards::cli::run_script("report", {opt->dir});
     for (const auto& [stage, s] : timings) fmt::print("  {:<50} {:8.1f} s\n", stage, s);

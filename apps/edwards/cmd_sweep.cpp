@@ -18,6 +18,7 @@
 #include "edwards/io/trajectory_writer.hpp"
 #include "edwards/protocols/fdt.hpp"
 #include "edwards/protocols/packing.hpp"
+#include "edwards/protocols/summary.hpp"
 #include "figures.hpp"
 #include "registry.hpp"
 #include "subprocess.hpp"
@@ -214,6 +215,34 @@ void print_table(const std::vector<column>& cols, const std::vector<std::string>
   std::fflush(stdout);  // before the plotting script writes to the same stream
 }
 
+// sweep.summary.json (docs/reference/summary.md): one row per point with the table's columns, a
+// column and its `<name>_error` as one {value, error}, and the point's own fdt summary named.
+template <class PointFile>
+void write_summary(const std::string& h5, const edwards::io::run_metadata& meta, const std::vector<column>& cols,
+                   const std::vector<std::string>& status, PointFile point_file) {
+  edwards::summary_writer w(meta);
+  w.text("/output", h5);
+  for (const auto& c : cols)
+    if (!(c.name.size() > 6 && c.name.ends_with("_error"))) w.text("/columns/" + c.name, c.description);
+  std::size_t failed = 0;
+  for (std::size_t r = 0; r < status.size(); ++r) {
+    const std::string at = fmt::format("/rows/{}", r);
+    w.text(at + "/status", status[r]).text(at + "/file", point_file(r));
+    w.text(at + "/summary", edwards::summary_path(point_file(r)));
+    for (const auto& c : cols) {
+      if (c.name.size() > 6 && c.name.ends_with("_error")) continue;
+      const column* err = nullptr;
+      for (const auto& e : cols)
+        if (e.name == c.name + "_error") err = &e;
+      if (err) w.value_error(at + "/" + c.name, c.values[r], err->values[r]);
+      else w.number(at + "/" + c.name, c.values[r]);
+    }
+    failed += status[r] != "ok";
+  }
+  w.integer("/failed_points", static_cast<std::int64_t>(failed));
+  w.write(edwards::summary_path(h5));
+}
+
 const edwards::cli::registrar sweep{{"sweep", 45, [](CLI::App& app) -> std::function<int()> {
   auto opt = std::make_shared<sweep_options>();
   auto& base = *opt;
@@ -383,10 +412,11 @@ const edwards::cli::registrar sweep{{"sweep", 45, [](CLI::App& app) -> std::func
       h5.set_attribute("/sweep", "failed_points", static_cast<std::int64_t>(failed));
       h5.close();
     }
+    write_summary(at("sweep.h5"), meta, cols, status, [&](std::size_t k) { return at(fmt::format("point_{:02d}.h5", k)); });
     if (o.figures) edwards::cli::run_script("plot_sweep", {at("sweep.h5")});
-    fmt::print("sweep: {} points in {:.1f} s; table {} and {}, summary {}\n", n,
+    fmt::print("sweep: {} points in {:.1f} s; table {} and {}, summary {} and {}\n", n,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), at("sweep.csv"),
-               at("sweep.md"), at("sweep.h5"));
+               at("sweep.md"), at("sweep.h5"), edwards::summary_path(at("sweep.h5")));
     for (const auto& s : status)
       if (s != "ok") return 1;
     return 0;

@@ -12,8 +12,11 @@ using row_major_matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, E
 
 constexpr hsize_t max_elements = hsize_t{1} << 31;  // guards allocations against damaged extents
 
-series read_one(hid_t f, const std::string& name) {
-  const std::string g = "/observables/" + name;
+// Where series live: run time series, then the others (trajectory_writer.hpp).
+const char* const series_groups[] = {"/observables/", "/results/series/"};
+
+series read_one(hid_t f, const std::string& group, const std::string& name) {
+  const std::string g = group + name;
   h5::handle grp = h5::open_group(f, g);
   h5::handle v = h5::open_dataset(f, g + "/value");
   const h5::shape vs = h5::dataset_shape(v);
@@ -45,16 +48,19 @@ series read_one(hid_t f, const std::string& name) {
 std::vector<series> read_series(const std::string& path) {
   h5::handle f = h5::open_file(path);
   std::vector<series> out;
-  if (!h5::exists(f, "/observables")) return out;
-  h5::handle obs = h5::open_group(f, "/observables");
-  for (const auto& name : h5::member_names(obs)) out.push_back(read_one(f, name));
+  for (const std::string group : series_groups) {
+    if (!h5::exists(f, group.substr(0, group.size() - 1))) continue;
+    h5::handle g = h5::open_group(f, group.substr(0, group.size() - 1));
+    for (const auto& name : h5::member_names(g)) out.push_back(read_one(f, group, name));
+  }
   return out;
 }
 
 series read_series(const std::string& path, const std::string& name) {
   h5::handle f = h5::open_file(path);
-  if (!h5::exists(f, "/observables/" + name)) h5::fail(f, "/observables/" + name, "missing observable");
-  return read_one(f, name);
+  for (const std::string group : series_groups)
+    if (h5::exists(f, group + name)) return read_one(f, group, name);
+  h5::fail(f, "/observables/" + name, "missing series (in /observables and /results/series)");
 }
 
 Eigen::MatrixXd read_dataset(const std::string& path, const std::string& path_in_file) {

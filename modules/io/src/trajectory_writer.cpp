@@ -151,8 +151,11 @@ void trajectory_writer::append(const particle_state& s, const lees_edwards_box& 
   flush();
 }
 
-void trajectory_writer::write_series(const series& s) {
-  auto& m = *impl_;
+void trajectory_writer::write_series(const series& s) { write_series_at(*impl_, "/observables/", s); }
+
+void trajectory_writer::write_result_series(const series& s) { write_series_at(*impl_, "/results/series/", s); }
+
+void trajectory_writer::write_series_at(impl& m, const std::string& group, const series& s) {
   const auto n = static_cast<std::size_t>(s.samples());
   const auto cols = static_cast<std::size_t>(s.values.cols());
   if (s.name.empty() || s.name.find('/') != std::string::npos)
@@ -162,7 +165,7 @@ void trajectory_writer::write_series(const series& s) {
     throw std::invalid_argument(fmt::format("write_series '{}': {} steps, {} times, values {} x {}, {} column names; "
                                             "accepted: equal sample counts and one name per column",
                                             s.name, s.step.size(), n, s.values.rows(), cols, s.columns.size()));
-  const std::string g = "/observables/" + s.name;
+  const std::string g = group + s.name;
   h5::remove_if_exists(m.file, g);
   h5::handle grp = h5::require_group(m.file, g);
   std::vector<std::int64_t> steps(s.step.begin(), s.step.end());
@@ -176,7 +179,7 @@ void trajectory_writer::write_series(const series& s) {
   h5::write_attr(grp, "dimension", s.unit);
   h5::write_attr(grp, "description", s.description);
   h5::write_attr(grp, "columns", s.columns);
-  flush();
+  if (H5Fflush(m.file, H5F_SCOPE_GLOBAL) < 0) throw io_error(m.path, "file", "H5Fflush failed: " + h5::last_error());
 }
 
 void trajectory_writer::write_dataset(const std::string& path_in_file, const Eigen::MatrixXd& mat,

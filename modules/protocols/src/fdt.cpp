@@ -19,6 +19,7 @@
 #include "edwards/protocols/parameters.hpp"
 #include "edwards/protocols/series_tools.hpp"
 #include "edwards/protocols/run_output.hpp"
+#include "edwards/protocols/summary.hpp"
 #include "edwards/protocols/sheared_checkpoint.hpp"
 #include "edwards/protocols/sheared_system.hpp"
 #include "fdt_trajectory.hpp"
@@ -202,6 +203,8 @@ fdt_summary fdt_loop(std::vector<fdt_trajectory<Law>>& traj, run_output& out, co
   fdt_detail::analyse_and_write(measurements(), p, out.writer(), sum);
   sum.seconds = control.elapsed_seconds();
   out.finish();
+  // After the HDF5 file: a summary never names numbers its file does not hold yet.
+  write_fdt_summary(summary_path(p.output), sum, p, meta);
   return sum;
 }
 

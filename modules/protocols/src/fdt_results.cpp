@@ -3,6 +3,7 @@
 // systems. Main thread only (HDF5).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include <fmt/core.h>
@@ -88,21 +89,39 @@ fdt_data force_data(const std::vector<fdt_measurements>& m, const std::vector<st
   return data;
 }
 
-// Mean and sd over every sample of one column of a background series, all trajectories.
-std::pair<double, double> pooled_mean(const std::vector<fdt_measurements>& m, const std::string& name,
-                                      const std::string& column_name, Eigen::Index column = -1) {
-  std::vector<double> v;
+// Mean, sd and the error of the mean over every sample of one column of a background series,
+// all trajectories. The error is by batch means (samples along a trajectory are correlated):
+// each trajectory's samples in `batches_per_trajectory` consecutive blocks, the error the
+// scatter of all block means / sqrt(their number). NaN with fewer than 2 blocks.
+struct pooled {
+  double mean = 0.0, sd = 0.0, error = std::numeric_limits<double>::quiet_NaN();
+};
+
+pooled pooled_mean(const std::vector<fdt_measurements>& m, const std::string& name, const std::string& column_name,
+                   Eigen::Index column = -1) {
+  constexpr std::size_t batches_per_trajectory = 10;
+  std::vector<double> v, blocks;
   for (const auto& t : m) {
     const auto bg = t.observables->background.result();
     const auto& s = find_series(bg, name);
     const Eigen::Index c = column >= 0 ? column : column_index(s, column_name);
+    const auto n = static_cast<std::size_t>(s.samples());
     for (Eigen::Index i = 0; i < s.samples(); ++i) v.push_back(s.values(i, c));
+    const std::size_t size = n / batches_per_trajectory;
+    for (std::size_t b = 0; size > 0 && b < batches_per_trajectory; ++b)
+      blocks.push_back(s.values.col(c).segment(static_cast<Eigen::Index>(b * size), static_cast<Eigen::Index>(size)).mean());
   }
-  if (v.empty()) return {0.0, 0.0};
-  const double mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
-  double ss = 0.0;
-  for (const double x : v) ss += (x - mean) * (x - mean);
-  return {mean, v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0};
+  pooled r;
+  if (v.empty()) return r;
+  const auto mean_sd = [](const std::vector<double>& x) {
+    const double mean = std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(x.size());
+    double ss = 0.0;
+    for (const double y : x) ss += (y - mean) * (y - mean);
+    return std::pair{mean, x.size() > 1 ? std::sqrt(ss / static_cast<double>(x.size() - 1)) : 0.0};
+  };
+  std::tie(r.mean, r.sd) = mean_sd(v);
+  if (blocks.size() >= 2) r.error = mean_sd(blocks).second / std::sqrt(static_cast<double>(blocks.size()));
+  return r;
 }
 
 }  // namespace
@@ -111,17 +130,19 @@ void write_raw_series(const std::vector<fdt_measurements>& m, io::trajectory_wri
   for (std::size_t t = 0; t < m.size(); ++t) {
     const auto& ob = *m[t].observables;
     const auto pre = trajectory_prefix(t);
+    // The background is sampled along the run: a time series. B and chi are functions of the lag
+    // since an origin: results (trajectory_writer.hpp, write_result_series).
     for (const auto& s : ob.background.result()) w.write_series(renamed(s, pre));
     for (std::size_t j = 0; j < ob.channels.size(); ++j) {
       const auto& c = ob.channels[j];
       const std::string prefix = pre + fmt::format("f{}_", j);
-      for (auto s : c.displacement.result()) w.write_series(renamed(std::move(s), prefix));
-      for (auto s : c.perturbed.result()) w.write_series(renamed(std::move(s), prefix));
+      for (auto s : c.displacement.result()) w.write_result_series(renamed(std::move(s), prefix));
+      for (auto s : c.perturbed.result()) w.write_result_series(renamed(std::move(s), prefix));
       if (p.twin)
-        for (auto s : c.unperturbed.result()) w.write_series(renamed(std::move(s), prefix + "unperturbed_"));
+        for (auto s : c.unperturbed.result()) w.write_result_series(renamed(std::move(s), prefix + "unperturbed_"));
     }
     if (p.twin)
-      for (auto s : ob.twin_msd.result()) w.write_series(renamed(std::move(s), pre + "twin_"));
+      for (auto s : ob.twin_msd.result()) w.write_result_series(renamed(std::move(s), pre + "twin_"));
   }
 }
 
@@ -141,7 +162,7 @@ void analyse_and_write(const std::vector<fdt_measurements>& m, const fdt_paramet
     for (std::size_t j = 0; j < p.forces.size(); ++j) {
       fdt_force_result fr{p.forces[j], analyzer.analyze(force_data(m, used, j, p, sum.species)), {}};
       const auto group0 = fmt::format("/results/f{}", j);
-      for (auto s : fr.fdt.to_series()) w.write_series(renamed(std::move(s), fmt::format("f{}_", j)));
+      for (auto s : fr.fdt.to_series()) w.write_result_series(renamed(std::move(s), fmt::format("f{}_", j)));
       if (m.size() >= 2)
         for (const auto t : used)
           if (m[t].completed >= 2) fr.trajectories.push_back(analyzer.analyze(force_data(m, {t}, j, p, sum.species)));
@@ -200,18 +221,25 @@ void analyse_and_write(const std::vector<fdt_measurements>& m, const fdt_paramet
           }
           ts.append(static_cast<std::int64_t>(t), static_cast<double>(t), v);
         }
-        w.write_series(ts);
+        w.write_result_series(ts);
       }
       sum.per_force.push_back(std::move(fr));
     }
   }
   const auto n_species = static_cast<Eigen::Index>(sum.species.size());
   for (Eigen::Index s = 0; s < n_species; ++s) {
-    sum.kinetic_temperature_x.push_back(pooled_mean(m, "kinetic_temperature_x", "", s).first);
-    sum.kinetic_temperature_3d.push_back(pooled_mean(m, "kinetic_temperature_3d", "", s).first);
+    const auto tx = pooled_mean(m, "kinetic_temperature_x", "", s);
+    sum.kinetic_temperature_x.push_back(tx.mean);
+    sum.kinetic_temperature_x_error.push_back(tx.error);
+    sum.kinetic_temperature_3d.push_back(pooled_mean(m, "kinetic_temperature_3d", "", s).mean);
   }
-  std::tie(sum.energy_mean, sum.energy_sd) = pooled_mean(m, "energy", "E");
-  sum.pressure = pooled_mean(m, "pressure_tensor", "pressure").first;
+  const auto en = pooled_mean(m, "energy", "E");
+  sum.energy_mean = en.mean;
+  sum.energy_sd = en.sd;
+  sum.energy_error = en.error;
+  const auto pr = pooled_mean(m, "pressure_tensor", "pressure");
+  sum.pressure = pr.mean;
+  sum.pressure_error = pr.error;
   for (std::size_t a = 0; a + 1 < sum.per_force.size(); ++a)
     for (const auto& comp : sum.per_force[a].fdt.components) {
       const auto cmp = compare_temperatures(comp, sum.per_force[a + 1].fdt.component(comp.name));
@@ -222,13 +250,16 @@ void analyse_and_write(const std::vector<fdt_measurements>& m, const fdt_paramet
     }
   for (std::size_t sp = 0; sp < sum.species.size() && sp < sum.kinetic_temperature_x.size(); ++sp) {
     w.set_attribute("/results/kinetic/" + sum.species[sp], "T_kin_x", sum.kinetic_temperature_x[sp]);
+    w.set_attribute("/results/kinetic/" + sum.species[sp], "T_kin_x_error", sum.kinetic_temperature_x_error[sp]);
     w.set_attribute("/results/kinetic/" + sum.species[sp], "T_kin_3d", sum.kinetic_temperature_3d[sp]);
     w.set_attribute("/results/kinetic/" + sum.species[sp], "T_kin_x_paper", to_paper(sum.kinetic_temperature_x[sp]));
   }
   w.set_attribute("/results", "energy_mean", sum.energy_mean);
   w.set_attribute("/results", "energy_sd", sum.energy_sd);
+  w.set_attribute("/results", "energy_mean_error", sum.energy_error);
   w.set_attribute("/results", "energy_mean_paper", unit_system::convert(sum.energy_mean, "energy", unit_system{}, paper));
   w.set_attribute("/results", "pressure", sum.pressure);
+  w.set_attribute("/results", "pressure_error", sum.pressure_error);
   w.set_attribute("/results", "interrupted", static_cast<std::int64_t>(sum.interrupted));
   w.set_attribute("/results", "completed_origins", static_cast<std::int64_t>(completed));
   w.set_attribute("/results", "trajectories", static_cast<std::int64_t>(m.size()));

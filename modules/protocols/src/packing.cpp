@@ -1,4 +1,5 @@
 #include "edwards/protocols/packing.hpp"
+#include "edwards/protocols/summary.hpp"
 #include "edwards/protocols/parameters.hpp"
 
 #include <algorithm>
@@ -188,6 +189,20 @@ void record_packing(io::run_metadata& meta, const packing_parameters& p, const p
   meta.set("preparation_steps", static_cast<std::int64_t>(r.steps)).set("dt", r.dt);
   meta.set("converged", static_cast<std::int64_t>(r.converged));
   record_contact(meta, p.contact);
+}
+
+void write_packing_summary(const std::string& output, const packing_report& r, const io::run_metadata& meta) {
+  summary_writer w(meta);
+  w.text("/output", output);
+  w.number("/volume_fraction", r.fraction);
+  // A packing at rest has no error bars: these are measurements of one state.
+  w.number("/pressure", r.pressure).number("/pressure_mpa", r.pressure * meta.units.pressure_pa() / 1e6);
+  w.number("/coordination", r.coordination).number("/coordination_no_rattlers", r.coordination_no_rattlers);
+  w.integer("/rattlers", r.rattlers).number("/max_overlap", r.max_overlap);
+  w.number("/energy", r.energy).number("/energy_paper_units", w.to_paper(r.energy, "energy"));
+  w.number("/kinetic_energy", r.kinetic_energy);
+  w.integer("/steps", static_cast<std::int64_t>(r.steps)).number("/dt", r.dt).flag("/converged", r.converged);
+  w.write(summary_path(output));
 }
 
 }  // namespace edwards

@@ -18,6 +18,7 @@
 #include "edwards/protocols/run_output.hpp"
 #include "edwards/protocols/sheared_checkpoint.hpp"
 #include "edwards/protocols/sheared_system.hpp"
+#include "edwards/protocols/summary.hpp"
 
 namespace edwards {
 
@@ -49,6 +50,25 @@ std::uint64_t shear_steps(const shear_parameters& p, double dt) {
 }
 
 namespace {
+
+// summary.json: the averages after the transient, as in /results (docs/reference/summary.md).
+void write_shear_summary(const std::string& path, const shear_summary& s, const shear_parameters& p,
+                         const io::run_metadata& meta) {
+  summary_writer w(meta);
+  w.text("/output", p.output).flag("/interrupted", s.interrupted);
+  w.integer("/steps", static_cast<std::int64_t>(s.steps)).number("/dt", s.dt).number("/strain", s.strain);
+  w.number("/transient_fraction", p.transient_fraction);
+  w.value_error("/pressure_during_shear", s.pressure, s.pressure_error).number("/pressure_sd", s.pressure_sd);
+  const double mpa = meta.units.pressure_pa() / 1e6;
+  w.value_error("/pressure_during_shear_mpa", s.pressure * mpa, s.pressure_error * mpa);
+  w.value_error("/shear_stress", s.shear_stress, s.shear_stress_error).number("/stress_ratio", s.stress_ratio);
+  w.quantity("/energy_shear", s.energy, s.energy_error, "energy").number("/energy_shear_sd", s.energy_sd);
+  w.value_error("/coordination", s.coordination, s.coordination_error);
+  for (const auto& k : s.kinetic_temperature_x) w.quantity_in("/t_kin_x", k.species, k.value, k.error, "temperature");
+  w.quantity("/profile_shear_rate", s.profile_shear_rate, std::nan(""), "rate");
+  w.number("/profile_rms_deviation", s.profile_rms_deviation);
+  w.write(path);
+}
 
 // The parameters that shape the run (a restart must repeat them).
 restart_parameters restart_key(const shear_parameters& p) {
@@ -111,8 +131,13 @@ shear_summary shear_loop(sheared_dynamics<Law>& md, observable_set& obs, run_out
   copt.label = "shear";
   run_control control(copt, md.step_count(), plan.last);
 
+  // The velocity profile is a function of z over the whole run, not a time series: a result.
   auto write_series = [&] {
-    for (const auto& s : obs.result()) out.writer().write_series(s);
+    for (std::size_t k = 0; k < obs.size(); ++k)
+      for (const auto& s : obs[k].result()) {
+        if (obs[k].get_if<velocity_profile>()) out.writer().write_result_series(s);
+        else out.writer().write_series(s);
+      }
   };
   // Output first, then the checkpoint: the published output then holds all the checkpoint's frames.
   auto checkpoint_now = [&] {
@@ -163,18 +188,24 @@ shear_summary shear_loop(sheared_dynamics<Law>& md, observable_set& obs, run_out
   sum.steps = md.step_count() - plan.first;
   sum.dt = plan.dt;
   sum.strain = md.box().strain() - plan.start_strain;
+  const double skip = p.transient_fraction;
   const auto& pt = find_series(results, "pressure_tensor");
-  std::tie(sum.pressure, sum.pressure_sd) = column_mean(pt, column_index(pt, "pressure"), p.transient_fraction);
-  sum.shear_stress = -column_mean(pt, column_index(pt, "yz"), p.transient_fraction).first;
+  std::tie(sum.pressure, sum.pressure_sd) = column_mean(pt, column_index(pt, "pressure"), skip);
+  sum.pressure_error = batch_mean_error(pt, column_index(pt, "pressure"), skip);
+  sum.shear_stress = -column_mean(pt, column_index(pt, "yz"), skip).first;
+  sum.shear_stress_error = batch_mean_error(pt, column_index(pt, "yz"), skip);
   sum.stress_ratio = sum.pressure > 0.0 ? sum.shear_stress / sum.pressure : 0.0;
   const auto& en = find_series(results, "energy");
-  std::tie(sum.energy, sum.energy_sd) = column_mean(en, column_index(en, "E"), p.transient_fraction);
+  std::tie(sum.energy, sum.energy_sd) = column_mean(en, column_index(en, "E"), skip);
+  sum.energy_error = batch_mean_error(en, column_index(en, "E"), skip);
   const auto& co = find_series(results, "coordination");
-  sum.coordination = column_mean(co, 0, p.transient_fraction).first;
+  sum.coordination = column_mean(co, 0, skip).first;
+  sum.coordination_error = batch_mean_error(co, 0, skip);
   const auto& tk = find_series(results, "kinetic_temperature_x");
-  for (std::size_t k = 0; k < tk.columns.size(); ++k)
-    sum.kinetic_temperature_x.push_back(
-        {tk.columns[k], column_mean(tk, static_cast<Eigen::Index>(k), p.transient_fraction).first});
+  for (std::size_t k = 0; k < tk.columns.size(); ++k) {
+    const auto c = static_cast<Eigen::Index>(k);
+    sum.kinetic_temperature_x.push_back({tk.columns[k], column_mean(tk, c, skip).first, batch_mean_error(tk, c, skip)});
+  }
   if (const auto* vp = obs.find<velocity_profile>()) {
     const auto fit = vp->fit();
     sum.profile_shear_rate = fit.slope;
@@ -187,8 +218,16 @@ shear_summary shear_loop(sheared_dynamics<Law>& md, observable_set& obs, run_out
   w.set_attribute("/results", "energy_mean", sum.energy);
   w.set_attribute("/results", "energy_sd", sum.energy_sd);
   w.set_attribute("/results", "coordination", sum.coordination);
+  w.set_attribute("/results", "pressure_error", sum.pressure_error);
+  w.set_attribute("/results", "energy_mean_error", sum.energy_error);
+  w.set_attribute("/results", "coordination_error", sum.coordination_error);
   w.set_attribute("/results", "interrupted", static_cast<std::int64_t>(sum.interrupted));
+  for (const auto& k : sum.kinetic_temperature_x) {
+    w.set_attribute("/results/kinetic/" + k.species, "T_kin_x", k.value);
+    w.set_attribute("/results/kinetic/" + k.species, "T_kin_x_error", k.error);
+  }
   out.finish();
+  write_shear_summary(summary_path(p.output), sum, p, meta);
   return sum;
 }
 

@@ -10,6 +10,7 @@
 #include <spdlog/spdlog.h>
 
 #include "detail.hpp"
+#include "edwards/protocols/summary.hpp"
 #include "edwards/protocols/run_output.hpp"
 
 namespace edwards {
@@ -157,6 +158,7 @@ anneal_summary anneal_loop(anneal_run& run, run_output& out, const anneal_parame
   sum.seconds = control.elapsed_seconds();
   write_results(out.writer(), sum, run.frame_names);
   out.finish();
+  write_summary(summary_path(p.output), sum, meta);
   return sum;
 }
 

@@ -94,5 +94,7 @@ void summarize(const anneal_run& run, const anneal_parameters& p, const shear_re
 // the shear energy series "shear_energy"; frame_names lists the frames in order (attribute
 // /results frames).
 void write_results(io::trajectory_writer& out, const anneal_summary& sum, const std::vector<std::string>& frame_names);
+// summary.json (docs/reference/summary.md): the headline numbers of /results.
+void write_summary(const std::string& path, const anneal_summary& sum, const io::run_metadata& meta);
 
 }  // namespace edwards::anneal_detail

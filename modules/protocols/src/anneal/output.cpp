@@ -1,7 +1,10 @@
 // Writing the anneal experiment's results: attributes, the endpoint table, the shear distribution.
 #include <Eigen/Core>
 
+#include <fmt/core.h>
+
 #include "detail.hpp"
+#include "edwards/protocols/summary.hpp"
 
 namespace edwards::anneal_detail {
 
@@ -92,12 +95,53 @@ void write_results(io::trajectory_writer& out, const anneal_summary& sum, const 
     out.set_attribute("/results/path_independence", "z", sum.path_independence.z);
     out.set_attribute("/results/path_independence", "agree", static_cast<std::int64_t>(sum.path_independence.agree));
   }
-  // The shear distribution itself, for the figure.
+  // The shear distribution itself, for the figure: the reference run's samples, not a time series
+  // of this run, so a result (trajectory_writer.hpp).
   series shear{"shear_energy", "energy", "E during shear (reference run)", {"E"}, {}, {}, {}};
   for (std::size_t k = 0; k < sum.reference.energy.size(); ++k)
     shear.append(static_cast<long long>(k), static_cast<double>(k), Eigen::RowVectorXd::Constant(1, sum.reference.energy[k]));
-  if (shear.samples() > 0) out.write_series(shear);
+  if (shear.samples() > 0) out.write_result_series(shear);
 
+}
+
+void write_summary(const std::string& path, const anneal_summary& sum, const io::run_metadata& meta) {
+  summary_writer w(meta);
+  w.text("/output", sum.parameters.output).flag("/interrupted", sum.interrupted);
+  w.text("/reference", sum.reference.source);
+  w.quantity("/t_dyn", sum.t_dyn.value, sum.t_dyn.error, "temperature");
+  w.quantity("/energy_shear", sum.reference.energy_mean.value, sum.reference.energy_mean.error, "energy");
+  w.number("/energy_shear_sd", sum.reference.energy_sd);
+  const auto& te = sum.t_edw;
+  w.flag("/t_edw_found", te.found).text("/t_edw_note", te.note);
+  w.quantity("/t_edw", te.t_edw.value, te.t_edw.error, "temperature");
+  w.value_error("/t_edw_over_t_dyn", te.ratio.value, te.ratio.error);
+  const auto& tq = sum.t_edw_before_quench;
+  w.flag("/t_star_before_quench_found", tq.found);
+  w.value_error("/t_star_before_quench", tq.t_edw.value, tq.t_edw.error);
+  w.value_error("/equilibration_energy_first_half", sum.energy_a_first_half.value, sum.energy_a_first_half.error);
+  w.value_error("/equilibration_energy_second_half", sum.energy_a_second_half.value, sum.energy_a_second_half.error);
+  w.number("/equilibration_e_block_over_equipartition", sum.e_block_equipartition_a);
+  w.number("/at_a/unbalanced_fraction", sum.at_a.unbalanced_fraction).number("/at_a/energy", sum.at_a.energy);
+  w.number("/at_b/unbalanced_fraction", sum.at_b.unbalanced_fraction).number("/at_b/energy", sum.at_b.energy);
+  if (sum.has_route2) {
+    w.value_error("/path_independence", sum.path_independence.difference, sum.path_independence.error);
+    w.number("/path_independence/z", sum.path_independence.z);
+    w.flag("/path_independence/agree_2_sigma", sum.path_independence.agree);
+  }
+  w.number("/endpoint_scatter", sum.endpoint_scatter).number("/replica_spread", sum.replica_spread);
+  for (std::size_t k = 0; k < sum.paths.size(); ++k) {
+    const auto& r = sum.paths[k];
+    const std::string at = fmt::format("/paths/{}", k);
+    w.text(at + "/name", r.name).text(at + "/description", r.description);
+    w.number(at + "/t_star_end", r.t_star_end).number(at + "/t_star_end_paper_units", w.to_paper(r.t_star_end, "temperature"));
+    w.number(at + "/energy", r.report.energy).number(at + "/energy_paper_units", w.to_paper(r.report.energy, "energy"));
+    w.number(at + "/energy_before_quench", r.energy_before_quench);
+    w.number(at + "/z_score", r.z_score).number(at + "/percentile", r.percentile);
+    w.flag(at + "/blocked", r.report.blocked()).number(at + "/max_force_ratio", r.report.max_force_ratio);
+    w.number(at + "/coordination", r.report.mean_coordination);
+  }
+  w.integer("/steps", static_cast<std::int64_t>(sum.steps_total)).number("/seconds", sum.seconds);
+  w.write(path);
 }
 
 }  // namespace edwards::anneal_detail

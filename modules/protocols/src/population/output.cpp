@@ -2,13 +2,12 @@
 // summary.json beside the output (schema: docs/reference/summary.md).
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
+#include "../summary_json.hpp"
 #include "detail.hpp"
-#include "edwards/protocols/run_output.hpp"
 
 namespace edwards::population_detail {
 
@@ -16,9 +15,8 @@ namespace {
 
 using json = nlohmann::json;
 
-// NaN (an error that cannot be given) as null: JSON has no NaN.
-json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-json value_error(const estimate& e) { return {{"value", number(e.value)}, {"error", number(e.error)}}; }
+json number(double v) { return summary_number(v); }
+json value_error(const estimate& e) { return summary_value_error(e.value, e.error); }
 
 Eigen::MatrixXd levels_table(const std::vector<population_level>& levels) {
   Eigen::MatrixXd m(static_cast<Eigen::Index>(levels.size()), 6);
@@ -44,13 +42,7 @@ struct paper_units {
 
 namespace edwards {
 
-std::string population_summary_path(const std::string& output) {
-  const std::string ext = ".h5";
-  std::string base = output;
-  if (base.size() > ext.size() && base.compare(base.size() - ext.size(), ext.size(), ext) == 0)
-    base.resize(base.size() - ext.size());
-  return base + ".summary.json";
-}
+std::string population_summary_path(const std::string& output) { return summary_path(output); }
 
 }  // namespace edwards
 
@@ -116,20 +108,11 @@ void write_summary_json(const std::string& path, const population_summary& s, co
   const auto& p = s.parameters;
   paper_units pu;
   if (const auto* v = meta.find("length_unit_paper"); v && std::holds_alternative<double>(*v)) pu.length = std::get<double>(*v);
-  json j;
-  j["schema"] = "edwards.summary/1";
+  // The shared header (schema, code version, units, parameters: summary.hpp), then our own keys.
+  summary_writer w(meta);
+  json& j = summary_access::json(w);
   j["subcommand"] = "population";
-  j["code_version"] = meta.code_version;
   j["seed"] = p.seed;
-  j["command_line"] = meta.command_line;
-  j["units"] = {{"system", "reduced: G = 1, rho = 1, length R_u = large radius"},
-                {"length_unit_m", meta.units.length_m},
-                {"paper_length_in_R_u", pu.length},
-                {"paper_conversion",
-                 "paper units take the mean diameter R1 + R2 as length: E and T* divide by L^3, T_aux by L^4"}};
-  json params;
-  for (const auto& [name, value] : meta.parameters) std::visit([&](const auto& v) { params[name] = v; }, value);
-  j["parameters"] = params;
   j["t_dyn"] = value_error(s.t_dyn);
   j["energy_shear"] = value_error(s.reference.energy_mean);
   j["energy_shear_paper_units"] = value_error({pu.energy(s.reference.energy_mean.value), pu.energy(s.reference.energy_mean.error)});
@@ -213,14 +196,7 @@ void write_summary_json(const std::string& path, const population_summary& s, co
   j["replica_steps"] = s.replica_steps;
   j["seconds"] = s.seconds;
   j["interrupted"] = s.interrupted;
-  // Atomic: a reader never sees half a file.
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp);
-    f << j.dump(2) << '\n';
-    if (!f) throw std::runtime_error("population: cannot write " + tmp);
-  }
-  publish_rename(tmp, path);
+  w.write(path);
 }
 
 }  // namespace edwards::population_detail

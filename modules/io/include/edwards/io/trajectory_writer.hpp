@@ -29,9 +29,15 @@ class trajectory_writer {
   trajectory_writer& operator=(trajectory_writer&&) noexcept;
 
   void append(const particle_state& s, const lees_edwards_box& box, std::uint64_t step, double time);
-  // /observables/<name>/{step,time,value} with attributes unit, description, columns. Writing
-  // the same name again replaces it.
+  // A time series of the run (step and time are the run's clock, e.g. the energy every sample):
+  // /observables/<name>/{step,time,value} with attributes dimension, description, columns.
+  // Writing the same name again replaces it.
   void write_series(const series& s);
+  // Any other series (indexed by lag, bin, trajectory, ...; end-of-run results of a few rows):
+  // the same layout under /results/series/<name>. H5MD readers take /observables/<name>/value[k]
+  // as frame k's value (MDAnalysis fails on a file whose observable has fewer rows than frames),
+  // so only run time series go there.
+  void write_result_series(const series& s);
   // A result dataset at any path (intermediate groups made), with attributes. A matrix is stored
   // [rows, cols] as printed (row-major on disk); a vector as [n].
   void write_dataset(const std::string& path_in_file, const Eigen::MatrixXd& m, const attribute_list& attrs = {});
@@ -47,10 +53,13 @@ class trajectory_writer {
 
  private:
   struct impl;
+  static void write_series_at(impl& m, const std::string& group, const series& s);
   std::unique_ptr<impl> impl_;
 };
 
-// Observables stored in a file, in creation order; or one by name (io_error if missing).
+// Series stored in a file: /observables then /results/series, each in creation order; or one by
+// name, looked up in /observables, then /results/series (io_error if in neither). Files written
+// before /results/series existed have every series in /observables and read the same way.
 std::vector<series> read_series(const std::string& path);
 series read_series(const std::string& path, const std::string& name);
 // A dataset written by write_dataset, as a matrix (a vector becomes one column).

@@ -87,9 +87,11 @@ struct fdt_summary {
   std::size_t trajectories = 1;
   std::vector<fdt_force_result> per_force;
   std::vector<double> kinetic_temperature_x;      // per species, over the unperturbed trajectory
+  std::vector<double> kinetic_temperature_x_error;  // batch-means errors (fdt_results.cpp)
   std::vector<double> kinetic_temperature_3d;
   double energy_mean = 0.0, energy_sd = 0.0;      // elastic energy during shear (unperturbed)
-  double pressure = 0.0;
+  double energy_error = 0.0;                      // of the mean, batch means
+  double pressure = 0.0, pressure_error = 0.0;
   std::uint64_t steps_total = 0;
   double dt = 0.0;
   double seconds = 0.0;
@@ -107,5 +109,11 @@ fdt_summary resume_fdt(const std::string& checkpoint, const fdt_parameters& p, i
 
 // The summary in reduced units (R_u = R1) and in the paper's units (R_u = R1 + R2, docs/units.md).
 std::string format_summary(const fdt_summary& s);
+
+// summary.json (docs/reference/summary.md): the headline numbers of a finished (or interrupted)
+// run, the same numbers as the file's /results. run_fdt writes it beside its output
+// (summary_path(p.output)); public for runs that want it elsewhere.
+void write_fdt_summary(const std::string& path, const fdt_summary& s, const fdt_parameters& p,
+                       const io::run_metadata& meta);
 
 }  // namespace edwards

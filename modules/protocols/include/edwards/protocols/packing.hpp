@@ -68,5 +68,8 @@ double volume_fraction(const particle_state& s, const lees_edwards_box& box);
 
 // Records the preparation's parameters and its measured outcome in a file's metadata.
 void record_packing(io::run_metadata& meta, const packing_parameters& p, const packing_report& r);
+// summary.json of a packing (docs/reference/summary.md): the measured outcome, for the file
+// `output` (written beside it: summary_path(output)). meta as record_packing left it.
+void write_packing_summary(const std::string& output, const packing_report& r, const io::run_metadata& meta);
 
 }  // namespace edwards

@@ -34,6 +34,7 @@ struct shear_parameters {
 struct species_value {
   std::string species;
   double value = 0.0;
+  double error = 0.0;  // of the mean, batch means (series_tools.hpp)
 };
 
 // Averages over the run after the transient.
@@ -41,11 +42,13 @@ struct shear_summary {
   std::uint64_t steps = 0;
   double dt = 0.0;
   double strain = 0.0;
-  double pressure = 0.0, pressure_sd = 0.0;
+  // sd: of the samples; error: of the mean, batch means (series_tools.hpp)
+  double pressure = 0.0, pressure_sd = 0.0, pressure_error = 0.0;
   double shear_stress = 0.0;          // -sigma_yz, positive when the packing resists the shear
+  double shear_stress_error = 0.0;
   double stress_ratio = 0.0;          // shear stress / pressure
-  double energy = 0.0, energy_sd = 0.0;
-  double coordination = 0.0;
+  double energy = 0.0, energy_sd = 0.0, energy_error = 0.0;
+  double coordination = 0.0, coordination_error = 0.0;
   std::vector<species_value> kinetic_temperature_x;
   double profile_shear_rate = 0.0;    // slope of the mean v_y(z)
   double profile_rms_deviation = 0.0; // from a linear profile, relative to rate L
@@ -55,8 +58,8 @@ struct shear_summary {
 
 std::uint64_t shear_steps(const shear_parameters& p, double dt);
 
-// Runs the shear from a packing, writes `p.output` (H5MD trajectory + observables) and returns the
-// summary. A checkpoint (p.checkpoint) is written at the start, at the cadence of p.control and
+// Runs the shear from a packing, writes `p.output` (H5MD trajectory + observables) and
+// summary_path(p.output) (summary.json: docs/reference/summary.md), and returns the summary. A checkpoint (p.checkpoint) is written at the start, at the cadence of p.control and
 // at the end; the output is published with it (run_output), so both stay readable whenever the
 // process dies. On SIGINT/SIGTERM (or control.stop_after_steps) it stops after the current step,
 // checkpoints, writes what it has and sets interrupted. numerical_failure (health_monitor) stops

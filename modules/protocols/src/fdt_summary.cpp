@@ -1,0 +1,100 @@
+// fdt's summary.json (docs/reference/summary.md): per force and species the T_dyn of the fixed
+// late window (the headline) and of the automatic window, the species ratio, the force ratios,
+// T_kin, <E> and the pressure during shear, in reduced and in the paper's units. The numbers are
+// computed by the same calls as the /results attributes (fdt_results.cpp), so the two agree.
+#include <fmt/core.h>
+
+#include "edwards/core/units.hpp"
+#include "edwards/protocols/fdt.hpp"
+#include "edwards/protocols/summary.hpp"
+
+namespace edwards {
+
+namespace {
+
+// Per force: the analysis of every species.
+void write_force(summary_writer& w, const std::string& at, const fdt_force_result& fr) {
+  w.number(at + "/force", fr.force).number(at + "/force_paper_units", w.to_paper(fr.force, "force"));
+  w.integer(at + "/realisations", fr.fdt.realisations).integer(at + "/trajectories", fr.fdt.groups);
+  w.text(at + "/error_over", fr.fdt.error_over_groups ? "trajectories" : "origins");
+  for (std::size_t c = 0; c < fr.fdt.components.size(); ++c) {
+    const auto& comp = fr.fdt.components[c];
+    const std::string sp = at + "/species/" + comp.name;
+    w.quantity(sp + "/t_dyn", comp.temperature.value, comp.temperature.error, "temperature");
+    w.number(sp + "/t_dyn_error_origins", comp.error_by_realisation);
+    w.number(sp + "/t_dyn_error_trajectories", comp.error_by_group);
+    w.number(sp + "/window/t_min", comp.window.t_min).number(sp + "/window/t_max", comp.window.t_max);
+    w.quantity(sp + "/t_dyn_auto", comp.automatic_temperature.value, comp.automatic_temperature.error, "temperature");
+    w.number(sp + "/t_dyn_auto_window/t_min", comp.automatic_window.t_min);
+    w.number(sp + "/t_dyn_auto_window/t_max", comp.automatic_window.t_max);
+    w.flag(sp + "/window_consistent", comp.window_consistent);
+    if (!fr.trajectories.empty()) {
+      const auto sc = scatter_of(fr, c);
+      w.integer(sp + "/trajectory_scatter/count", static_cast<std::int64_t>(sc.count));
+      w.number(sp + "/trajectory_scatter/scatter", sc.scatter);
+      w.number(sp + "/trajectory_scatter/rms_error", sc.rms_error);
+    }
+  }
+  if (fr.fdt.components.size() >= 2) {
+    const auto& a = fr.fdt.components[0];
+    const auto& b = fr.fdt.components[1];
+    const auto r = fr.fdt.temperature_ratio(a.name, b.name);
+    const auto ra = jackknife_ratio(a.automatic_temperature, b.automatic_temperature);
+    w.text(at + "/species_ratio_of", a.name + " / " + b.name);
+    w.value_error(at + "/species_ratio", r.value, r.error);
+    w.value_error(at + "/species_ratio_auto", ra.value, ra.error);
+  }
+}
+
+}  // namespace
+
+void write_fdt_summary(const std::string& path, const fdt_summary& s, const fdt_parameters& p,
+                       const io::run_metadata& meta) {
+  summary_writer w(meta);
+  w.text("/output", p.output);
+  w.flag("/interrupted", s.interrupted);
+  w.integer("/trajectories", static_cast<std::int64_t>(s.trajectories));
+  w.integer("/steps", static_cast<std::int64_t>(s.steps_total)).number("/dt", s.dt).number("/seconds", s.seconds);
+  for (std::size_t k = 0; k < s.species.size(); ++k) w.text(fmt::format("/species/{}", k), s.species[k]);
+  // The headline: the first force (anneal and population read its T_dyn), per species.
+  w.integer("/headline_force", 0);
+  for (std::size_t j = 0; j < s.per_force.size(); ++j) write_force(w, fmt::format("/forces/{}", j), s.per_force[j]);
+  if (!s.per_force.empty()) {
+    const auto& f0 = s.per_force.front();
+    for (const auto& comp : f0.fdt.components) {
+      w.quantity_in("/t_dyn", comp.name, comp.temperature.value, comp.temperature.error, "temperature");
+      w.quantity_in("/t_dyn_auto", comp.name, comp.automatic_temperature.value, comp.automatic_temperature.error,
+                    "temperature");
+    }
+    if (f0.fdt.components.size() >= 2) {
+      const auto& a = f0.fdt.components[0];
+      const auto& b = f0.fdt.components[1];
+      const auto r = f0.fdt.temperature_ratio(a.name, b.name);
+      const auto ra = jackknife_ratio(a.automatic_temperature, b.automatic_temperature);
+      w.value_error("/species_ratio", r.value, r.error).value_error("/species_ratio_auto", ra.value, ra.error);
+    }
+  }
+  // Neighbouring forces, as in /results/force_ratio_f<a>_f<a+1>.
+  for (std::size_t a = 0; a + 1 < s.per_force.size(); ++a) {
+    const std::string at = fmt::format("/force_ratios/{}", a);
+    w.integer(at + "/force_a", static_cast<std::int64_t>(a)).integer(at + "/force_b", static_cast<std::int64_t>(a + 1));
+    for (const auto& comp : s.per_force[a].fdt.components) {
+      const auto cmp = compare_temperatures(comp, s.per_force[a + 1].fdt.component(comp.name));
+      w.value_error(at + "/species/" + comp.name, cmp.ratio.value, cmp.ratio.error);
+      w.number(at + "/species/" + comp.name + "/z", cmp.difference.z);
+      w.flag(at + "/species/" + comp.name + "/agree_2_sigma", cmp.difference.agree);
+    }
+  }
+  for (std::size_t k = 0; k < s.species.size() && k < s.kinetic_temperature_x.size(); ++k) {
+    w.quantity_in("/t_kin_x", s.species[k], s.kinetic_temperature_x[k], s.kinetic_temperature_x_error[k], "temperature");
+    w.number("/t_kin_3d/" + s.species[k], s.kinetic_temperature_3d[k]);
+  }
+  w.quantity("/energy_shear", s.energy_mean, s.energy_error, "energy");
+  w.number("/energy_shear_sd", s.energy_sd);
+  w.value_error("/pressure_during_shear", s.pressure, s.pressure_error);
+  const double mpa = meta.units.pressure_pa() / 1e6;
+  w.value_error("/pressure_during_shear_mpa", s.pressure * mpa, s.pressure_error * mpa);
+  w.write(path);
+}
+
+}  // namespace edwards
