@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Writes report.md and report.html for an `edwards reproduce` output directory.
 
-Every number comes from the stages' HDF5 files (their /results attributes); the paper's values
+Every number comes from the run's summary.json (docs/reference/summary.md), which embeds every
+stage's <stem>.summary.json (the same numbers as the stage files' /results); the paper's values
 are the only constants here. Usage: scripts/python.sh scripts/report.py OUTPUT_DIR
 """
 import base64
@@ -9,9 +10,6 @@ import html
 import json
 import os
 import sys
-
-import h5py
-import numpy as np
 
 from report_population import population_html, population_rows, population_sections
 
@@ -24,24 +22,23 @@ PAPER = {
     "z": "about 7",
     "pressure": "about 10 MPa",
 }
-G_PA = 29e9  # glass, the unit of pressure
 
 
-def attrs(path, group):
-    """Attributes of a group as a dict, {} if the file or group is missing."""
+def load_summary(out):
+    """The run's summary.json (written by `edwards reproduce`): every stage's summary embedded."""
+    path = os.path.join(out, "summary.json")
     if not os.path.exists(path):
-        return {}
-    with h5py.File(path, "r") as f:
-        if group not in f:
-            return {}
-        return {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f[group].attrs.items()}
+        sys.exit(f"report: {path} is missing; accepted: the output directory of `edwards reproduce`")
+    return json.load(open(path))
 
 
-def groups(path, group):
-    if not os.path.exists(path):
-        return []
-    with h5py.File(path, "r") as f:
-        return list(f[group].keys()) if group in f else []
+def stage(summary, name):
+    """One stage's own summary (its <stem>.summary.json, embedded), {} when the stage left none."""
+    return (summary.get("stages", {}).get(name) or {}).get("summary") or {}
+
+
+def value(d, key="value"):
+    return (d or {}).get(key)
 
 
 def num(x, digits=3):
@@ -66,69 +63,63 @@ def unresolved(value, error):
     return ""
 
 
-# The paper's units (docs/units.md): R_u = R1 + R2 = 1.714 R1, same G and rho. Temperatures and
-# energies scale with R_u^3, forces with R_u^2.
-PAPER_LENGTH = 1.0 + 0.075 / 0.105
-
-
-def fdt_rows(path, label, paper):
-    """The T_dyn section: per force and species T_dyn over the fixed late window (the headline,
-    in reduced units R_u = R1, then in the paper's units R_u = R1 + R2 beside the paper's value),
-    the automatic window's estimate beside it, the species ratio with its error (both windows),
-    the error test over trajectories, the force ratios, T_kin, <E> and the pressure."""
+def fdt_rows(s, label, paper):
+    """The T_dyn section from an fdt stage's summary: per force and species T_dyn over the fixed
+    late window (the headline, in reduced units R_u = R1, then in the paper's units R_u = R1 + R2
+    beside the paper's value), the automatic window's estimate beside it, the species ratio with
+    its error (both windows), the error test over trajectories, the force ratios, T_kin, <E> and
+    the pressure."""
     rows = []
-    res = groups(path, "results")
-    forces = sorted(g for g in res if g.startswith("f") and g[1:].isdigit())
-    kinetic = {sp: attrs(path, f"results/kinetic/{sp}") for sp in groups(path, "results/kinetic")}
-    top = attrs(path, "results")
-    traj = int(top.get("trajectories", 1))
-    to_paper = PAPER_LENGTH ** -3
-    for fg in forces:
-        fa = attrs(path, f"results/{fg}")
-        f = float(fa.get("force", float("nan")))
-        over = (f"jackknife over {int(fa.get('trajectories', traj))} trajectories" if int(fa.get("error_over_trajectories", 0))
-                else f"jackknife over {int(fa.get('realisations', 0))} origins")
-        for sp in groups(path, f"results/{fg}"):
-            a = attrs(path, f"results/{fg}/{sp}")
-            t, e = a.get("T_dyn"), a.get("T_dyn_error")
+    if not s:
+        return rows
+    for fr in s.get("forces", []):
+        f = fr["force"]
+        over = (f"jackknife over {fr['trajectories']} trajectories" if fr.get("error_over") == "trajectories"
+                else f"jackknife over {fr['realisations']} origins")
+        for sp, a in fr.get("species", {}).items():
+            t, e = value(a["t_dyn"]), value(a["t_dyn"], "error")
+            w = a.get("window", {})
             rows.append((f"{label}: T_dyn, {sp} grains, f = {f:.2g}", num(t),
-                         num(e, 1) + unresolved(t, e), f"(R_u = R1; fixed window [{float(a.get('t_min', 0)):.0f}, "
-                         f"{float(a.get('t_max', 0)):.0f}], {over}; paper units below)"))
-            if "T_dyn_paper" in a:
-                rows.append((f"{label}: T_dyn in paper units (R_u = R1 + R2), {sp} grains, f = {f * PAPER_LENGTH ** -2:.2g}",
-                             num(a["T_dyn_paper"]), num(a["T_dyn_error_paper"], 1), paper))
-            if "T_dyn_auto" in a:
-                same = "consistent with the fixed window" if int(a.get("window_consistent", 1)) else \
-                    "differs from the fixed window by > 2 sigma: the curve is not straight over the last half"
-                rows.append((f"{label}: T_dyn over the automatic window (from t = {float(a['T_dyn_auto_t_min']):.0f}), "
-                             f"{sp} grains, f = {f:.2g}", num(a["T_dyn_auto"]),
-                             num(a["T_dyn_auto_error"], 1) + unresolved(a["T_dyn_auto"], a["T_dyn_auto_error"]), same))
-            if "trajectory_scatter" in a:
-                sc, rms = float(a["trajectory_scatter"]), float(a["trajectory_error_rms"])
+                         num(e, 1) + unresolved(t, e), f"(R_u = R1; fixed window [{float(w.get('t_min') or 0):.0f}, "
+                         f"{float(w.get('t_max') or 0):.0f}], {over}; paper units below)"))
+            tp = a["t_dyn_paper_units"]
+            rows.append((f"{label}: T_dyn in paper units (R_u = R1 + R2), {sp} grains, f = {fr['force_paper_units']:.2g}",
+                         num(value(tp)), num(value(tp, "error"), 1), paper))
+            same = "consistent with the fixed window" if a.get("window_consistent", True) else \
+                "differs from the fixed window by > 2 sigma: the curve is not straight over the last half"
+            ta, ea = value(a["t_dyn_auto"]), value(a["t_dyn_auto"], "error")
+            rows.append((f"{label}: T_dyn over the automatic window (from t = "
+                         f"{float(a['t_dyn_auto_window']['t_min'] or 0):.0f}), {sp} grains, f = {f:.2g}", num(ta),
+                         num(ea, 1) + unresolved(ta, ea), same))
+            sc = a.get("trajectory_scatter")
+            if sc:
+                scatter, rms = sc.get("scatter"), sc.get("rms_error")
                 rows.append((f"{label}: error test, {sp} grains, f = {f:.2g}: scatter of T_dyn over "
-                             f"{int(a['trajectory_count'])} trajectories / their rms jackknife error",
-                             f"{sc / rms:.2f}" if rms > 0 else "nan", "", "1 (within 1.5: errors trusted)"))
-        if "species_ratio" in fa:
-            rows.append((f"{label}: T_dyn(large) / T_dyn(small), f = {f:.2g}", f"{fa['species_ratio']:.3f}",
-                         f"{fa['species_ratio_error']:.3f}", "1 (the same in both unit systems)"))
-        if "species_ratio_auto" in fa:
+                             f"{sc['count']} trajectories / their rms jackknife error",
+                             f"{scatter / rms:.2f}" if scatter is not None and rms else "nan", "",
+                             "1 (within 1.5: errors trusted)"))
+        if "species_ratio" in fr:
+            r = fr["species_ratio"]
+            rows.append((f"{label}: T_dyn(large) / T_dyn(small), f = {f:.2g}", fix(value(r)), fix(value(r, "error")),
+                         "1 (the same in both unit systems)"))
+            r = fr["species_ratio_auto"]
             rows.append((f"{label}: T_dyn(large) / T_dyn(small) over the automatic window, f = {f:.2g}",
-                         f"{fa['species_ratio_auto']:.3f}", f"{fa['species_ratio_auto_error']:.3f}", "1"))
-    for g in groups(path, "results"):
-        if g.startswith("force_ratio"):
-            for sp in groups(path, f"results/{g}"):
-                a = attrs(path, f"results/{g}/{sp}")
-                rows.append((f"{label}: T_dyn(f_a) / T_dyn(f_b), {sp} grains ({g[12:]})", f"{a['ratio']:.3f}",
-                             f"{a['ratio_error']:.3f}", "1"))
-    for sp, a in kinetic.items():
-        rows.append((f"{label}: T_kin (x), {sp} grains", num(a.get("T_kin_x")),
-                     f"paper units {num(float(a.get('T_kin_x', 0)) * to_paper)}", PAPER["T_kin"]))
-    r = top
-    if r:
-        rows.append((f"{label}: <E> during shear", num(r.get("energy_mean")),
-                     f"sd {num(r.get('energy_sd'), 1)}; paper units {num(float(r.get('energy_mean', 0)) * to_paper)}",
+                         fix(value(r)), fix(value(r, "error")), "1"))
+    for fr in s.get("force_ratios", []):
+        for sp, a in fr.get("species", {}).items():
+            rows.append((f"{label}: T_dyn(f_a) / T_dyn(f_b), {sp} grains (f{fr['force_a']}_f{fr['force_b']})",
+                         fix(value(a)), fix(value(a, "error")), "1"))
+    for sp, a in s.get("t_kin_x", {}).items():
+        rows.append((f"{label}: T_kin (x), {sp} grains", num(value(a)),
+                     f"paper units {num(value(s['t_kin_x_paper_units'][sp]))}", PAPER["T_kin"]))
+    e = s.get("energy_shear")
+    if e:
+        rows.append((f"{label}: <E> during shear", num(value(e)),
+                     f"{num(value(e, 'error'), 1)} (sd {num(s.get('energy_shear_sd'), 1)}); paper units "
+                     f"{num(value(s['energy_shear_paper_units']))}",
                      PAPER["E_shear"] + " (paper units)" if label == "frictionless" else "(given for frictionless grains only)"))
-        rows.append((f"{label}: pressure during shear (MPa)", f"{float(r.get('pressure', 0)) * G_PA / 1e6:.2f}", "", ""))
+        p = s["pressure_during_shear_mpa"]
+        rows.append((f"{label}: pressure during shear (MPa)", fix(value(p), 2), fix(value(p, "error"), 2), ""))
     return rows
 
 
@@ -142,63 +133,64 @@ PATH_PAPER = {  # where the paper's Fig. 3 finds each path's final E, relative t
 
 
 def yes_no(x):
-    return "yes" if x and int(x) else "no"
+    return "yes" if x else "no"
 
 
-def anneal_rows(path):
-    """The Edwards experiment's headline numbers for the main table."""
+def fix(x, digits=3):
+    return "nan" if x is None else f"{float(x):.{digits}f}"
+
+
+def anneal_rows(s):
+    """The Edwards experiment's headline numbers for the main table, from anneal's summary."""
     rows = []
-    r = attrs(path, "results")
-    if not r:
+    if not s:
         return rows
-    prm = attrs(path, "parameters")
+    prm = s.get("parameters", {})
     source = prm.get("t_dyn_source", "?")
     if "t_dyn_fallback" in prm:
         source = "paper's value (" + str(prm["t_dyn_fallback"]) + ")"
-    rows.append(("Edwards: T_dyn setting the path endpoints", num(r.get("T_dyn")), num(r.get("T_dyn_error"), 1),
+    rows.append(("Edwards: T_dyn setting the path endpoints", num(value(s["t_dyn"])), num(value(s["t_dyn"], "error"), 1),
                  f"source: {source}"))
-    rows.append(("Edwards: <E> during shear (reference)", num(r.get("energy_mean")),
-                 f"{num(r.get('energy_mean_error'), 1)} (sd {num(r.get('energy_sd'), 1)})", PAPER["E_shear"]))
-    t = attrs(path, "results/T_Edw")
-    if t:
-        if int(t.get("found", 0)):
-            rows.append(("Edwards: T_Edw (annealed E = <E>)", num(t.get("T_Edw")), num(t.get("T_Edw_error"), 1),
-                         PAPER["T_Edw"]))
-            rows.append(("Edwards: T_Edw / T_dyn", f"{float(t.get('ratio_to_T_dyn')):.3f}",
-                         f"{float(t.get('ratio_to_T_dyn_error')):.3f}", "1"))
-        else:
-            rows.append(("Edwards: T_Edw (annealed E = <E>)", "not found", "", PAPER["T_Edw"]))
-            rows.append(("Edwards: why T_Edw was not found", str(t.get("note", "")), "", ""))
-    pi = attrs(path, "results/path_independence")
+    e = s["energy_shear"]
+    rows.append(("Edwards: <E> during shear (reference)", num(value(e)),
+                 f"{num(value(e, 'error'), 1)} (sd {num(s.get('energy_shear_sd'), 1)})", PAPER["E_shear"]))
+    if s.get("t_edw_found"):
+        rows.append(("Edwards: T_Edw (annealed E = <E>)", num(value(s["t_edw"])), num(value(s["t_edw"], "error"), 1),
+                     PAPER["T_Edw"]))
+        rows.append(("Edwards: T_Edw / T_dyn", fix(value(s["t_edw_over_t_dyn"])),
+                     fix(value(s["t_edw_over_t_dyn"], "error")), "1"))
+    else:
+        rows.append(("Edwards: T_Edw (annealed E = <E>)", "not found", "", PAPER["T_Edw"]))
+        rows.append(("Edwards: why T_Edw was not found", str(s.get("t_edw_note", "")), "", ""))
+    pi = s.get("path_independence")
     if pi:
-        rows.append(("Edwards: route 2 minus path 1, final E", num(pi.get("difference")), num(pi.get("error"), 1),
+        rows.append(("Edwards: route 2 minus path 1, final E", num(value(pi)), num(value(pi, "error"), 1),
                      "0 (path independence)"))
-        rows.append(("Edwards: path independence (|z| < 2)", f"{yes_no(pi.get('agree'))}, z = {float(pi['z']):.2f}",
+        rows.append(("Edwards: path independence (|z| < 2)", f"{yes_no(pi.get('agree_2_sigma'))}, z = {float(pi['z']):.2f}",
                      "", "yes"))
-    a = attrs(path, "results/A")
-    if "equilibration_E_first_half" in r:
-        rows.append(("Edwards: E at A, first / second half of the equilibration",
-                     f"{num(r['equilibration_E_first_half'])} / {num(r['equilibration_E_second_half'])}",
-                     f"{num(r.get('equilibration_E_first_half_error'), 1)} / "
-                     f"{num(r.get('equilibration_E_second_half_error'), 1)}", "equal (equilibrated)"))
+    a, b = s.get("equilibration_energy_first_half"), s.get("equilibration_energy_second_half")
+    if a and b:
+        rows.append(("Edwards: E at A, first / second half of the equilibration", f"{num(value(a))} / {num(value(b))}",
+                     f"{num(value(a, 'error'), 1)} / {num(value(b, 'error'), 1)}", "equal (equilibrated)"))
         rows.append(("Edwards: E_block at A / equipartition (3N/2) T_aux",
-                     f"{float(r.get('equilibration_E_block_over_equipartition', 0)):.3f}", "", "1"))
-    if a:
+                     fix(s.get("equilibration_e_block_over_equipartition")), "", "1"))
+    if "at_a" in s:
         rows.append(("Edwards: unbalanced grains at A / at B",
-                     f"{float(a.get('unbalanced_fraction', 0)):.3f} / "
-                     f"{float(attrs(path, 'results/B').get('unbalanced_fraction', 0)):.3f}", "", ""))
+                     f"{fix(s['at_a']['unbalanced_fraction'])} / {fix(s['at_b']['unbalanced_fraction'])}", "", ""))
     return rows
 
 
-def anneal_paths(path):
+def anneal_paths(s):
     """One row per path: where its final E falls against the shear E distribution."""
     out = []
-    for g in groups(path, "results/paths"):
-        a = attrs(path, f"results/paths/{g}")
-        out.append((g, str(a.get("description", "")), num(a.get("T_star_end")), num(a.get("E_before_quench")),
-                    num(a.get("E")), f"{float(a.get('z_score', float('nan'))):.2f}",
-                    f"{float(a.get('percentile', float('nan'))):.0f}", yes_no(a.get("blocked")),
-                    f"{float(a.get('max_force_ratio', float('nan'))):.2g}", PATH_PAPER.get(g, "")))
+    for a in (s or {}).get("paths", []):
+        g = a["name"]
+        nan = float("nan")
+        out.append((g, str(a.get("description", "")), num(a.get("t_star_end")), num(a.get("energy_before_quench")),
+                    num(a.get("energy")), f"{a.get('z_score') if a.get('z_score') is not None else nan:.2f}",
+                    f"{a.get('percentile') if a.get('percentile') is not None else nan:.0f}", yes_no(a.get("blocked")),
+                    f"{a.get('max_force_ratio') if a.get('max_force_ratio') is not None else nan:.2g}",
+                    PATH_PAPER.get(g, "")))
     order = {k: n for n, k in enumerate(["path1", "path2", "path3", "route2", "path1_replica"])}
     return sorted(out, key=lambda row: (order.get(row[0], 2.5), row[0]))
 
@@ -207,35 +199,36 @@ PATH_HEAD = ["path", "route", "T* at the end", "E before the quench", "final E",
              "percentile of shear E", "blocked", "max |F_a| / mean f", "paper"]
 
 
-def parameters(path):
-    a = attrs(path, "parameters")
-    return ", ".join(f"{k} = {v}" for k, v in a.items() if k != "species")
+def parameters(s):
+    return ", ".join(f"{k} = {v}" for k, v in s.get("parameters", {}).items() if k != "species")
+
+
+STAGES = [("packing", "packing.h5"), ("fdt_frictionless", "fdt_frictionless.h5"), ("fdt_frictional", "fdt_frictional.h5"),
+          ("anneal", "anneal.h5"), ("population", "population.h5")]
 
 
 def main(out):
-    timings = json.load(open(os.path.join(out, "timings.json"))) if os.path.exists(os.path.join(out, "timings.json")) else {}
-    pk = attrs(os.path.join(out, "packing.h5"), "parameters")
+    summary = load_summary(out)
+    pk = stage(summary, "packing")
     rows = []
     if pk:
-        rows.append(("packing: volume fraction", f"{pk.get('measured_fraction', 0):.4f}", "", "above 0.64"))
-        rows.append(("packing: pressure (MPa, glass)", f"{pk.get('measured_pressure', 0) * G_PA / 1e6:.2f}", "",
-                     PAPER["pressure"]))
+        rows.append(("packing: volume fraction", f"{pk['volume_fraction']:.4f}", "", "above 0.64"))
+        rows.append(("packing: pressure (MPa, glass)", f"{pk['pressure_mpa']:.2f}", "", PAPER["pressure"]))
         rows.append(("packing: coordination z / without rattlers",
-                     f"{pk.get('coordination', 0):.2f} / {pk.get('coordination_no_rattlers', 0):.2f}", "", PAPER["z"]))
-    rows += fdt_rows(os.path.join(out, "fdt_frictionless.h5"), "frictionless", PAPER["T_dyn_frictionless"])
-    rows += fdt_rows(os.path.join(out, "fdt_frictional.h5"), "frictional (mu = 0.3)", PAPER["T_dyn_frictional"])
-    rows += anneal_rows(os.path.join(out, "anneal.h5"))
-    paths = anneal_paths(os.path.join(out, "anneal.h5"))
+                     f"{pk['coordination']:.2f} / {pk['coordination_no_rattlers']:.2f}", "", PAPER["z"]))
+    rows += fdt_rows(stage(summary, "fdt_frictionless"), "frictionless", PAPER["T_dyn_frictionless"])
+    rows += fdt_rows(stage(summary, "fdt_frictional"), "frictional (mu = 0.3)", PAPER["T_dyn_frictional"])
+    rows += anneal_rows(stage(summary, "anneal"))
+    paths = anneal_paths(stage(summary, "anneal"))
     rows += population_rows(out)
+    timings = {"stages": summary.get("timings", [])}
 
     figures = sorted(f for f in os.listdir(out) if f.endswith(".png"))
-    files = ["packing.h5", "fdt_frictionless.h5", "fdt_frictional.h5", "anneal.h5", "population.h5"]
-    version = attrs(os.path.join(out, "packing.h5"), "").get("code_version", timings.get("code_version", "?"))
 
     md = ["# Makse & Kurchan (2002) reproduced by edwards", "",
-          f"Code version {timings.get('code_version', version)}, seed {timings.get('seed', '?')}, "
-          f"{'quick' if timings.get('quick') else 'full'} run. Every number below was read from the stage files "
-          "in this directory; errors are one standard error (jackknife over independent trajectories, or over time origins "
+          f"Code version {summary.get('code_version', '?')}, seed {summary.get('seed', '?')}, "
+          f"{'quick' if summary.get('quick') else 'full'} run. Every number below was read from summary.json, "
+          "which holds every stage's summary (the same numbers as the stage files' /results); errors are one standard error (jackknife over independent trajectories, or over time origins "
           "for one trajectory). A T_dyn marked "
           "unresolved is noise, not a temperature (docs/tutorial.md, \"Choosing f\").", "",
           "| quantity | measured | error | paper |", "| --- | --- | --- | --- |"]
@@ -250,9 +243,9 @@ def main(out):
     md += ["", "## Time per stage", "", "| stage | seconds |", "| --- | --- |"]
     md += [f"| {s['stage']} | {s['seconds']:.1f} |" for s in timings.get("stages", [])]
     md += ["", "## Parameters", ""]
-    for f in files:
-        if os.path.exists(os.path.join(out, f)):
-            md += [f"- `{f}`: {parameters(os.path.join(out, f))}"]
+    for name, f in STAGES:
+        if stage(summary, name):
+            md += [f"- `{f}`: {parameters(stage(summary, name))}"]
     md += ["", "## Figures", ""] + [f"![{f}]({f})" for f in figures]
     open(os.path.join(out, "report.md"), "w").write("\n".join(md) + "\n")
 
@@ -272,9 +265,9 @@ def main(out):
     h += ["<h2>Time per stage</h2><table>"]
     h += [f"<tr><td>{html.escape(s['stage'])}</td><td>{s['seconds']:.1f} s</td></tr>" for s in timings.get("stages", [])]
     h += ["</table><h2>Parameters</h2><ul>"]
-    for f in files:
-        if os.path.exists(os.path.join(out, f)):
-            h += [f"<li><code>{f}</code>: {html.escape(parameters(os.path.join(out, f)))}</li>"]
+    for name, f in STAGES:
+        if stage(summary, name):
+            h += [f"<li><code>{f}</code>: {html.escape(parameters(stage(summary, name)))}</li>"]
     h += ["</ul><h2>Figures</h2>"]
     for f in figures:
         data = base64.b64encode(open(os.path.join(out, f), "rb").read()).decode()

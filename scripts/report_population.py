@@ -1,4 +1,5 @@
-"""The population-annealing section of the reproduce report, rendered from population.summary.json.
+"""The population-annealing section of the reproduce report, rendered from population.summary.json
+(as embedded in the run's summary.json).
 
 population_rows(out) -> rows for the main table; population_sections(out) -> Markdown lines of the
 curve, the thermodynamic check, the population diagnostics and the ergodicity comparison.
@@ -8,6 +9,12 @@ import os
 
 
 def load(out):
+    """The population stage's summary: embedded in the run's summary.json, else its own file."""
+    run = os.path.join(out, "summary.json")
+    if os.path.exists(run):
+        embedded = (json.load(open(run)).get("stages", {}).get("population") or {}).get("summary")
+        if embedded:
+            return embedded
     path = os.path.join(out, "population.summary.json")
     return json.load(open(path)) if os.path.exists(path) else None
 
