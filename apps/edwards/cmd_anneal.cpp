@@ -36,7 +36,7 @@ const edwards::cli::registrar anneal{{"anneal", 40, [](CLI::App& app) -> std::fu
       ->capture_default_str();
   sub->add_option("--reference-skip", p.reference_skip, "fraction of the shear energy series dropped as transient")
       ->capture_default_str();
-  sub->add_option("-o,--output", p.output, "output HDF5 file (H5MD: final states, series, results, parameters)")
+  sub->add_option("-o,--output", p.output, "output HDF5 file (H5MD: final states, series, results, parameters); <output>.summary.json beside it")
       ->capture_default_str();
   sub->add_option("--t-star-a", p.t_star_a, "T* at A")->capture_default_str();
   sub->add_option("--t-aux-a", p.t_aux_a, "T_aux at A")->capture_default_str();

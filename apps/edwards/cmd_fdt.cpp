@@ -36,7 +36,7 @@ const edwards::cli::registrar fdt{{"fdt", 30, [](CLI::App& app) -> std::function
   auto opt = std::make_shared<fdt_options_cli>();
   auto* sub = app.add_subcommand("fdt", "Einstein-relation temperature: MSD and response to a small force under shear");
   sub->add_option("-i,--input", opt->input, "packing file (H5MD or LAMMPS data)")->capture_default_str();
-  sub->add_option("-o,--output", opt->p.output, "output HDF5 file with every series, fit and parameter")
+  sub->add_option("-o,--output", opt->p.output, "output HDF5 file with every series, fit and parameter; <output>.summary.json beside it")
       ->capture_default_str();
   sub->add_option("--rate", opt->p.shear_rate, "shear rate")->capture_default_str();
   sub->add_option("--dt", opt->p.dt, "time step (0: t_c/50 at the packing's pressure)")->capture_default_str();

@@ -27,7 +27,7 @@ const edwards::cli::registrar pack{{"pack", 10, [](CLI::App& app) -> std::functi
   sub->add_option("--seed", opt->p.seed, "random seed")->capture_default_str();
   sub->add_option("--dt", opt->p.dt, "time step (0: t_c/50 at the target pressure)")->capture_default_str();
   sub->add_option("--max-steps", opt->p.max_steps, "give up after this many steps")->capture_default_str();
-  sub->add_option("-o,--output", opt->output, "output file (H5MD)")->capture_default_str();
+  sub->add_option("-o,--output", opt->output, "output file (H5MD); <output>.summary.json beside it")->capture_default_str();
   sub->add_option("--lammps", opt->lammps,
                   "also write the packing as a LAMMPS data file (atom_style sphere, for read_data)");
   return [opt] {

@@ -74,7 +74,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
   auto opt = std::make_shared<reproduce_options>();
   auto* sub = app.add_subcommand("reproduce", "run the paper's whole experiment and write a report with figures");
   sub->add_flag("--quick", opt->quick, "short stages (under 2 minutes on 2 cores): a smoke run of everything");
-  sub->add_option("-d,--output-dir", opt->dir, "directory for every stage's file, the figures and the report")
+  sub->add_option("-d,--output-dir", opt->dir, "directory for every stage's file, the figures, summary.json and the report")
       ->capture_default_str();
   sub->add_option("--seed", opt->seed, "seed of the packing and of the response signs")->capture_default_str();
   sub->add_option("-j,--jobs", opt->jobs, "stages run in parallel (independent ones)")->capture_default_str()

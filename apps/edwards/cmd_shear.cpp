@@ -20,7 +20,7 @@ const edwards::cli::registrar shear{{"shear", 20, [](CLI::App& app) -> std::func
   auto* sub = app.add_subcommand("shear", "shear a packing (H5MD or LAMMPS data file) at constant volume");
   sub->add_option("-i,--input", opt->input, "packing file: H5MD from `edwards pack`, or a LAMMPS data file")
       ->capture_default_str();
-  sub->add_option("-o,--output", opt->p.output, "output H5MD file (trajectory and observables)")->capture_default_str();
+  sub->add_option("-o,--output", opt->p.output, "output H5MD file (trajectory and observables); <output>.summary.json beside it")->capture_default_str();
   sub->add_option("--rate", opt->p.shear_rate, "shear rate gammadot (flow y, gradient z)")->capture_default_str();
   sub->add_option("--strain", opt->p.strain, "total strain to run")->capture_default_str();
   sub->add_option("--steps", opt->p.steps, "steps to run (overrides --strain)")

@@ -251,7 +251,7 @@ const edwards::cli::registrar sweep{{"sweep", 45, [](CLI::App& app) -> std::func
   sub->add_option("--parameter", base.parameter, "what to sweep: rate, eta-n, pressure, friction, restitution")
       ->required()->check(CLI::IsMember(parameters));
   sub->add_option("--values", base.values, "the values of the swept parameter, one point each")->required()->expected(1, -1);
-  sub->add_option("-d,--output-dir", base.dir, "directory for the packings, the point files, logs, table and plot")
+  sub->add_option("-d,--output-dir", base.dir, "directory for the packings, the point files, logs, table (sweep.h5, sweep.summary.json) and plot")
       ->capture_default_str();
   sub->add_option("-j,--jobs", base.jobs, "points run in parallel (child processes)")->capture_default_str()
       ->check(CLI::Range(1, 64));

@@ -9,10 +9,10 @@ The values are in reduced units with no H5MD unit attribute, so the reader is op
 convert_units=False (with True it asks for units it could convert, which reduced units are not).
 
 MDAnalysis 2.4 also copies /observables/<name>/value[frame] of every observable into ts.data,
-assuming observables are sampled with the frames; edwards' end-of-run results (the final velocity
-profile, the fit of T_dyn) have fewer rows, so reading such a frame raises IndexError there. Past
-that point the frames are read through a view of the file without /observables (an in-memory
-HDF5 file with external links to /particles and /h5md), which is also what a user can do.
+assuming observables are sampled with the frames. edwards keeps only run time series there (its
+end-of-run results, lag series and profiles are under /results/series), so every frame of every
+file must be read directly, by index and by iterating the reader; an observable with fewer rows
+than the file has frames is a failure (it is what made MDAnalysis raise IndexError before).
 Usage: check_mdanalysis.py FILE...
 """
 import sys
@@ -32,13 +32,6 @@ def check(ok, what):
     if not ok:
         print("FAIL " + what)
         failures.append(what)
-
-
-def view_without_observables(path):
-    view = h5py.File(f"{path}.view", "w", driver="core", backing_store=False)
-    for name in ("particles", "h5md"):
-        view[name] = h5py.ExternalLink(path, f"/{name}")
-    return view
 
 
 def expected_frame(p, k):
@@ -76,37 +69,27 @@ def check_file(path):
         check(all("unit" not in p[e]["value"].attrs for e in ("position", "velocity")),
               f"{path}: no unit attribute on reduced positions and velocities")
         check("reduced" in f["h5md/modules/units"].attrs["system"], f"{path}: /h5md/modules/units states the system")
-    read, first_unreadable = 0, None
+        short = sorted(n for n, g in f.get("observables", {}).items() if g["value"].shape[0] < frames)
+        check(not short, f"{path}: observables with fewer rows than its {frames} frames: {', '.join(short)}")
     reader = H5MDReader(path, convert_units=False)
     check(reader.n_frames == frames and reader.n_atoms == expected[0]["x"].shape[0],
           f"{path}: {reader.n_frames} frames of {reader.n_atoms} atoms")
+    read = 0
     try:
-        for k in range(frames):
+        for k in range(frames):  # by index
             check_frame(path, k, reader[k], expected[k])
             read += 1
-    except IndexError:
-        first_unreadable = read
+        iterated = 0
+        for k, ts in enumerate(reader):  # and as a user loops over a trajectory
+            check_frame(path, k, ts, expected[k])
+            iterated += 1
+        check(iterated == frames, f"{path}: iterating the reader gave {iterated} of {frames} frames")
+    except IndexError as e:
+        check(False, f"{path}: MDAnalysis failed at frame {read}: IndexError {e}")
     reader.close()
-    check(read >= 1, f"{path}: MDAnalysis read the first frame")
-    if first_unreadable is not None:
-        with h5py.File(path, "r") as f:
-            short = sorted(n for n, g in f["observables"].items() if g["value"].shape[0] <= first_unreadable)
-        check(bool(short), f"{path}: frame {first_unreadable} failed, but not because of a short observable")
-        view = view_without_observables(path)
-        reader = H5MDReader(view, convert_units=False)
-        for k in range(first_unreadable, frames):
-            check_frame(path, k, reader[k], expected[k])
-            read += 1
-        reader.close()
-        view.close()
-        note = (f"frames {first_unreadable}..{frames - 1} through the view without /observables "
-                f"(shorter observables: {', '.join(short)})")
-    else:
-        note = "directly"
     tilts = ", ".join(f"{e['edges'][2, 1]:.4g}" for e in expected)
-    print(f"{path}: {read} of {frames} frames checked, {expected[0]['x'].shape[0]} atoms, tilts [{tilts}]; "
-          f"frames 0..{(first_unreadable or frames) - 1} read {'directly' if first_unreadable else note}"
-          + (f", {note}" if first_unreadable else ""))
+    print(f"{path}: {read} of {frames} frames read directly and by iteration, {expected[0]['x'].shape[0]} atoms, "
+          f"tilts [{tilts}]")
     check(read == frames, f"{path}: every frame read")
 
 

@@ -23,7 +23,9 @@ run pack pack --grains 64 --seed 3 -o pack.h5
 # A fast shear (rate 5e-2, strain 0.62 at the end) so that the offset passes L/2: the tilt of the
 # last frames is negative (D - L), the range LAMMPS and the H5MD edges use.
 run shear shear -i pack.h5 -o shear.h5 --steps 80 --rate 5e-2 --frame-every 20 --progress-seconds 0
-run fdt fdt -i pack.h5 -o fdt.h5 --rate 1e-2 --origins 2 --lags 8 --window-strain 1e-4 --transient-strain 0 \
+# More frames (one per origin, and the first) than lags: every frame must read although the lag
+# series and fits have fewer rows (they are under /results/series, not /observables).
+run fdt fdt -i pack.h5 -o fdt.h5 --rate 1e-2 --origins 10 --lags 8 --window-strain 1e-4 --transient-strain 0 \
   --no-figures --progress-seconds 0
 run anneal anneal -i shear.h5 -o anneal.h5 --t-dyn 1e-5 --equilibrate-steps 20 --anneal-steps 20 --path-steps 20 \
   --quench-steps 20 --no-figures --progress-seconds 0

@@ -1,10 +1,16 @@
 #!/usr/bin/env python3
-"""Checks that a reproduce report shows the numbers its stage files hold.
+"""Checks that a reproduce report shows the numbers its stage files hold, through summary.json.
 
-For every force and species of both fdt files, the report's T_dyn row must print the file's
-/results/f<k>/<species> T_dyn (to the report's 4 digits); the Edwards part must list paths 1-3
-with their final E; the HTML must embed every figure. Usage: check_report.py OUTPUT_DIR
+summary.json (the report's only source) must embed every stage's summary, each with the header
+(schema, code version, seed, units, parameters) and with the numbers of its HDF5 file: for every
+force and species of both fdt files T_dyn, its error and the automatic window's T_dyn equal the
+file's /results/f<k>/<species> attributes, and so do <E>, the pressure and the anneal's final E
+per path. The report's T_dyn row must print the file's T_dyn (to the report's 4 digits); the
+Edwards part must list paths 1-3 with their final E; the HTML must embed every figure.
+Usage: check_report.py OUTPUT_DIR
 """
+import json
+import math
 import os
 import sys
 
@@ -15,7 +21,44 @@ md = open(os.path.join(out, "report.md")).read()
 html = open(os.path.join(out, "report.html")).read()
 failures = []
 rows = 0
+run = json.load(open(os.path.join(out, "summary.json")))
+if run.get("schema") != "edwards.summary/1" or run.get("subcommand") != "reproduce":
+    failures.append(f"summary.json: schema {run.get('schema')}, subcommand {run.get('subcommand')}")
+
+
+def stage(name):
+    s = (run.get("stages", {}).get(name) or {}).get("summary")
+    if not s:
+        failures.append(f"summary.json: stage {name} has no summary ({(run.get('stages', {}).get(name) or {}).get('note')})")
+        return {}
+    for key in ("schema", "code_version", "seed", "units", "parameters"):
+        if key not in s:
+            failures.append(f"summary.json: stage {name} lacks '{key}'")
+    if s.get("code_version") != run.get("code_version"):
+        failures.append(f"summary.json: stage {name} made by {s.get('code_version')}, the run by {run.get('code_version')}")
+    return s
+
+
+def same(a, b, what):
+    if a is None or b is None or not math.isclose(float(a), float(b), rel_tol=1e-12, abs_tol=0.0):
+        failures.append(f"{what}: summary.json {a}, HDF5 {b}")
+
+
+for st in ("packing", "anneal", "population"):
+    stage(st)
 for name, label in (("fdt_frictionless.h5", "frictionless"), ("fdt_frictional.h5", "frictional (mu = 0.3)")):
+    js = stage(name[:-3])
+    with h5py.File(os.path.join(out, name), "r") as f:
+        r = f["results"].attrs
+        same(js.get("energy_shear", {}).get("value"), r["energy_mean"], f"{name} <E>")
+        same(js.get("pressure_during_shear", {}).get("value"), r["pressure"], f"{name} pressure")
+        for fg in sorted(g for g in f["results"] if g.startswith("f") and g[1:].isdigit()):
+            jf = js.get("forces", [])[int(fg[1:])] if int(fg[1:]) < len(js.get("forces", [])) else {}
+            for sp in f[f"results/{fg}"]:
+                a, ja = f[f"results/{fg}/{sp}"].attrs, jf.get("species", {}).get(sp, {})
+                same(ja.get("t_dyn", {}).get("value"), a["T_dyn"], f"{name} {fg} {sp} T_dyn")
+                same(ja.get("t_dyn", {}).get("error"), a["T_dyn_error"], f"{name} {fg} {sp} T_dyn error")
+                same(ja.get("t_dyn_auto", {}).get("value"), a["T_dyn_auto"], f"{name} {fg} {sp} T_dyn auto")
     with h5py.File(os.path.join(out, name), "r") as f:
         for fg in sorted(g for g in f["results"] if g.startswith("f") and g[1:].isdigit()):
             force = float(f[f"results/{fg}"].attrs["force"])
@@ -26,14 +69,15 @@ for name, label in (("fdt_frictionless.h5", "frictionless"), ("fdt_frictional.h5
                 if row not in md:
                     failures.append(f"missing or different: {row}")
 with h5py.File(os.path.join(out, "anneal.h5"), "r") as f:
+    jpaths = {p["name"]: p for p in stage("anneal").get("paths", [])}
     for p in ("path1", "path2", "path3"):
         e = float(f[f"results/paths/{p}"].attrs["E"])
+        same(jpaths.get(p, {}).get("energy"), e, f"anneal {p} final E")
         if not any(line.startswith(f"| {p} |") and f"{e:.3e}" in line for line in md.splitlines()):
             failures.append(f"path row {p} with final E {e:.3e} not in the report")
 # Population annealing: every point of every start's E_blocked(T*) curve in summary.json is a row.
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
 from report_population import fmt  # noqa: E402
-import json  # noqa: E402
 summary = json.load(open(os.path.join(out, "population.summary.json")))
 curve_rows = 0
 for st in summary["starts"]:

@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Runs `edwards reproduce --quick` into a fresh directory and checks its contract: exit 0, every
-# stage file, the six figures, the report in Markdown and HTML, and (check_report.py) that the
-# report's numbers are the ones in the stage files.
+# stage file and its summary, the run's summary.json, the six figures, the report in Markdown and
+# HTML, and (check_report.py) that summary.json and the report hold the numbers of the stage files.
 # Usage: check_reproduce.sh EDWARDS_BINARY OUTPUT_DIR SOURCE_DIR
 set -euo pipefail
 bin=$1 out=$2 root=$3
 rm -rf "$out"
 EDWARDS_ROOT="$root" "$bin" reproduce --quick -d "$out"
-for f in packing.h5 fdt_frictionless.h5 fdt_frictional.h5 anneal.h5 timings.json report.md report.html \
+for f in packing.h5 fdt_frictionless.h5 fdt_frictional.h5 anneal.h5 timings.json summary.json packing.summary.json \
+  fdt_frictionless.summary.json fdt_frictional.summary.json anneal.summary.json report.md report.html \
   fdt_frictionless_fig1.png fdt_frictionless_fig2.png fdt_frictional_fig1.png fdt_frictional_fig2.png \
   anneal_fig3.png anneal_scan.png population.h5 population.summary.json population_fig3.png; do
   [ -s "$out/$f" ] || { echo "check_reproduce: $out/$f missing or empty" >&2; exit 1; }

@@ -14,7 +14,7 @@
 
 namespace edwards {
 
-using json = nlohmann::json;
+using json = nlohmann::ordered_json;
 
 json summary_number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 json summary_value_error(double value, double error) {

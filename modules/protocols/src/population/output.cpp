@@ -13,7 +13,7 @@ namespace edwards::population_detail {
 
 namespace {
 
-using json = nlohmann::json;
+using json = nlohmann::ordered_json;
 
 json number(double v) { return summary_number(v); }
 json value_error(const estimate& e) { return summary_value_error(e.value, e.error); }
