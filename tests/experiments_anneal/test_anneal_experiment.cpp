@@ -7,8 +7,11 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "edwards/core/rng.hpp"
 #include "edwards/ensembles/blocked_state.hpp"
@@ -16,6 +19,7 @@
 #include "edwards/io/trajectory_writer.hpp"
 #include "edwards/protocols/anneal.hpp"
 #include "edwards/protocols/packing.hpp"
+#include "edwards/protocols/summary.hpp"
 #include "auxiliary_support.hpp"
 #include "test_support.hpp"
 
@@ -197,6 +201,31 @@ TEST_CASE("Scaled-down anneal: the file holds the frames, every series, the resu
     CHECK(std::get<std::string>(*m.find("path_order")) == "t_star_first");
     CHECK(num("endpoint_path2") == doctest::Approx(p.t_dyn / p.path2_factor));
     CHECK(num("endpoint_scan5") == doctest::Approx(p.t_dyn * p.scan_factor));
+
+    // summary.json beside it: the header and the numbers of /results, read back from the file.
+    std::ifstream in(summary_path(f));
+    REQUIRE(in.good());
+    const auto js = nlohmann::json::parse(in);
+    CHECK(js["schema"] == "edwards.summary/1");
+    CHECK(js["subcommand"] == "anneal");
+    CHECK(js["seed"].get<std::uint64_t>() == m.seed);
+    CHECK(js["code_version"] == m.code_version);
+    CHECK(js["parameters"]["t_star_a"].get<double>() == num("t_star_a"));
+    CHECK(js["t_dyn"]["value"].get<double>() == std::get<double>(io::read_attribute(f, "/results", "T_dyn")));
+    CHECK(js["energy_shear"]["value"].get<double>() == std::get<double>(io::read_attribute(f, "/results", "energy_mean")));
+    CHECK(js["energy_shear"]["error"].get<double>() ==
+          std::get<double>(io::read_attribute(f, "/results", "energy_mean_error")));
+    CHECK(js["t_edw_found"].get<bool>() == (std::get<std::int64_t>(io::read_attribute(f, "/results/T_Edw", "found")) != 0));
+    CHECK(js["path_independence"]["z"].get<double>() ==
+          std::get<double>(io::read_attribute(f, "/results/path_independence", "z")));
+    REQUIRE(js["paths"].size() == sum.paths.size());
+    for (const auto& jp : js["paths"]) {
+      const auto g = "/results/paths/" + jp["name"].get<std::string>();
+      CHECK(jp["energy"].get<double>() == std::get<double>(io::read_attribute(f, g, "E")));
+      CHECK(jp["t_star_end"].get<double>() == std::get<double>(io::read_attribute(f, g, "T_star_end")));
+      CHECK(jp["z_score"].get<double>() == std::get<double>(io::read_attribute(f, g, "z_score")));
+      CHECK(jp["blocked"].get<bool>() == (std::get<std::int64_t>(io::read_attribute(f, g, "blocked")) != 0));
+    }
   }
 }
 

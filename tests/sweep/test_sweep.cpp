@@ -1,6 +1,7 @@
 // `edwards sweep`: a tiny sweep (64 grains, two shear rates, three short origins) runs every point
-// as a child process and writes one row per point to the table and the HDF5 summary; bad options
-// are refused before any child runs, with a message naming the option or field.
+// as a child process and writes one row per point to the table, the HDF5 summary and
+// sweep.summary.json; bad options are refused before any child runs, with a message naming the
+// option or field.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -13,6 +14,7 @@
 #include <sys/wait.h>
 
 #include <fmt/core.h>
+#include <nlohmann/json.hpp>
 
 #include "edwards/io/trajectory_writer.hpp"
 
@@ -99,6 +101,32 @@ TEST_CASE("a tiny rate sweep writes every point to the table and the summary") {
   const auto md = read_text(dir / "sweep.md");
   CHECK(md.find("| 0.001 |") != std::string::npos);
   CHECK(md.find("| 0.002 |") != std::string::npos);
+
+  // sweep.summary.json: one row per point with the table's numbers as sweep.h5 holds them, every
+  // point's own fdt summary beside its file, and the header.
+  const auto summary = nlohmann::json::parse(read_text(dir / "sweep.summary.json"));
+  CHECK(summary["schema"] == "edwards.summary/1");
+  CHECK(summary["subcommand"] == "sweep");
+  CHECK(summary["seed"] == 1);
+  CHECK(summary["parameters"]["parameter"] == "rate");
+  CHECK(summary["failed_points"] == 0);
+  REQUIRE(summary["rows"].size() == 2);
+  for (int p = 0; p < 2; ++p) {
+    const auto& row = summary["rows"][p];
+    CHECK(row["status"] == "ok");
+    CHECK(row["value"].get<double>() == value(p));
+    CHECK(row["value_paper"].get<double>() == edwards::io::read_dataset(h5, "/sweep/value_paper")(p));
+    for (const char* sp : {"large", "small"}) {
+      CHECK(row[fmt::format("T_dyn_{}", sp)]["value"].get<double>() ==
+            edwards::io::read_dataset(h5, fmt::format("/sweep/T_dyn_{}", sp))(p));
+      CHECK(row[fmt::format("T_dyn_{}", sp)]["error"].get<double>() ==
+            edwards::io::read_dataset(h5, fmt::format("/sweep/T_dyn_{}_error", sp))(p));
+    }
+    CHECK(row["species_ratio"]["value"].get<double>() == edwards::io::read_dataset(h5, "/sweep/species_ratio")(p));
+    const auto point = nlohmann::json::parse(read_text(row["summary"].get<std::string>()));
+    CHECK(point["subcommand"] == "fdt");
+    CHECK(point["t_dyn"]["large"]["value"] == row["T_dyn_large"]["value"]);
+  }
 }
 
 TEST_CASE("bad sweep options are refused naming the option or field") {
