@@ -151,11 +151,12 @@ void trajectory_writer::append(const particle_state& s, const lees_edwards_box& 
   flush();
 }
 
-void trajectory_writer::write_series(const series& s) { write_series_at(*impl_, "/observables/", s); }
+void trajectory_writer::write_series(const series& s) { write_series_at("/observables/", s); }
 
-void trajectory_writer::write_result_series(const series& s) { write_series_at(*impl_, "/results/series/", s); }
+void trajectory_writer::write_result_series(const series& s) { write_series_at("/results/series/", s); }
 
-void trajectory_writer::write_series_at(impl& m, const std::string& group, const series& s) {
+void trajectory_writer::write_series_at(const std::string& group, const series& s) {
+  auto& m = *impl_;
   const auto n = static_cast<std::size_t>(s.samples());
   const auto cols = static_cast<std::size_t>(s.values.cols());
   if (s.name.empty() || s.name.find('/') != std::string::npos)
@@ -179,7 +180,7 @@ void trajectory_writer::write_series_at(impl& m, const std::string& group, const
   h5::write_attr(grp, "dimension", s.unit);
   h5::write_attr(grp, "description", s.description);
   h5::write_attr(grp, "columns", s.columns);
-  if (H5Fflush(m.file, H5F_SCOPE_GLOBAL) < 0) throw io_error(m.path, "file", "H5Fflush failed: " + h5::last_error());
+  flush();
 }
 
 void trajectory_writer::write_dataset(const std::string& path_in_file, const Eigen::MatrixXd& mat,

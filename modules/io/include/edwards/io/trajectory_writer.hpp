@@ -53,7 +53,7 @@ class trajectory_writer {
 
  private:
   struct impl;
-  static void write_series_at(impl& m, const std::string& group, const series& s);
+  void write_series_at(const std::string& group, const series& s);
   std::unique_ptr<impl> impl_;
 };
 
