@@ -4,6 +4,7 @@
 #include "edwards/io/lammps_data.hpp"
 #include "edwards/io/snapshot.hpp"
 #include "edwards/protocols/packing.hpp"
+#include "edwards/protocols/summary.hpp"
 #include "registry.hpp"
 
 namespace {
@@ -26,7 +27,7 @@ const edwards::cli::registrar pack{{"pack", 10, [](CLI::App& app) -> std::functi
   sub->add_option("--seed", opt->p.seed, "random seed")->capture_default_str();
   sub->add_option("--dt", opt->p.dt, "time step (0: t_c/50 at the target pressure)")->capture_default_str();
   sub->add_option("--max-steps", opt->p.max_steps, "give up after this many steps")->capture_default_str();
-  sub->add_option("-o,--output", opt->output, "output file (H5MD)")->capture_default_str();
+  sub->add_option("-o,--output", opt->output, "output file (H5MD); <output>.summary.json beside it")->capture_default_str();
   sub->add_option("--lammps", opt->lammps,
                   "also write the packing as a LAMMPS data file (atom_style sphere, for read_data)");
   return [opt] {
@@ -44,7 +45,8 @@ const edwards::cli::registrar pack{{"pack", 10, [](CLI::App& app) -> std::functi
     meta.seed = opt->p.seed;
     record_packing(meta, opt->p, r);
     edwards::io::write_snapshot(opt->output, result.state, result.box, 0, 0.0, meta);
-    fmt::print("written {}\n", opt->output);
+    edwards::write_packing_summary(opt->output, r, meta);
+    fmt::print("written {} and {}\n", opt->output, edwards::summary_path(opt->output));
     if (!opt->lammps.empty()) {
       edwards::io::write_lammps_data(opt->lammps, result.state, result.box,
                                      fmt::format("edwards pack, seed {}, code {}", opt->p.seed, meta.code_version));

@@ -151,7 +151,11 @@ void trajectory_writer::append(const particle_state& s, const lees_edwards_box& 
   flush();
 }
 
-void trajectory_writer::write_series(const series& s) {
+void trajectory_writer::write_series(const series& s) { write_series_at("/observables/", s); }
+
+void trajectory_writer::write_result_series(const series& s) { write_series_at("/results/series/", s); }
+
+void trajectory_writer::write_series_at(const std::string& group, const series& s) {
   auto& m = *impl_;
   const auto n = static_cast<std::size_t>(s.samples());
   const auto cols = static_cast<std::size_t>(s.values.cols());
@@ -162,7 +166,7 @@ void trajectory_writer::write_series(const series& s) {
     throw std::invalid_argument(fmt::format("write_series '{}': {} steps, {} times, values {} x {}, {} column names; "
                                             "accepted: equal sample counts and one name per column",
                                             s.name, s.step.size(), n, s.values.rows(), cols, s.columns.size()));
-  const std::string g = "/observables/" + s.name;
+  const std::string g = group + s.name;
   h5::remove_if_exists(m.file, g);
   h5::handle grp = h5::require_group(m.file, g);
   std::vector<std::int64_t> steps(s.step.begin(), s.step.end());
