@@ -1,5 +1,5 @@
 # edwards_bench: speed against LAMMPS on the same packing (not a test; run bench/run.sh).
-add_library(edwards_bench_support STATIC lammps_run.cpp packing_cache.cpp)
+add_library(edwards_bench_support STATIC edwards_run.cpp lammps_run.cpp packing_cache.cpp)
 target_include_directories(edwards_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(edwards_bench_support PUBLIC edwards::protocols edwards::dynamics fmt::fmt
   edwards::io PRIVATE edwards_warnings)

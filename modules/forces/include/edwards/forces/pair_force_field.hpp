@@ -1,12 +1,25 @@
 #pragma once
 #include <algorithm>
+#include <chrono>
 #include <vector>
+
+#include "edwards/core/parallel.hpp"
 
 #include "edwards/contact/contact_law.hpp"
 #include "edwards/forces/force_field.hpp"
 #include "edwards/geometry/neighbor_list.hpp"
 
 namespace edwards {
+
+// The contact loop cuts the rows of the half list into blocks of about equal pair counts: 1
+// block below 4,096 grains (a thread would cost more than it saves), else min(4, n / 2048).
+// Block 0 adds into the state's forces, block b > 0 into a buffer of its own, and the buffers
+// are added to the state grain by grain in block order. So every pair's arithmetic and every
+// sum's order are fixed by n and the list: bit-identical results for any thread count
+// (docs/performance.md); threads only decide which blocks run side by side.
+[[nodiscard]] inline std::size_t pair_block_count(Eigen::Index n) {
+  return static_cast<std::size_t>(std::clamp<Eigen::Index>(n < 4096 ? 1 : n / 2048, 1, 4));
+}
 
 // The contact loop: one generic pass over the half neighbour list, with the contact law inlined.
 // The per-contact history lives in an array parallel to the list and is carried across rebuilds
@@ -33,13 +46,87 @@ class pair_force_field {
   }
   neighbor_list& mutable_list() { return list_; }
 
+  // Threads that run the loop's blocks (1: the calling thread only). The numbers do not depend
+  // on it: the blocks and their reduction order are a function of the grain count alone.
+  void set_threads(unsigned threads) { threads_ = std::max(1u, threads); }
+  [[nodiscard]] unsigned threads() const { return threads_; }
+
+  // Wall seconds spent so far in the list check and rebuilds, and in the contact loop (with its
+  // reduction): the benchmark's per-phase profile. Two clock reads per evaluation.
+  struct phase_seconds {
+    double list = 0.0;
+    double pairs = 0.0;
+  };
+  [[nodiscard]] const phase_seconds& phases() const { return phases_; }
+
+  force_totals accumulate(particle_state& s, const lees_edwards_box& box, double dt, std::uint64_t /*step*/) {
+    const auto t0 = std::chrono::steady_clock::now();
+    refresh_list(s, box);
+    const auto t1 = std::chrono::steady_clock::now();
+    by_species_ = pair_table(s);
+    const auto n = s.n();
+    const auto nu = static_cast<std::size_t>(n);
+    const std::size_t blocks = pair_block_count(n);
+    z_.assign(nu, 0);
+    if (blocks > 1) {
+      f_buf_.resize((blocks - 1) * 3 * nu);
+      t_buf_.resize((blocks - 1) * 3 * nu);
+      z_buf_.resize((blocks - 1) * nu);
+    }
+    // Row boundaries: block b starts at the first row whose pairs begin at or after b / blocks
+    // of all pairs.
+    const auto& start = list_.row_start();
+    std::vector<Eigen::Index> first(blocks + 1, n);
+    first[0] = 0;
+    for (std::size_t b = 1; b < blocks; ++b) {
+      const auto target = static_cast<std::int32_t>(b * list_.pair_count() / blocks);
+      first[b] = std::lower_bound(start.begin(), start.begin() + n, target) - start.begin();
+    }
+    std::vector<block_totals> part(blocks);
+    parallel_for(blocks, std::min<unsigned>(threads_, static_cast<unsigned>(blocks)), [&](std::size_t b) {
+      double* f = s.f.data();
+      double* torque = s.torque.data();
+      int* z = z_.data();
+      if (b > 0) {
+        f = f_buf_.data() + (b - 1) * 3 * nu;
+        torque = t_buf_.data() + (b - 1) * 3 * nu;
+        z = z_buf_.data() + (b - 1) * nu;
+        std::fill(f, f + 3 * nu, 0.0);
+        std::fill(torque, torque + 3 * nu, 0.0);
+        std::fill(z, z + nu, 0);
+      }
+      part[b] = accumulate_rows(s, box, dt, first[b], first[b + 1], f, torque, z);
+    });
+    if (blocks > 1) reduce_blocks(s, blocks);
+    force_totals out;
+    double vir[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    for (const auto& p : part) {
+      out.energy += p.energy;
+      out.contacts += p.contacts;
+      for (int a = 0; a < 9; ++a) vir[a] += p.virial[a];
+    }
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) out.virial(a, b) = vir[3 * a + b];
+    const auto t2 = std::chrono::steady_clock::now();
+    phases_.list += std::chrono::duration<double>(t1 - t0).count();
+    phases_.pairs += std::chrono::duration<double>(t2 - t1).count();
+    return out;
+  }
+
+ private:
+  struct block_totals {
+    double energy = 0.0;
+    double virial[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};  // row-major r (x) F
+    std::size_t contacts = 0;
+  };
+
+  // Rows [first_row, last_row) of the list, adding into f, torque and z (3n, 3n and n entries).
+  // Writes only there and to the histories of these rows, so blocks run on threads side by side.
   // The loop is written on scalars rather than Eigen 3-vectors: SSE2 packets of two fit a
   // 3-vector badly, and the shuffles cost more than the arithmetic they vectorise.
-  force_totals accumulate(particle_state& s, const lees_edwards_box& box, double dt, std::uint64_t /*step*/) {
-    refresh_list(s, box);
-    force_totals out;
+  block_totals accumulate_rows(const particle_state& s, const lees_edwards_box& box, double dt, Eigen::Index first_row,
+                               Eigen::Index last_row, double* f, double* torque, int* z) {
     const auto n = s.n();
-    z_.assign(static_cast<std::size_t>(n), 0);
     const std::int32_t* nbr = list_.neighbors().data();
     const std::int32_t* start = list_.row_start().data();
     const std::uint8_t* code = list_.image_codes().data();
@@ -48,7 +135,7 @@ class pair_force_field {
     const double length = box.length();
     const double offset = box.offset();
     const double jump = box.velocity_jump();
-    const bool by_species = pair_table(s);
+    const bool by_species = by_species_;
     const std::size_t types = s.species_table.size();
     const int* type = s.type.data();
     const double* x = s.x.data();
@@ -56,13 +143,10 @@ class pair_force_field {
     const double* w = s.w.data();
     const double* radius = s.radius.data();
     const double* mass = s.mass.data();
-    double* f = s.f.data();
-    double* torque = s.torque.data();
-    int* z = z_.data();
     double energy = 0.0;
-    double vir[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};  // row-major r (x) F
+    double vir[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
     std::size_t contacts = 0;
-    for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index i = first_row; i < last_row; ++i) {
       const double* xi = x + 3 * i;
       const double* vi = v + 3 * i;
       const double* wi = w + 3 * i;
@@ -135,7 +219,7 @@ class pair_force_field {
         g.v_t = vec3(ux - vn * nx - (ay * nz - az * ny), uy - vn * ny - (az * nx - ax * nz),
                      uz - vn * nz - (ax * ny - ay * nx));
         g.dt = dt;
-        history dummy{};
+        history dummy{};  // per call: blocks on other threads have their own
         history& h = Law::has_history ? history_[static_cast<std::size_t>(k)] : dummy;
         const contact_force c = law_.evaluate(g, h);
         const double fx = c.force.x(), fy = c.force.y(), fz = c.force.z();
@@ -179,14 +263,34 @@ class pair_force_field {
         to[a] += ti[a];
       }
     }
+    block_totals out;
     out.energy = energy;
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) out.virial(a, b) = vir[3 * a + b];
+    std::copy(vir, vir + 9, out.virial);
     out.contacts = contacts;
     return out;
   }
 
- private:
+  // state += buffer 1 + buffer 2 + ..., grain by grain in block order; grains split over threads.
+  void reduce_blocks(particle_state& s, std::size_t blocks) {
+    const auto nu = static_cast<std::size_t>(s.n());
+    const std::size_t chunks = std::min<std::size_t>(threads_, blocks);
+    parallel_for(chunks, static_cast<unsigned>(chunks), [&](std::size_t c) {
+      const std::size_t begin = c * nu / chunks, end = (c + 1) * nu / chunks;
+      double* f = s.f.data();
+      double* torque = s.torque.data();
+      for (std::size_t b = 1; b < blocks; ++b) {
+        const double* fb = f_buf_.data() + (b - 1) * 3 * nu;
+        const double* tb = t_buf_.data() + (b - 1) * 3 * nu;
+        const int* zb = z_buf_.data() + (b - 1) * nu;
+        for (std::size_t k = 3 * begin; k < 3 * end; ++k) {
+          f[k] += fb[k];
+          torque[k] += tb[k];
+        }
+        for (std::size_t i = begin; i < end; ++i) z_[i] += zb[i];
+      }
+    });
+  }
+
   // Per species pair: R_eff and m_eff, as the loop would compute them from the grains' own radii
   // and masses (bit for bit), when those are their species' values. False if they are not.
   bool pair_table(const particle_state& s) {
@@ -244,6 +348,11 @@ class pair_force_field {
   std::vector<int> z_;
   std::vector<std::uint8_t> moved_;  // grains wrapped since the list was built
   std::vector<double> r_eff_, m_eff_;
+  bool by_species_ = false;
+  unsigned threads_ = 1;
+  std::vector<double> f_buf_, t_buf_;  // blocks 1.. of the loop: forces and torques, 3n each
+  std::vector<int> z_buf_;
+  phase_seconds phases_;
 };
 
 }  // namespace edwards
