@@ -3,6 +3,7 @@
 // experiment as a small state machine with named steps, its observables and its checkpoint.
 // Trajectories are independent of each other, so run_fdt advances them on all threads; only the
 // main thread touches HDF5.
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -10,6 +11,7 @@
 
 #include <fmt/core.h>
 
+#include "edwards/core/parallel.hpp"
 #include "edwards/core/rng.hpp"
 #include "edwards/io/trajectory_writer.hpp"
 #include "edwards/observables/energy.hpp"
@@ -153,7 +155,12 @@ template <contact_law Law>
 class fdt_trajectory {
  public:
   fdt_trajectory(std::size_t index, sheared_dynamics<Law> md, const fdt_parameters& p, const fdt_plan& plan)
-      : index_(index), p_(&p), plan_(&plan), md_(std::move(md)), ob_(p, plan, trajectory_seed(p.seed, index)) {}
+      : index_(index), p_(&p), plan_(&plan), md_(std::move(md)), ob_(p, plan, trajectory_seed(p.seed, index)) {
+    // The trajectories already share the threads (fdt_loop): each contact loop takes its share.
+    // The numbers do not depend on it (pair_block_count).
+    const auto share = thread_count() / static_cast<unsigned>(std::max<std::size_t>(1, p.trajectories));
+    contacts_of(md_).set_threads(std::max(1u, share));
+  }
 
   [[nodiscard]] fdt_step next() const {
     return next_step(pos_, *plan_, p_->origins, p_->forces.size(), branch_.has_value());

@@ -5,6 +5,7 @@
 
 #include "edwards/contact/contact_parameters.hpp"
 #include "edwards/contact/contact_time.hpp"
+#include "edwards/core/parallel.hpp"
 #include "edwards/dynamics/dem_dynamics.hpp"
 #include "edwards/forces/pair_force_field.hpp"
 #include "edwards/forces/perturbation_force.hpp"
@@ -18,12 +19,15 @@ namespace edwards {
 template <contact_law Law>
 using sheared_dynamics = dem_dynamics<composite_field<pair_force_field<Law>, perturbation_force>>;
 
+// The contact loop runs on thread_count() threads (--threads, EDWARDS_THREADS); the numbers do not
+// depend on it (pair_block_count).
 template <contact_law Law>
 sheared_dynamics<Law> make_sheared_dynamics(const particle_state& s, const lees_edwards_box& box, const Law& law,
                                             double dt) {
   using field_t = composite_field<pair_force_field<Law>, perturbation_force>;
-  return sheared_dynamics<Law>(s, box, field_t{{pair_force_field<Law>(law, 0.1 * s.max_radius()), perturbation_force{}}},
-                               dt);
+  pair_force_field<Law> contacts(law, 0.1 * s.max_radius());
+  contacts.set_threads(thread_count());
+  return sheared_dynamics<Law>(s, box, field_t{{std::move(contacts), perturbation_force{}}}, dt);
 }
 
 template <contact_law Law>
