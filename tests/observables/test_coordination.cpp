@@ -98,4 +98,23 @@ TEST_CASE("The contact search agrees with brute force and with the pair force lo
   CHECK(r.values(1, 1) == r.values(0, 1));
   const std::vector<int> wrong(3, 0);
   CHECK_THROWS_AS(obs.sample({s, box, &totals, 2, 0.2, &wrong}), std::invalid_argument);
+
+  // From the force field's Verlet list (skin 0.1): the same pairs in the same order, and the same
+  // row, with no list built.
+  const auto own = contact_pairs(s, box);
+  const auto from_list = contact_pairs(s, box, field.list());
+  REQUIRE(from_list.size() == own.size());
+  REQUIRE(field.list().pair_count() > own.size());  // the list holds non-touching candidates too
+  for (std::size_t k = 0; k < own.size(); ++k) {
+    CHECK(from_list[k].i == own[k].i);
+    CHECK(from_list[k].j == own[k].j);
+  }
+  observation o{s, box, &totals, 3, 0.3, &field.contact_numbers()};
+  o.contact_list = &field.list();
+  obs.sample(o);
+  const auto r3 = obs.result().at(0);
+  CHECK(r3.values(2, 1) == r3.values(1, 1));
+  CHECK(r3.values(2, 2) == r3.values(1, 2));
+  neighbor_list other(0.1);
+  CHECK_THROWS_AS(contact_pairs(s, box, other), std::invalid_argument);
 }

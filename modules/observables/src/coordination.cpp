@@ -21,6 +21,24 @@ std::vector<contact_pair> contact_pairs(const particle_state& s, const lees_edwa
   return out;
 }
 
+std::vector<contact_pair> contact_pairs(const particle_state& s, const lees_edwards_box& box,
+                                        const neighbor_list& candidates) {
+  std::vector<contact_pair> out;
+  const auto& start = candidates.row_start();
+  const auto& nbr = candidates.neighbors();
+  if (static_cast<Eigen::Index>(start.size()) != s.n() + 1)
+    throw std::invalid_argument("contact_pairs: the candidate list has " + std::to_string(start.size()) +
+                                " row starts for " + std::to_string(s.n()) + " grains (accepted: N + 1)");
+  for (Eigen::Index i = 0; i < s.n(); ++i)
+    for (auto k = start[static_cast<std::size_t>(i)]; k < start[static_cast<std::size_t>(i) + 1]; ++k) {
+      const auto j = static_cast<Eigen::Index>(nbr[static_cast<std::size_t>(k)]);
+      // The zero-skin list's own test (neighbor_list.cpp), so the same pairs in the same order.
+      const double cut = s.radius[i] + s.radius[j];
+      if (box.minimum_image(vec3(s.x.col(i) - s.x.col(j))).squaredNorm() < cut * cut) out.push_back({i, j});
+    }
+  return out;
+}
+
 std::vector<int> coordination_numbers(const particle_state& s, const lees_edwards_box& box) {
   std::vector<int> z(s.size(), 0);
   for (const auto& c : contact_pairs(s, box)) {
@@ -92,7 +110,8 @@ series coordination::empty_series() {
 void coordination::sample(const observation& obs) {
   const auto& s = obs.state;
   const auto n = s.size();
-  auto c = measure_coordination(n, contact_pairs(s, obs.box), min_contacts_);
+  auto c = measure_coordination(
+      n, obs.contact_list ? contact_pairs(s, obs.box, *obs.contact_list) : contact_pairs(s, obs.box), min_contacts_);
   if (obs.contact_numbers) {
     if (obs.contact_numbers->size() != n)
       throw std::invalid_argument("coordination: observation.contact_numbers has " +

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "edwards/observables/archive.hpp"
+#include "edwards/geometry/neighbor_list.hpp"
 #include "edwards/observables/observable.hpp"
 
 namespace edwards {
@@ -20,6 +21,11 @@ struct contact_pair {
 // neighbour list (cell list, O(N); it falls back to all pairs in small boxes), which lists
 // exactly the overlapping pairs, so the result equals the brute-force search.
 std::vector<contact_pair> contact_pairs(const particle_state& s, const lees_edwards_box& box);
+// The same contacts, in the same order, taken from a list of candidate pairs that holds them all
+// (a force field's Verlet list): the same test on each, no list built. At a sample this is what
+// keeps the rattler analysis from costing several force steps (docs/performance.md).
+std::vector<contact_pair> contact_pairs(const particle_state& s, const lees_edwards_box& box,
+                                        const neighbor_list& candidates);
 // Contacts per grain, for states read from files or built by hand.
 std::vector<int> coordination_numbers(const particle_state& s, const lees_edwards_box& box);
 
@@ -38,7 +44,7 @@ coordination_values measure_coordination(std::size_t n, const std::vector<contac
 
 // Series "coordination" with columns z, z_no_rattlers, rattler_fraction. z comes from
 // observation.contact_numbers when given; the rattler analysis needs the contact network itself,
-// which it takes from the positions (contact_pairs).
+// which it takes from the positions (contact_pairs), through observation.contact_list when given.
 class coordination {
  public:
   explicit coordination(int min_contacts = 4);

@@ -9,6 +9,7 @@
 #include "edwards/core/state.hpp"
 #include "edwards/forces/force_field.hpp"
 #include "edwards/geometry/lees_edwards_box.hpp"
+#include "edwards/geometry/neighbor_list.hpp"
 
 namespace edwards {
 
@@ -23,6 +24,10 @@ struct observation {
   // Contacts per grain of the last force evaluation (pair_force_field::contact_numbers()),
   // null when not at hand; observables that need them then derive them from the positions.
   const std::vector<int>* contact_numbers = nullptr;
+  // The force field's neighbour list when it lists every pair that can touch at these positions
+  // (pair_force_field::list() right after an evaluation), null otherwise: observables that need
+  // the contact network then filter it instead of building a list of their own.
+  const neighbor_list* contact_list = nullptr;
 };
 
 // An observable reads a state and never changes it. It knows nothing of the dynamics that made

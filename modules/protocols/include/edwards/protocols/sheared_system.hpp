@@ -48,6 +48,7 @@ template <contact_law Law>
 observation observe(const sheared_dynamics<Law>& md) {
   observation o{md.state(), md.box(), &md.totals(), md.step_count(), md.time()};
   o.contact_numbers = &contacts_of(md).contact_numbers();
+  o.contact_list = &contacts_of(md).list();
   return o;
 }
 
