@@ -58,6 +58,7 @@ void profile_extras(const Dynamics& md, const std::string& dir, phase_profile& p
   auto obs = shear_observables();
   observation o{md.state(), md.box(), &md.totals(), md.step_count(), md.time()};
   o.contact_numbers = &md.field().contact_numbers();
+  o.contact_list = &md.field().list();  // as protocols/sheared_system.hpp observe()
   const int samples = 5;
   auto t0 = std::chrono::steady_clock::now();
   for (int k = 0; k < samples; ++k) obs.sample(o);

@@ -29,6 +29,7 @@ std::vector<contact_pair> contact_pairs(const particle_state& s, const lees_edwa
   if (static_cast<Eigen::Index>(start.size()) != s.n() + 1)
     throw std::invalid_argument("contact_pairs: the candidate list has " + std::to_string(start.size()) +
                                 " row starts for " + std::to_string(s.n()) + " grains (accepted: N + 1)");
+  out.reserve(candidates.pair_count());
   for (Eigen::Index i = 0; i < s.n(); ++i)
     for (auto k = start[static_cast<std::size_t>(i)]; k < start[static_cast<std::size_t>(i) + 1]; ++k) {
       const auto j = static_cast<Eigen::Index>(nbr[static_cast<std::size_t>(k)]);
@@ -51,18 +52,27 @@ std::vector<int> coordination_numbers(const particle_state& s, const lees_edward
 std::vector<bool> find_rattlers(std::size_t n, const std::vector<contact_pair>& pairs, int min_contacts) {
   if (min_contacts < 0)
     throw std::invalid_argument("find_rattlers: min_contacts = " + std::to_string(min_contacts) + " (accepted: >= 0)");
-  std::vector<std::vector<std::size_t>> neighbours(n);
+  // The contact network in compressed rows (one allocation, not one per grain: a sample of a
+  // 10^4-grain run spent more time allocating than removing rattlers).
+  std::vector<std::size_t> first(n + 1, 0), neighbours(2 * pairs.size());
   for (const auto& c : pairs) {
     const auto i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
     if (i >= n || j >= n) throw std::invalid_argument("find_rattlers: contact pair index out of range [0, n)");
-    neighbours[i].push_back(j);
-    neighbours[j].push_back(i);
+    ++first[i + 1];
+    ++first[j + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) first[i + 1] += first[i];
+  std::vector<std::size_t> fill(first.begin(), first.end() - 1);
+  for (const auto& c : pairs) {
+    const auto i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
+    neighbours[fill[i]++] = j;
+    neighbours[fill[j]++] = i;
   }
   std::vector<int> z(n);
   std::vector<bool> rattler(n, false);
   std::vector<std::size_t> pending;
   for (std::size_t i = 0; i < n; ++i) {
-    z[i] = static_cast<int>(neighbours[i].size());
+    z[i] = static_cast<int>(first[i + 1] - first[i]);
     if (z[i] < min_contacts) {
       rattler[i] = true;
       pending.push_back(i);
@@ -72,7 +82,8 @@ std::vector<bool> find_rattlers(std::size_t n, const std::vector<contact_pair>& 
   while (!pending.empty()) {
     const std::size_t i = pending.back();
     pending.pop_back();
-    for (const std::size_t j : neighbours[i]) {
+    for (std::size_t k = first[i]; k < first[i + 1]; ++k) {
+      const std::size_t j = neighbours[k];
       if (rattler[j]) continue;
       if (--z[j] < min_contacts) {
         rattler[j] = true;
