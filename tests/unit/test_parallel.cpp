@@ -1,6 +1,10 @@
 // parallel_for: every index once, results independent of the thread count, exceptions carried.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <thread>
+#include <vector>
+
 #include <atomic>
 #include <cmath>
 #include <stdexcept>
@@ -51,4 +55,26 @@ TEST_CASE("thread count: explicit setting, range checked") {
   CHECK_THROWS_AS(set_thread_count(0), std::invalid_argument);
   set_thread_count(2);
   CHECK(thread_count() == 2);
+}
+
+TEST_CASE("the kept workers: many calls in a row, nested calls, calls from two threads at once") {
+  // Many short calls reuse the same workers (every index still exactly once).
+  for (int round = 0; round < 200; ++round) {
+    std::vector<int> hits(7, 0);
+    parallel_for(hits.size(), 3u, [&](std::size_t i) { ++hits[i]; });
+    REQUIRE(std::count(hits.begin(), hits.end(), 1) == 7);
+  }
+  // A body that calls parallel_for finds the workers busy and starts threads of its own.
+  std::vector<std::vector<int>> nested(4, std::vector<int>(5, 0));
+  parallel_for(nested.size(), 2u, [&](std::size_t i) { parallel_for(5, 2u, [&](std::size_t j) { ++nested[i][j]; }); });
+  for (const auto& row : nested) CHECK(std::count(row.begin(), row.end(), 1) == 5);
+  // Two outside threads at once: one gets the workers, the other its own threads.
+  std::vector<int> a(1000, 0), b(1000, 0);
+  std::thread other([&] {
+    for (int r = 0; r < 20; ++r) parallel_for(a.size(), 2u, [&](std::size_t i) { ++a[i]; });
+  });
+  for (int r = 0; r < 20; ++r) parallel_for(b.size(), 2u, [&](std::size_t i) { ++b[i]; });
+  other.join();
+  CHECK(std::count(a.begin(), a.end(), 20) == 1000);
+  CHECK(std::count(b.begin(), b.end(), 20) == 1000);
 }

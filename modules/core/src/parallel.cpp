@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
+#include <cstdint>
 #include <cstdlib>
 #include <exception>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -23,6 +26,82 @@ unsigned from_environment() {
   if (end == env || *end != '\0' || v < 1 || v > 1024)
     throw std::invalid_argument(std::string("EDWARDS_THREADS = '") + env + "' is out of range; accepted: an integer in [1, 1024]");
   return static_cast<unsigned>(v);
+}
+
+// Workers kept between calls: starting threads costs 20-100 us (more on a loaded machine) and the
+// contact loop of 10^4 grains calls parallel_for twice a step of ~2 ms. One call at a time: a
+// nested call (from a body) or a concurrent one (from another thread) finds the pool busy and
+// starts threads of its own, as every call did before.
+thread_local bool in_worker = false;
+
+class worker_pool {
+ public:
+  ~worker_pool() {
+    {
+      const std::lock_guard lock(m_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    for (auto& t : workers_) t.join();
+  }
+
+  // Runs block(t) for t in [1, blocks) on workers and block(0) here; false if the pool is busy.
+  // block must not throw (parallel_for's blocks catch everything).
+  bool run(std::size_t blocks, const std::function<void(std::size_t)>& block) {
+    bool expected = false;
+    if (in_worker || !busy_.compare_exchange_strong(expected, true)) return false;
+    {
+      const std::lock_guard lock(m_);
+      while (workers_.size() + 1 < blocks) {
+        const std::size_t index = workers_.size() + 1;
+        workers_.emplace_back([this, index, seen = generation_] { work(index, seen); });
+      }
+      job_ = &block;
+      blocks_ = blocks;
+      pending_ = blocks - 1;
+      ++generation_;
+    }
+    wake_.notify_all();
+    block(0);
+    {
+      std::unique_lock lock(m_);
+      done_.wait(lock, [&] { return pending_ == 0; });
+      job_ = nullptr;
+    }
+    busy_ = false;
+    return true;
+  }
+
+ private:
+  void work(std::size_t index, std::uint64_t seen) {
+    in_worker = true;
+    std::unique_lock lock(m_);
+    for (;;) {
+      wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
+      if (stop_) return;
+      seen = generation_;
+      if (index >= blocks_) continue;
+      const auto* job = job_;
+      lock.unlock();
+      (*job)(index);
+      lock.lock();
+      if (--pending_ == 0) done_.notify_one();
+    }
+  }
+
+  std::atomic<bool> busy_{false};
+  std::mutex m_;
+  std::condition_variable wake_, done_;
+  std::vector<std::thread> workers_;
+  const std::function<void(std::size_t)>* job_ = nullptr;
+  std::size_t blocks_ = 0, pending_ = 0;
+  std::uint64_t generation_ = 0;
+  bool stop_ = false;
+};
+
+worker_pool& pool() {
+  static worker_pool p;
+  return p;
 }
 
 }  // namespace
@@ -57,11 +136,13 @@ void parallel_for(std::size_t n, unsigned threads, const std::function<void(std:
       errors[t] = std::current_exception();
     }
   };
-  std::vector<std::thread> pool;
-  pool.reserve(t_count - 1);
-  for (std::size_t t = 1; t < t_count; ++t) pool.emplace_back(run_block, t);
-  run_block(0);
-  for (auto& th : pool) th.join();
+  if (!pool().run(t_count, run_block)) {
+    std::vector<std::thread> threads_here;
+    threads_here.reserve(t_count - 1);
+    for (std::size_t t = 1; t < t_count; ++t) threads_here.emplace_back(run_block, t);
+    run_block(0);
+    for (auto& th : threads_here) th.join();
+  }
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
 }
