@@ -8,3 +8,7 @@ add_executable(edwards_bench edwards_bench.cpp)
 target_link_libraries(edwards_bench PRIVATE edwards_bench_support CLI11::CLI11 edwards_warnings)
 target_compile_definitions(edwards_bench PRIVATE EDWARDS_BENCH_DECKS="${CMAKE_CURRENT_SOURCE_DIR}/lammps")
 set_target_properties(edwards_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_executable(parallel_overhead parallel_overhead.cpp)
+target_link_libraries(parallel_overhead PRIVATE edwards::core edwards_warnings)
+set_target_properties(parallel_overhead PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
