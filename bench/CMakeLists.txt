@@ -1,7 +1,7 @@
 # edwards_bench: speed against LAMMPS on the same packing (not a test; run bench/run.sh).
 add_library(edwards_bench_support STATIC edwards_run.cpp lammps_run.cpp packing_cache.cpp)
 target_include_directories(edwards_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(edwards_bench_support PUBLIC edwards::protocols edwards::dynamics fmt::fmt
+target_link_libraries(edwards_bench_support PUBLIC edwards::protocols edwards::dynamics edwards::ensembles fmt::fmt
   edwards::io PRIVATE edwards_warnings)
 
 add_executable(edwards_bench edwards_bench.cpp)

@@ -151,6 +151,9 @@ int main(int argc, char** argv) {
   std::vector<std::pair<int, bench::phase_profile>> profiles;
   std::string thread_notes = "\n### Threads (edwards, same run)\n\n| grains | threads | steps/s | speed-up | same result |\n"
                              "| ---: | ---: | ---: | ---: | --- |\n";
+  std::string aux_notes =
+      "\n### Auxiliary-model step against the sheared step (one thread, ms per step, same grains)\n\n"
+      "| grains | sheared step | auxiliary step (E, E_block, exact gradient, BAOAB) | ratio |\n| ---: | ---: | ---: | ---: |\n";
   std::string notes = fmt::format("\nmu = {}, shear rate {}, dt = {}, edwards skin {}, grains {}, best of {} interleaved repeats; "
                                   "spread = worst/best - 1 (wall clock). CPU-time ratios use LAMMPS' \"% CPU use\" and this process' CPU "
                                   "clock, which a busy machine disturbs less. The edwards/this columns compare edwards on {} thread(s) "
@@ -233,6 +236,12 @@ int main(int argc, char** argv) {
                                       threads[t] * best[0] / sec);
         }
     profiles.emplace_back(sizes[k], last[0].per_step);
+    // The auxiliary model's step against the sheared one, per grain (same packing, one thread).
+    {
+      const double aux = bench::auxiliary_seconds_per_step(pk, cfg.skin, steps[k]);
+      const double sheared = best[0] / static_cast<double>(steps[k]);
+      aux_notes += fmt::format("| {} | {:.3f} | {:.3f} | {:.2f} |\n", sizes[k], 1e3 * sheared, 1e3 * aux, aux / sheared);
+    }
     notes += fmt::format("N = {} ({}): phi {:.4f}, pressure {:.3e}; edwards: {:.2f} contacts and {:.2f} listed pairs per grain "
                          "at the end, {} list builds, {} blocks in the pair loop.\n",
                          sizes[k],
@@ -274,7 +283,7 @@ int main(int argc, char** argv) {
             "histories, block buffers), divided by N; meaningful from 10^5 grains (below, the allocator reuses "
             "freed memory).\n";
   }
-  const std::string md = markdown(rows) + notes + thread_notes + profile_table(profiles) + scan;
+  const std::string md = markdown(rows) + notes + thread_notes + profile_table(profiles) + aux_notes + scan;
   fmt::print("{}", md);
   std::ofstream(out + ".md") << md;
   std::ofstream(out + ".csv") << csv(rows);

@@ -9,6 +9,7 @@
 
 #include "edwards/contact/contact_parameters.hpp"
 #include "edwards/dynamics/dem_dynamics.hpp"
+#include "edwards/ensembles/auxiliary_langevin.hpp"
 #include "edwards/forces/pair_force_field.hpp"
 #include "edwards/io/trajectory_writer.hpp"
 #include "edwards/observables/coordination.hpp"
@@ -124,6 +125,15 @@ edwards_timing run_edwards(const packing& pk, const shear_config& c, long steps,
     if (!profile_dir.empty()) profile_extras(md, profile_dir, out.per_step);
     return out;
   });
+}
+
+double auxiliary_seconds_per_step(const packing& pk, double skin, long steps) {
+  auxiliary_langevin_parameters p;
+  p.dt_safety = 0.0;  // the cost of one step at the requested dt; no clamp
+  auxiliary_langevin md(pk.state, lees_edwards_box(pk.box.length()), auxiliary_field::from_material(1.0, 0.2, skin), p);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long k = 0; k < steps; ++k) md.step();
+  return seconds_since(t0) / static_cast<double>(std::max(1L, steps));
 }
 
 }  // namespace edwards::bench

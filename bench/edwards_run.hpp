@@ -39,6 +39,10 @@ struct edwards_timing {
 edwards_timing run_edwards(const packing& pk, const shear_config& c, long steps, unsigned threads,
                            const std::string& profile_dir = "");
 
+// Wall seconds per step of the auxiliary model's sampler (E, E_block and its exact gradient,
+// BAOAB, frictionless Hertz with the decks' G = 1, nu = 0.2) on the packing at rest, one thread.
+double auxiliary_seconds_per_step(const packing& pk, double skin, long steps);
+
 // Resident set size of this process now (bytes; /proc/self/statm).
 double resident_bytes();
 
