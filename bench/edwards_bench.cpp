@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <vector>
@@ -82,6 +83,25 @@ double independent_runs_seconds(const packing& pk, const shear_config& cfg, long
     best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   return best;
+}
+
+// Cores this process actually receives with T busy threads (pure arithmetic, ~0.3 s of CPU each):
+// its CPU time over the wall time. On a shared machine below T means a thread speed-up cannot
+// show, whatever the code does.
+double cores_received(unsigned threads) {
+  timespec c0{}, c1{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<double> sink(threads * 8, 0.0);
+  parallel_for(threads, threads, [&](std::size_t t) {
+    double x = 0.0;
+    for (long k = 0; k < 300000000L; ++k) x += 1e-9;
+    sink[8 * t] = x;
+  });
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = static_cast<double>(c1.tv_sec - c0.tv_sec) + 1e-9 * static_cast<double>(c1.tv_nsec - c0.tv_nsec);
+  return sink[0] > 0.0 ? cpu / wall : 0.0;
 }
 
 }  // namespace
@@ -283,6 +303,11 @@ int main(int argc, char** argv) {
             "histories, block buffers), divided by N; meaningful from 10^5 grains (below, the allocator reuses "
             "freed memory).\n";
   }
+  const unsigned most = *std::max_element(threads.begin(), threads.end());
+  if (most > 1)
+    thread_notes += fmt::format("\nCores received by {} busy threads of pure arithmetic at the end of the run: {:.2f} "
+                                "(CPU time / wall time; below {} the machine is shared and no speed-up can show).\n",
+                                most, cores_received(most), most);
   const std::string md = markdown(rows) + notes + thread_notes + profile_table(profiles) + aux_notes + scan;
   fmt::print("{}", md);
   std::ofstream(out + ".md") << md;
