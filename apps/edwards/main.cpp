@@ -73,7 +73,8 @@ int main(int argc, char** argv) {
   app.fallthrough();
   unsigned threads = 0;
   app.add_option("--threads", threads,
-                 "threads for independent work (replicas, origins); results do not depend on it "
+                 "threads for independent work (replicas, trajectories) and the contact loop of shear and fdt; "
+                 "results do not depend on it "
                  "(default: EDWARDS_THREADS, else all cores)")
       ->check(CLI::Range(1u, 1024u));
 
