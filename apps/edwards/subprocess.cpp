@@ -5,9 +5,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
+#include <string>
+
+#include "edwards/core/parallel.hpp"
 
 extern char** environ;
 
@@ -44,6 +48,14 @@ int wait(child& c) {
 
 std::vector<int> run_all(std::vector<child>& children, int parallel) {
   std::vector<int> codes(children.size(), 0);
+  // Children running side by side share this process's threads: each gets its part (at least
+  // one), unless its arguments name a count. Results do not depend on it (docs/reliability.md);
+  // without it every child would take all cores and the machine would be oversubscribed.
+  const auto side_by_side = static_cast<unsigned>(std::clamp<std::size_t>(children.size(), 1, std::max(1, parallel)));
+  const unsigned share = std::max(1u, thread_count() / side_by_side);
+  for (auto& c : children)
+    if (std::find(c.args.begin(), c.args.end(), "--threads") == c.args.end())
+      c.args.insert(c.args.begin(), {"--threads", std::to_string(share)});
   std::size_t next = 0;
   std::vector<std::size_t> running;
   while (next < children.size() || !running.empty()) {
