@@ -50,7 +50,8 @@ TEST_CASE("a tiny rate sweep writes every point to the table and the summary") {
   const auto dir = fs::path(SWEEP_WORK_DIR) / "rate";
   fs::remove_all(dir);
   // Rates 10 and 20 times the paper's, so the short windows take few steps; twin runs, one force.
-  const auto r = run_edwards(fmt::format("sweep --parameter rate --values 1e-3 2e-3 --grains 64 --origins 3 "
+  // Two threads for two points at a time: each child gets one (run_all's share).
+  const auto r = run_edwards(fmt::format("--threads 2 sweep --parameter rate --values 1e-3 2e-3 --grains 64 --origins 3 "
                                      "--window-strain 0.02 --transient-strain 0.01 --lags 10 -f 1e-4 --twin "
                                      "-j 2 -d '{}' --no-figures",
                                      dir.string()),
@@ -125,6 +126,7 @@ TEST_CASE("a tiny rate sweep writes every point to the table and the summary") {
     CHECK(row["species_ratio"]["value"].get<double>() == edwards::io::read_dataset(h5, "/sweep/species_ratio")(p));
     const auto point = nlohmann::json::parse(read_text(row["summary"].get<std::string>()));
     CHECK(point["subcommand"] == "fdt");
+    CHECK(point["command_line"].get<std::string>().find("--threads 1 fdt") != std::string::npos);
     CHECK(point["t_dyn"]["large"]["value"] == row["T_dyn_large"]["value"]);
   }
 }
