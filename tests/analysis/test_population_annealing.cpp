@@ -291,6 +291,12 @@ TEST_CASE("fluctuation check: 1 on equilibrium data, fails on a run that lags be
   for (const auto& c : check_fluctuations(lagging)) inconsistent += c.consistent ? 0 : 1;
   CHECK(inconsistent >= 2);
   CHECK_THROWS_AS((void)check_fluctuations(std::vector<energy_level>{eq[0]}), std::invalid_argument);
+  // No variance anywhere (one family of identical copies): no verdict, and no exception.
+  const std::vector<energy_level> frozen = {{0.1, {1.0, 0.0}, {0.0, 0.0}}, {1.0, {1.0, 0.0}, {0.0, 0.0}}};
+  for (const auto& c : check_fluctuations(frozen)) {
+    CHECK(std::isnan(c.ratio.value));
+    CHECK_FALSE(c.consistent);
+  }
 }
 
 TEST_CASE("crossing of a monotonic curve, by interpolation in ln T") {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <fmt/core.h>
@@ -54,6 +55,16 @@ std::vector<fluctuation_check> check_fluctuations(std::span<const energy_level> 
       pred.error = std::hypot(pred.error, part.error);
     }
     c.predicted_change = pred;
+    // No fluctuations at all (every sample the same E, e.g. one family of identical copies): the
+    // check has nothing to compare with, so it says so (NaN, not consistent) instead of throwing
+    // away the run's results.
+    if (c.predicted_change.value == 0.0) {
+      c.ratio = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+      c.z = std::numeric_limits<double>::quiet_NaN();
+      c.consistent = false;
+      out.push_back(c);
+      continue;
+    }
     c.ratio = ratio(c.measured_change, c.predicted_change);
     c.z = c.ratio.error > 0.0 ? (c.ratio.value - 1.0) / c.ratio.error : 0.0;
     c.consistent = std::isfinite(c.ratio.value) && std::abs(c.z) <= k_sigma;

@@ -38,6 +38,7 @@ struct fluctuation_check {
 };
 
 // Needs >= 2 levels with distinct positive temperatures; throws std::invalid_argument otherwise.
+// Where the predicted change is 0 (no variance at all) the ratio and z are NaN, not consistent.
 [[nodiscard]] std::vector<fluctuation_check> check_fluctuations(std::span<const energy_level> levels,
                                                                double k_sigma = 2.0);
 
