@@ -8,18 +8,14 @@
 #include <spdlog/spdlog.h>
 
 #include "edwards/io/snapshot.hpp"
-#include "edwards/observables/coordination.hpp"
-#include "edwards/observables/energy.hpp"
-#include "edwards/observables/kinetic_temperature.hpp"
 #include "edwards/observables/observable_set.hpp"
-#include "edwards/observables/pressure_tensor.hpp"
-#include "edwards/observables/velocity_profile.hpp"
 #include "edwards/protocols/numerical_health.hpp"
 #include "edwards/protocols/parameters.hpp"
 #include "edwards/protocols/run_control.hpp"
 #include "edwards/protocols/run_output.hpp"
-#include "edwards/protocols/series_tools.hpp"
+#include "edwards/protocols/shear.hpp"
 #include "edwards/protocols/sheared_system.hpp"
+#include "edwards/protocols/summary.hpp"
 #ifdef EDWARDS_HAVE_LAMMPS
 #include "edwards/lammps/lammps_dynamics.hpp"
 #endif
@@ -84,12 +80,7 @@ int shear_with_lammps(const std::string& input, const shear_parameters& p, const
   meta.set("sample_every", static_cast<std::int64_t>(every)).set("strain_start", start.box.strain());
   meta.set("backend", std::string("lammps")).set("mpi_ranks", static_cast<std::int64_t>(d.ranks()));
 
-  observable_set obs;
-  obs.add(energy{});
-  obs.add(pressure_tensor{});
-  obs.add(kinetic_temperature{});
-  obs.add(coordination{});
-  obs.add(velocity_profile{p.profile_bins});
+  observable_set obs = make_shear_observables(p);
   health_monitor health(p.health, d.totals().energy, "shear");
   std::optional<run_output> out;  // rank 0 only
   if (root) out.emplace(p.output, meta);
@@ -116,39 +107,19 @@ int shear_with_lammps(const std::string& input, const shear_parameters& p, const
   }
   if (out && !out->has_frame_at(d.step_count())) out->append(d.state(), d.box(), d.step_count(), d.time());
 
-  // The summary as run_shear computes it.
+  // The summary as run_shear computes it (shear.hpp).
   const auto results = obs.result();
   shear_summary sum;
   sum.steps = steps;
   sum.dt = dt;
   sum.strain = d.box().strain() - start.box.strain();
-  const auto& pt = find_series(results, "pressure_tensor");
-  std::tie(sum.pressure, sum.pressure_sd) = column_mean(pt, column_index(pt, "pressure"), p.transient_fraction);
-  sum.shear_stress = -column_mean(pt, column_index(pt, "yz"), p.transient_fraction).first;
-  sum.stress_ratio = sum.pressure > 0.0 ? sum.shear_stress / sum.pressure : 0.0;
-  const auto& en = find_series(results, "energy");
-  std::tie(sum.energy, sum.energy_sd) = column_mean(en, column_index(en, "E"), p.transient_fraction);
-  sum.coordination = column_mean(find_series(results, "coordination"), 0, p.transient_fraction).first;
-  const auto& tk = find_series(results, "kinetic_temperature_x");
-  for (std::size_t k = 0; k < tk.columns.size(); ++k)
-    sum.kinetic_temperature_x.push_back(
-        {tk.columns[k], column_mean(tk, static_cast<Eigen::Index>(k), p.transient_fraction).first});
-  if (const auto* vp = obs.find<velocity_profile>()) {
-    const auto fit = vp->fit();
-    sum.profile_shear_rate = fit.slope;
-    sum.profile_rms_deviation = p.shear_rate > 0.0 ? fit.rms_deviation / (p.shear_rate * d.box().length()) : 0.0;
-  }
+  summarise_shear(sum, results, obs, p, d.box().length());
   sum.steps_per_second = static_cast<double>(steps) / std::max(1e-9, control.elapsed_seconds());
   if (out) {
-    for (const auto& series : results) out->writer().write_series(series);
-    auto& w = out->writer();
-    w.set_attribute("/results", "pressure", sum.pressure);
-    w.set_attribute("/results", "shear_stress", sum.shear_stress);
-    w.set_attribute("/results", "energy_mean", sum.energy);
-    w.set_attribute("/results", "energy_sd", sum.energy_sd);
-    w.set_attribute("/results", "coordination", sum.coordination);
-    w.set_attribute("/results", "steps_per_second", sum.steps_per_second);
+    write_shear_series(out->writer(), obs);
+    write_shear_results(out->writer(), sum);
     out->finish();
+    write_shear_summary(summary_path(p.output), sum, p, meta);
     fmt::print("{}", format_summary(sum));
     fmt::print("  backend         LAMMPS on {} MPI rank{}\n", d.ranks(), d.ranks() == 1 ? "" : "s");
     fmt::print("  output          {}\n", p.output);

@@ -49,8 +49,6 @@ std::uint64_t shear_steps(const shear_parameters& p, double dt) {
   return static_cast<std::uint64_t>(n);
 }
 
-namespace {
-
 // summary.json: the averages after the transient, as in /results (docs/reference/summary.md).
 void write_shear_summary(const std::string& path, const shear_summary& s, const shear_parameters& p,
                          const io::run_metadata& meta) {
@@ -70,6 +68,8 @@ void write_shear_summary(const std::string& path, const shear_summary& s, const 
   w.write(path);
 }
 
+namespace {
+
 // The parameters that shape the run (a restart must repeat them).
 restart_parameters restart_key(const shear_parameters& p) {
   restart_parameters r;
@@ -86,7 +86,9 @@ restart_parameters restart_key(const shear_parameters& p) {
   return r;
 }
 
-observable_set make_observables(const shear_parameters& p) {
+}  // namespace
+
+observable_set make_shear_observables(const shear_parameters& p) {
   observable_set obs;
   obs.add(energy{});
   obs.add(pressure_tensor{});
@@ -95,6 +97,61 @@ observable_set make_observables(const shear_parameters& p) {
   obs.add(velocity_profile{p.profile_bins});
   return obs;
 }
+
+void summarise_shear(shear_summary& sum, const std::vector<series>& results, const observable_set& obs,
+                     const shear_parameters& p, double box_length) {
+  const double skip = p.transient_fraction;
+  const auto& pt = find_series(results, "pressure_tensor");
+  std::tie(sum.pressure, sum.pressure_sd) = column_mean(pt, column_index(pt, "pressure"), skip);
+  sum.pressure_error = batch_mean_error(pt, column_index(pt, "pressure"), skip);
+  sum.shear_stress = -column_mean(pt, column_index(pt, "yz"), skip).first;
+  sum.shear_stress_error = batch_mean_error(pt, column_index(pt, "yz"), skip);
+  sum.stress_ratio = sum.pressure > 0.0 ? sum.shear_stress / sum.pressure : 0.0;
+  const auto& en = find_series(results, "energy");
+  std::tie(sum.energy, sum.energy_sd) = column_mean(en, column_index(en, "E"), skip);
+  sum.energy_error = batch_mean_error(en, column_index(en, "E"), skip);
+  const auto& co = find_series(results, "coordination");
+  sum.coordination = column_mean(co, 0, skip).first;
+  sum.coordination_error = batch_mean_error(co, 0, skip);
+  const auto& tk = find_series(results, "kinetic_temperature_x");
+  sum.kinetic_temperature_x.clear();
+  for (std::size_t k = 0; k < tk.columns.size(); ++k) {
+    const auto c = static_cast<Eigen::Index>(k);
+    sum.kinetic_temperature_x.push_back({tk.columns[k], column_mean(tk, c, skip).first, batch_mean_error(tk, c, skip)});
+  }
+  if (const auto* vp = obs.find<velocity_profile>()) {
+    const auto fit = vp->fit();
+    sum.profile_shear_rate = fit.slope;
+    sum.profile_rms_deviation = p.shear_rate > 0.0 ? fit.rms_deviation / (p.shear_rate * box_length) : 0.0;
+  }
+}
+
+void write_shear_series(io::trajectory_writer& w, const observable_set& obs) {
+  // The velocity profile is a function of z over the whole run, not a time series: a result.
+  for (std::size_t k = 0; k < obs.size(); ++k)
+    for (const auto& s : obs[k].result()) {
+      if (obs[k].get_if<velocity_profile>()) w.write_result_series(s);
+      else w.write_series(s);
+    }
+}
+
+void write_shear_results(io::trajectory_writer& w, const shear_summary& sum) {
+  w.set_attribute("/results", "pressure", sum.pressure);
+  w.set_attribute("/results", "shear_stress", sum.shear_stress);
+  w.set_attribute("/results", "energy_mean", sum.energy);
+  w.set_attribute("/results", "energy_sd", sum.energy_sd);
+  w.set_attribute("/results", "coordination", sum.coordination);
+  w.set_attribute("/results", "pressure_error", sum.pressure_error);
+  w.set_attribute("/results", "energy_mean_error", sum.energy_error);
+  w.set_attribute("/results", "coordination_error", sum.coordination_error);
+  w.set_attribute("/results", "interrupted", static_cast<std::int64_t>(sum.interrupted));
+  for (const auto& k : sum.kinetic_temperature_x) {
+    w.set_attribute("/results/kinetic/" + k.species, "T_kin_x", k.value);
+    w.set_attribute("/results/kinetic/" + k.species, "T_kin_x_error", k.error);
+  }
+}
+
+namespace {
 
 // Where the run starts and ends: fixed at the start, carried by the checkpoint.
 struct shear_plan {
@@ -131,14 +188,7 @@ shear_summary shear_loop(sheared_dynamics<Law>& md, observable_set& obs, run_out
   copt.label = "shear";
   run_control control(copt, md.step_count(), plan.last);
 
-  // The velocity profile is a function of z over the whole run, not a time series: a result.
-  auto write_series = [&] {
-    for (std::size_t k = 0; k < obs.size(); ++k)
-      for (const auto& s : obs[k].result()) {
-        if (obs[k].get_if<velocity_profile>()) out.writer().write_result_series(s);
-        else out.writer().write_series(s);
-      }
-  };
+  auto write_series = [&] { write_shear_series(out.writer(), obs); };
   // Output first, then the checkpoint: the published output then holds all the checkpoint's frames.
   auto checkpoint_now = [&] {
     health.full_check(md.state(), md.box(), md.totals(), md.step_count());
@@ -188,44 +238,9 @@ shear_summary shear_loop(sheared_dynamics<Law>& md, observable_set& obs, run_out
   sum.steps = md.step_count() - plan.first;
   sum.dt = plan.dt;
   sum.strain = md.box().strain() - plan.start_strain;
-  const double skip = p.transient_fraction;
-  const auto& pt = find_series(results, "pressure_tensor");
-  std::tie(sum.pressure, sum.pressure_sd) = column_mean(pt, column_index(pt, "pressure"), skip);
-  sum.pressure_error = batch_mean_error(pt, column_index(pt, "pressure"), skip);
-  sum.shear_stress = -column_mean(pt, column_index(pt, "yz"), skip).first;
-  sum.shear_stress_error = batch_mean_error(pt, column_index(pt, "yz"), skip);
-  sum.stress_ratio = sum.pressure > 0.0 ? sum.shear_stress / sum.pressure : 0.0;
-  const auto& en = find_series(results, "energy");
-  std::tie(sum.energy, sum.energy_sd) = column_mean(en, column_index(en, "E"), skip);
-  sum.energy_error = batch_mean_error(en, column_index(en, "E"), skip);
-  const auto& co = find_series(results, "coordination");
-  sum.coordination = column_mean(co, 0, skip).first;
-  sum.coordination_error = batch_mean_error(co, 0, skip);
-  const auto& tk = find_series(results, "kinetic_temperature_x");
-  for (std::size_t k = 0; k < tk.columns.size(); ++k) {
-    const auto c = static_cast<Eigen::Index>(k);
-    sum.kinetic_temperature_x.push_back({tk.columns[k], column_mean(tk, c, skip).first, batch_mean_error(tk, c, skip)});
-  }
-  if (const auto* vp = obs.find<velocity_profile>()) {
-    const auto fit = vp->fit();
-    sum.profile_shear_rate = fit.slope;
-    sum.profile_rms_deviation = p.shear_rate > 0.0 ? fit.rms_deviation / (p.shear_rate * md.box().length()) : 0.0;
-  }
+  summarise_shear(sum, results, obs, p, md.box().length());
   sum.steps_per_second = static_cast<double>(md.step_count() - first_step) / std::max(1e-9, control.elapsed_seconds());
-  auto& w = out.writer();
-  w.set_attribute("/results", "pressure", sum.pressure);
-  w.set_attribute("/results", "shear_stress", sum.shear_stress);
-  w.set_attribute("/results", "energy_mean", sum.energy);
-  w.set_attribute("/results", "energy_sd", sum.energy_sd);
-  w.set_attribute("/results", "coordination", sum.coordination);
-  w.set_attribute("/results", "pressure_error", sum.pressure_error);
-  w.set_attribute("/results", "energy_mean_error", sum.energy_error);
-  w.set_attribute("/results", "coordination_error", sum.coordination_error);
-  w.set_attribute("/results", "interrupted", static_cast<std::int64_t>(sum.interrupted));
-  for (const auto& k : sum.kinetic_temperature_x) {
-    w.set_attribute("/results/kinetic/" + k.species, "T_kin_x", k.value);
-    w.set_attribute("/results/kinetic/" + k.species, "T_kin_x_error", k.error);
-  }
+  write_shear_results(out.writer(), sum);
   out.finish();
   write_shear_summary(summary_path(p.output), sum, p, meta);
   return sum;
@@ -261,7 +276,7 @@ shear_summary run_shear(const io::loaded_packing& start, const shear_parameters&
       md.compute_forces();
     }
     plan.energy_scale = md.totals().energy;
-    auto obs = make_observables(p);
+    auto obs = make_shear_observables(p);
     run_output out(p.output, meta);
     out.append(md.state(), md.box(), md.step_count(), md.time());
     obs.sample(observe(md));
@@ -278,7 +293,7 @@ shear_summary resume_shear(const std::string& checkpoint, const shear_parameters
   const auto restarted = restart_output_of(c, a, checkpoint, p.output, meta.command_line);
   return with_contact_law(p.contact, [&](auto law) {
     auto md = restore_dynamics(c, law);
-    auto obs = make_observables(p);
+    auto obs = make_shear_observables(p);
     obs.restore(a, "obs");
     run_output out(p.output, restarted.meta, restarted.frames, restarted.source);
     spdlog::info("shear: restarting from {} at step {} of {}", checkpoint, md.step_count(), plan.last);

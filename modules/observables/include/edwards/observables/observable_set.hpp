@@ -83,6 +83,12 @@ class observable_set {
       if (auto* p = o.get_if<O>()) return p;
     return nullptr;
   }
+  template <class O>
+  [[nodiscard]] const O* find() const {
+    for (const auto& o : items_)
+      if (const auto* p = o.get_if<O>()) return p;
+    return nullptr;
+  }
 
  private:
   std::vector<any_observable> items_;

@@ -6,6 +6,8 @@
 #include "edwards/contact/contact_parameters.hpp"
 #include "edwards/io/run_metadata.hpp"
 #include "edwards/io/snapshot.hpp"
+#include "edwards/io/trajectory_writer.hpp"
+#include "edwards/observables/observable_set.hpp"
 #include "edwards/protocols/numerical_health.hpp"
 #include "edwards/protocols/run_control.hpp"
 
@@ -71,5 +73,18 @@ shear_summary run_shear(const io::loaded_packing& start, const shear_parameters&
 // invocation's; the output keeps the original run's metadata and records the restart.
 shear_summary resume_shear(const std::string& checkpoint, const shear_parameters& p, io::run_metadata meta);
 std::string format_summary(const shear_summary& s);
+
+// The pieces of a shear run that do not depend on the dynamics, shared by run_shear and the
+// LAMMPS backend's shear (apps/edwards/shear_lammps.cpp): the observables sampled, the averages
+// after the transient from their results (steps, dt, strain, steps_per_second and interrupted
+// are the caller's), and /results with summary.json beside the output.
+observable_set make_shear_observables(const shear_parameters& p);
+void summarise_shear(shear_summary& sum, const std::vector<series>& results, const observable_set& obs,
+                     const shear_parameters& p, double box_length);
+// The observables' series: time series under /observables, the velocity profile under /results/series.
+void write_shear_series(io::trajectory_writer& w, const observable_set& obs);
+void write_shear_results(io::trajectory_writer& w, const shear_summary& sum);
+void write_shear_summary(const std::string& path, const shear_summary& s, const shear_parameters& p,
+                         const io::run_metadata& meta);
 
 }  // namespace edwards
