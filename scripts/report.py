@@ -119,7 +119,8 @@ def fdt_rows(s, label, paper):
                      f"{num(value(s['energy_shear_paper_units']))}",
                      PAPER["E_shear"] + " (paper units)" if label == "frictionless" else "(given for frictionless grains only)"))
         p = s["pressure_during_shear_mpa"]
-        rows.append((f"{label}: pressure during shear (MPa)", fix(value(p), 2), fix(value(p, "error"), 2), ""))
+        rows.append((f"{label}: pressure during shear (MPa)", fix(value(p), 2), fix(value(p, "error"), 2),
+                     "about 10 MPa (within a factor 2)"))
     return rows
 
 
@@ -203,7 +204,7 @@ def parameters(s):
     return ", ".join(f"{k} = {v}" for k, v in s.get("parameters", {}).items() if k != "species")
 
 
-STAGES = [("packing", "packing.h5"), ("fdt_frictionless", "fdt_frictionless.h5"), ("fdt_frictional", "fdt_frictional.h5"),
+STAGES = [("packing", "packing.h5"), ("packing_frictional", "packing_frictional.h5"), ("fdt_frictionless", "fdt_frictionless.h5"), ("fdt_frictional", "fdt_frictional.h5"),
           ("anneal", "anneal.h5"), ("population", "population.h5")]
 
 
@@ -216,6 +217,18 @@ def main(out):
         rows.append(("packing: pressure (MPa, glass)", f"{pk['pressure_mpa']:.2f}", "", PAPER["pressure"]))
         rows.append(("packing: coordination z / without rattlers",
                      f"{pk['coordination']:.2f} / {pk['coordination_no_rattlers']:.2f}", "", PAPER["z"]))
+    fpk = stage(summary, "packing_frictional")
+    if fpk:
+        rows.append(("frictional packing (mu = 0.3, compressed with friction): volume fraction",
+                     f"{fpk['volume_fraction']:.4f}", "", ""))
+        rows.append(("frictional packing: pressure at rest after the sheared servo (MPa)", f"{fpk['pressure_mpa']:.2f}",
+                     "", ""))
+        if "sheared_pressure_mpa" in fpk:
+            sp = fpk["sheared_pressure_mpa"]
+            rows.append(("frictional packing: pressure under shear at the volume kept (MPa)", f"{sp['value']:.2f}",
+                         f"{sp['error']:.2f}", PAPER["pressure"]))
+        rows.append(("frictional packing: coordination z / without rattlers (fewer than 2 contacts)",
+                     f"{fpk['coordination']:.2f} / {fpk['coordination_no_rattlers']:.2f}", "", ""))
     rows += fdt_rows(stage(summary, "fdt_frictionless"), "frictionless", PAPER["T_dyn_frictionless"])
     rows += fdt_rows(stage(summary, "fdt_frictional"), "frictional (mu = 0.3)", PAPER["T_dyn_frictional"])
     rows += anneal_rows(stage(summary, "anneal"))

@@ -24,6 +24,15 @@ const edwards::cli::registrar pack{{"pack", 10, [](CLI::App& app) -> std::functi
       ->capture_default_str();
   sub->add_option("--fraction", opt->p.target_fraction, "target volume fraction instead of pressure (0: off)")
       ->capture_default_str();
+  sub->add_option("--friction,--mu", opt->p.contact.friction,
+                  "Coulomb friction mu during the compression (0: frictionless; > 0: a frictional packing)")
+      ->capture_default_str();
+  sub->add_option("--shear-servo-strain", opt->p.shear_servo_strain,
+                  "then shear this strain with the pressure servo on and keep the mean volume: the target pressure "
+                  "holds during constant-volume shear (0: off)")
+      ->capture_default_str();
+  sub->add_option("--shear-servo-rate", opt->p.shear_servo_rate, "shear rate of the sheared servo")
+      ->capture_default_str();
   sub->add_option("--seed", opt->p.seed, "random seed")->capture_default_str();
   sub->add_option("--dt", opt->p.dt, "time step (0: t_c/50 at the target pressure)")->capture_default_str();
   sub->add_option("--max-steps", opt->p.max_steps, "give up after this many steps")->capture_default_str();
@@ -40,6 +49,9 @@ const edwards::cli::registrar pack{{"pack", 10, [](CLI::App& app) -> std::functi
                result.state.size(), r.fraction, r.pressure, opt->p.target_pressure, r.coordination,
                r.coordination_no_rattlers, r.rattlers, r.max_overlap, r.steps, r.dt,
                r.converged ? "converged" : "NOT converged");
+    if (r.servo_strain > 0.0)
+      fmt::print("sheared servo: {:.3g} strain; at the volume kept, pressure under shear {:.4e} +- {:.2e}\n",
+                 r.servo_strain, r.sheared_pressure, r.sheared_pressure_error);
     auto meta = edwards::io::run_metadata::from_command_line(edwards::cli::command_line().argc,
                                                             edwards::cli::command_line().argv, "pack");
     meta.seed = opt->p.seed;

@@ -90,6 +90,9 @@ const edwards::cli::registrar population{{"population", 45, [](CLI::App& app) ->
   sub->add_option("--dt", p.dt, "sampler time step (clamped by the curvature bound)")->capture_default_str();
   sub->add_option("--gamma", p.gamma, "Langevin friction per unit mass")->capture_default_str();
   sub->add_option("--quench-gamma", p.quench_gamma, "friction during the quench (0: --gamma)")->capture_default_str();
+  sub->add_option("--minimize-steps", p.minimize_steps,
+                  "after the quench, FIRE to the nearest minimum of E for at most this many steps (0: off)")
+      ->capture_default_str();
   sub->add_option("--dt-safety", p.dt_safety, "step <= dt_safety / sqrt(curvature bound); 0: no clamp")
       ->capture_default_str();
   sub->add_option("--seed", p.seed, "seed of the replicas' noise, random starts and resampling")->capture_default_str();

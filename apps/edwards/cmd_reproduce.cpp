@@ -40,6 +40,7 @@ struct stage_plan {
   fdt_stage frictionless, frictional;
   std::string anneal_scale;
   std::vector<std::string> population;  // options of the population stage
+  double frictional_servo_strain = 2.0;   // strain of the frictional packing's sheared servo
 };
 
 // Forces (reduced units, R_u = R1). The paper's 1.7e-5 and 2.6e-5 are in its own units, which
@@ -50,7 +51,10 @@ struct stage_plan {
 // 4 trajectories x 8 origins of 0.3 strain (~1.5 M steps, ~50-60 s on 2 cores). Full: three
 // forces, 8 trajectories x 16 origins of 0.5 strain (~17 M steps). The frictional stage runs
 // beside it: 20 origins of one strain (3.9 M frictional steps; with 30 it took 14 min and held
-// the fdt part of the full run beyond 12 minutes on 2 cores).
+// the fdt part of the full run beyond 12 minutes on 2 cores), on the frictional packing (10 MPa
+// during shear), at 2e-4 and 1e-4: they agree (12 origins: 1.34e-4 +- 0.39e-4 and 1.44e-4 +-
+// 0.66e-4, large grains), while 6e-4 (chosen for the 140 MPa packing of before) gave twice that,
+// out of linear response.
 stage_plan plan(bool quick) {
   // Population: R >= 64 in the full run (issue 10), lengths sized for about 12 minutes of 2 cores;
   // quick: a smoke run of the whole pipeline (8 replicas, every stage a few levels).
@@ -61,8 +65,8 @@ stage_plan plan(bool quick) {
       "--a-to-b-steps", "50000", "--hold-b-steps", "2000", "--path-steps", "10000", "--t-aux-ramp-steps", "20000",
       "--hold-end-steps", "2000", "--quench-steps", "5000", "--curve-points", "6"};
   if (quick)
-    return {{8, 50, 4, 0.3, 1.0, {"1e-4"}}, {6, 50, 1, 0.3, 0.2, {"6e-4", "6e-5"}}, "0.15", population_quick};
-  return {{16, 100, 8, 0.5, 1.0, {"1e-4", "5e-5", "7.6e-5"}}, {20, 100, 1, 1.0, 1.0, {"6e-4", "6e-5"}}, "1",
+    return {{8, 50, 4, 0.3, 1.0, {"1e-4"}}, {6, 50, 1, 0.3, 0.2, {"2e-4", "1e-4"}}, "0.15", population_quick};
+  return {{16, 100, 8, 0.5, 1.0, {"1e-4", "5e-5", "7.6e-5"}}, {20, 100, 1, 1.0, 1.0, {"2e-4", "1e-4"}}, "1",
           population_full};
 }
 
@@ -88,24 +92,38 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     const auto total0 = std::chrono::steady_clock::now();
     std::vector<std::pair<std::string, double>> timings;
 
-    // 1. Packing, in-process.
+    // 1. Packings, in-process: frictionless for the frictionless shear and the Edwards stages, and
+    // frictional (mu = 0.3) for the frictional shear, compressed with friction on and its volume
+    // found by the sheared servo so that its pressure *during* shear is the target (at the
+    // frictionless packing's volume a frictional shear holds 140 MPa; a frictional packing
+    // prepared at rest at 10 MPa falls to 0.08 MPa once sheared: docs/tutorial.md, "Friction").
     auto t0 = std::chrono::steady_clock::now();
+    const auto make_packing = [&](const std::string& file, const edwards::packing_parameters& pp) {
+      const auto pk = edwards::prepare_packing(pp);
+      auto meta = edwards::io::run_metadata::from_command_line(edwards::cli::command_line().argc,
+                                                              edwards::cli::command_line().argv, "pack");
+      meta.seed = opt->seed;
+      edwards::record_packing(meta, pp, pk.report);
+      edwards::io::write_snapshot(at(file), pk.state, pk.box, 0, 0.0, meta);
+      edwards::write_packing_summary(at(file), pk.report, meta);
+      if (!pk.report.converged)
+        throw std::runtime_error(fmt::format("stage packing: {} did not converge in {} steps", file, pp.max_steps));
+    };
     edwards::packing_parameters pp;
     pp.grains = opt->grains;
     pp.seed = opt->seed;
-    fmt::print(stderr, "reproduce: 1/5 packing ({} grains at {:.3g} G)\n", pp.grains, pp.target_pressure);
-    const auto pk = edwards::prepare_packing(pp);
-    auto meta = edwards::io::run_metadata::from_command_line(edwards::cli::command_line().argc,
-                                                            edwards::cli::command_line().argv, "pack");
-    meta.seed = opt->seed;
-    edwards::record_packing(meta, pp, pk.report);
-    edwards::io::write_snapshot(at("packing.h5"), pk.state, pk.box, 0, 0.0, meta);
-    edwards::write_packing_summary(at("packing.h5"), pk.report, meta);
-    timings.emplace_back("packing", seconds_since(t0));
+    fmt::print(stderr, "reproduce: 1/5 packings ({} grains at {:.3g} G, frictionless and mu = 0.3)\n", pp.grains,
+               pp.target_pressure);
+    make_packing("packing.h5", pp);
+    edwards::packing_parameters frictional = pp;
+    frictional.contact.friction = 0.3;
+    frictional.shear_servo_strain = p.frictional_servo_strain;
+    make_packing("packing_frictional.h5", frictional);
+    timings.emplace_back("packings", seconds_since(t0));
 
     // 2 and 3. The two shear experiments, in parallel.
-    const auto fdt_args = [&](const std::string& out, const fdt_stage& st, const char* mu) {
-      std::vector<std::string> a{"fdt", "-i", at("packing.h5"), "-o", at(out), "--origins", std::to_string(st.origins),
+    const auto fdt_args = [&](const std::string& in, const std::string& out, const fdt_stage& st, const char* mu) {
+      std::vector<std::string> a{"fdt", "-i", at(in), "-o", at(out), "--origins", std::to_string(st.origins),
                                  "--lags", std::to_string(st.lags), "--window-strain", fmt::format("{}", st.window),
                                  "--transient-strain", fmt::format("{}", st.transient), "--twin", "--control-variate",
                                  "--trajectories", std::to_string(st.trajectories), "--seed", std::to_string(opt->seed),
@@ -115,9 +133,9 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     };
     std::vector<edwards::cli::child> shear(2);
     // Forces: plan() above; docs/tutorial.md, "Choosing f".
-    shear[0].args = fdt_args("fdt_frictionless.h5", p.frictionless, "0");
+    shear[0].args = fdt_args("packing.h5", "fdt_frictionless.h5", p.frictionless, "0");
     shear[0].log = at("fdt_frictionless.log");
-    shear[1].args = fdt_args("fdt_frictional.h5", p.frictional, "0.3");
+    shear[1].args = fdt_args("packing_frictional.h5", "fdt_frictional.h5", p.frictional, "0.3");
     shear[1].log = at("fdt_frictional.log");
     fmt::print(stderr,
                "reproduce: 2-3/5 frictionless shear ({} trajectories x {} origins, window {} strain) and frictional "
@@ -186,7 +204,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
       edwards::summary_writer w(rm);
       w.flag("/quick", opt->quick);
       for (const auto& [stage, file] : std::vector<std::pair<std::string, std::string>>{
-               {"packing", "packing.h5"}, {"fdt_frictionless", "fdt_frictionless.h5"},
+               {"packing", "packing.h5"}, {"packing_frictional", "packing_frictional.h5"}, {"fdt_frictionless", "fdt_frictionless.h5"},
                {"fdt_frictional", "fdt_frictional.h5"}, {"anneal", "anneal.h5"}, {"population", "population.h5"}}) {
         w.embed("/stages/" + stage, edwards::summary_path(at(file)));
         w.text("/stages/" + stage + "/output", file);

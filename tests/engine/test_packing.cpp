@@ -40,6 +40,31 @@ TEST_CASE("Packing at a target volume fraction") {
   CHECK(pk.report.pressure > 0.0);
 }
 
+// With friction on during the compression the packing jams looser and with fewer contacts than
+// without; held at its volume under shear it would lose most of its pressure, which is why the
+// sheared servo chooses the volume: afterwards the pressure under shear is the target's.
+TEST_CASE("A frictional packing by the sheared servo holds the target pressure under shear") {
+  const double target = 3.45e-4;
+  packing_parameters pp;
+  pp.grains = 64;
+  pp.target_pressure = target;
+  pp.contact.friction = 0.3;
+  pp.shear_servo_strain = 1.0;
+  const auto pk = prepare_packing(pp);
+  REQUIRE(pk.report.converged);
+  CHECK(pk.report.friction == 0.3);
+  CHECK(pk.report.servo_strain > 1.0);
+  const auto& frictionless = testing::small_packing(64, target);
+  CHECK(pk.report.fraction < frictionless.report.fraction - 0.02);
+  CHECK(pk.report.coordination < frictionless.report.coordination - 0.5);
+  CHECK(pk.report.sheared_pressure > target / 2.0);
+  CHECK(pk.report.sheared_pressure < target * 2.0);
+  CHECK(pk.report.sheared_pressure_error > 0.0);
+  CHECK(pk.report.sheared_pressure_error < 0.5 * pk.report.sheared_pressure);
+  CHECK(pk.state.v.isZero());
+  CHECK(pk.box.shear_rate() == 0.0);
+}
+
 TEST_CASE("Bad packing parameters are refused naming the field") {
   packing_parameters pp;
   pp.grains = 1;
@@ -47,4 +72,10 @@ TEST_CASE("Bad packing parameters are refused naming the field") {
   pp = {};
   pp.dt = 50.0;
   CHECK_THROWS_WITH(prepare_packing(pp), doctest::Contains("dt"));
+  pp = {};
+  pp.shear_servo_strain = -1.0;
+  CHECK_THROWS_WITH(prepare_packing(pp), doctest::Contains("shear_servo_strain"));
+  pp = {};
+  pp.shear_servo_rate = 0.0;
+  CHECK_THROWS_WITH(prepare_packing(pp), doctest::Contains("shear_servo_rate"));
 }

@@ -3,3 +3,4 @@ edwards_test(test_auxiliary_langevin test_auxiliary_langevin.cpp LIBS edwards::e
 edwards_test(test_auxiliary_sampling test_auxiliary_sampling.cpp LIBS edwards::ensembles)
 edwards_test(test_blocked_state test_blocked_state.cpp LIBS edwards::ensembles)
 edwards_test(test_hessian test_hessian.cpp LIBS edwards::ensembles)
+edwards_test(test_fire_minimizer test_fire_minimizer.cpp LIBS edwards::ensembles)

@@ -124,6 +124,13 @@ TEST_CASE("Scaled-down population run: both starts, every point, the curve, its 
       }
       CHECK(pt.jammed_fraction == doctest::Approx(pt.samples.col(col_jammed).mean()));
     }
+    // Every quenched state (curve points, paths) ends in force balance: FIRE after the quench
+    // (fire_minimizer.hpp). A, A_mid and B are the population itself, not quenched.
+    for (const auto& pt : r.points)
+      if (pt.name.rfind("curve", 0) == 0 || pt.name.rfind("path", 0) == 0) {
+        INFO(pt.name);
+        CHECK(pt.blocked_fraction == 1.0);
+      }
     // The curve's branches leave from A (T* ramp at T_aux_A, then T_aux -> 0 at fixed T*), the
     // paper's paths from B: a curve branch's first level has A's temperatures.
     for (const auto& row : r.trace)

@@ -52,6 +52,80 @@ void place_random_gas(particle_state& s, lees_edwards_box& box, double fraction,
   }
 }
 
+struct sheared_servo_outcome {
+  double mean_pressure = 0.0;   // over the second half, at the volume finally kept
+  double pressure_error = 0.0;  // batch means over that half
+  double strain = 0.0;
+};
+
+// A packing held at a pressure at rest is not at that pressure under shear: a frictional one
+// prepared at 10 MPa loses two decades of pressure once sheared at its volume (it jams looser
+// than its steady sheared state needs). So the volume is found under shear: sheared at
+// shear_servo_rate with the box length servoed on the pressure averaged over 0.01 strain, for
+// shear_servo_strain; the box is then set to the geometric mean length of the second half, and
+// sheared on at that fixed volume for a quarter of the strain more to measure the pressure the
+// constant-volume run will see.
+template <class Dynamics>
+sheared_servo_outcome shear_under_pressure_servo(Dynamics& md, const packing_parameters& p) {
+  auto& st = md.state();
+  const double dt = md.dt();
+  md.box().set_shear_rate(p.shear_servo_rate);
+  md.impose_streaming_profile();
+  md.compute_forces();
+  const auto steps_for = [&](double strain) {
+    return static_cast<std::uint64_t>(std::ceil(strain / (p.shear_servo_rate * dt)));
+  };
+  const std::uint64_t servo_steps = steps_for(p.shear_servo_strain);
+  const double smoothing = 1.0 / static_cast<double>(std::max<std::uint64_t>(1, steps_for(0.01)));
+  const auto pressure_now = [&] {
+    return measure_pressure_tensor(st, md.box(), md.totals().virial).trace() / 3.0;
+  };
+  double smoothed = pressure_now();
+  double log_length_sum = 0.0;
+  std::uint64_t averaged = 0;
+  for (std::uint64_t step = 0; step < servo_steps; ++step) {
+    md.step();
+    smoothed += smoothing * (pressure_now() - smoothed);
+    const double rate = std::clamp(p.shear_servo_gain * (smoothed - p.target_pressure) / p.target_pressure,
+                                   -p.compression_rate, p.compression_rate);
+    const double scale = std::exp(rate * dt);
+    md.box().set_length(md.box().length() * scale);
+    st.x *= scale;
+    md.compute_forces();
+    if (2 * step >= servo_steps) {
+      log_length_sum += std::log(md.box().length());
+      ++averaged;
+    }
+  }
+  const double scale = std::exp(log_length_sum / static_cast<double>(averaged)) / md.box().length();
+  md.box().set_length(md.box().length() * scale);
+  st.x *= scale;
+  md.compute_forces();
+  // The pressure at the volume kept, in batches of 0.025 strain (10 batches).
+  const std::uint64_t measure_steps = steps_for(0.25 * p.shear_servo_strain);
+  const std::uint64_t batch = std::max<std::uint64_t>(1, measure_steps / 10);
+  std::vector<double> batches;
+  double sum = 0.0;
+  for (std::uint64_t step = 1; step <= measure_steps; ++step) {
+    md.step();
+    sum += pressure_now();
+    if (step % batch == 0) {
+      batches.push_back(sum / static_cast<double>(batch));
+      sum = 0.0;
+    }
+  }
+  sheared_servo_outcome out;
+  out.strain = md.box().strain();
+  double mean = 0.0, var = 0.0;
+  for (double b : batches) mean += b;
+  mean /= static_cast<double>(batches.size());
+  for (double b : batches) var += (b - mean) * (b - mean);
+  out.mean_pressure = mean;
+  out.pressure_error = batches.size() > 1 ? std::sqrt(var / static_cast<double>(batches.size() * (batches.size() - 1)))
+                                          : 0.0;
+  return out;
+}
+
 }  // namespace
 
 void packing_parameters::validate() const {
@@ -68,6 +142,10 @@ void packing_parameters::validate() const {
   require(pressure_tolerance > 0.0 && pressure_tolerance < 1.0, "pressure_tolerance", pressure_tolerance, "(0, 1)");
   require(kinetic_tolerance > 0.0, "kinetic_tolerance", kinetic_tolerance, "> 0");
   require(max_steps > 0, "max_steps", static_cast<double>(max_steps), "> 0");
+  require(shear_servo_strain >= 0.0 && shear_servo_strain <= 100.0, "shear_servo_strain", shear_servo_strain,
+          "[0, 100] (0: no sheared servo)");
+  require(shear_servo_rate > 0.0 && shear_servo_rate <= 1e-2, "shear_servo_rate", shear_servo_rate, "(0, 1e-2]");
+  require(shear_servo_gain > 0.0, "shear_servo_gain", shear_servo_gain, "> 0");
   contact.validate();
 }
 
@@ -77,8 +155,10 @@ double volume_fraction(const particle_state& s, const lees_edwards_box& box) {
 
 packing prepare_packing(const packing_parameters& p, const progress_callback& progress) {
   p.validate();
-  contact_parameters c = p.contact;
-  c.friction = 0.0;
+  // With friction (c.friction > 0) the grains are compressed with Mindlin springs and Coulomb
+  // sliding from the first contact on, as a frictional sample is prepared: it jams looser and with
+  // fewer contacts than a frictionless one at the same pressure (PHYSICS.md section 4).
+  const contact_parameters& c = p.contact;
 
   particle_state s;
   s.species_table = p.species_table;
@@ -133,10 +213,20 @@ packing prepare_packing(const packing_parameters& p, const progress_callback& pr
         break;
       }
     }
-    // Leave the packing exactly at rest: its residual velocities are below the tolerance anyway.
+    sheared_servo_outcome servo;
+    if (converged && p.shear_servo_strain > 0.0) {
+      std::get<1>(md.field().fields).rate = 0.0;  // the run that follows shears without drag
+      servo = shear_under_pressure_servo(md, p);
+    }
+    // Leave the packing exactly at rest: its residual velocities are below the tolerance anyway
+    // (after a sheared servo, the run that starts from it imposes its own streaming profile).
     st.v.setZero();
     st.w.setZero();
+    md.box().set_shear_rate(0.0);
     packing out{st, md.box(), measure_packing(st, md.box(), c)};
+    out.report.sheared_pressure = servo.mean_pressure;
+    out.report.sheared_pressure_error = servo.pressure_error;
+    out.report.servo_strain = servo.strain;
     out.report.steps = md.step_count();
     out.report.dt = dt;
     out.report.converged = converged;
@@ -163,7 +253,9 @@ packing_report measure_packing(const particle_state& s, const lees_edwards_box& 
   r.pressure = measure_pressure_tensor(s, box, totals.virial).trace() / 3.0;
   r.energy = totals.energy;
   const auto pairs = contact_pairs(s, box);
-  const auto z = measure_coordination(s.size(), pairs);
+  // Rattlers: fewer than 4 contacts without friction (d + 1), fewer than 2 with it (two contacts
+  // with tangential forces can hold a grain; at z ~ 5 the frictionless rule peels every grain).
+  const auto z = measure_coordination(s.size(), pairs, c.friction > 0.0 ? 2 : 4);
   r.coordination = z.z;
   r.coordination_no_rattlers = z.z_no_rattlers;
   r.rattlers = static_cast<int>(z.rattlers);
@@ -173,6 +265,7 @@ packing_report measure_packing(const particle_state& s, const lees_edwards_box& 
                                                 std::min(s.radius[pr.i], s.radius[pr.j]));
   }
   r.fraction = volume_fraction(s, box);
+  r.friction = c.friction;
   r.kinetic_energy = measure_energies(s, box, totals).kinetic;
   return r;
 }
@@ -188,6 +281,9 @@ void record_packing(io::run_metadata& meta, const packing_parameters& p, const p
   meta.set("rattlers", static_cast<std::int64_t>(r.rattlers)).set("max_overlap", r.max_overlap);
   meta.set("preparation_steps", static_cast<std::int64_t>(r.steps)).set("dt", r.dt);
   meta.set("converged", static_cast<std::int64_t>(r.converged));
+  meta.set("shear_servo_strain", p.shear_servo_strain).set("shear_servo_rate", p.shear_servo_rate);
+  meta.set("shear_servo_gain", p.shear_servo_gain);
+  if (p.shear_servo_strain > 0.0) meta.set("sheared_pressure", r.sheared_pressure);
   record_contact(meta, p.contact);
 }
 
@@ -202,6 +298,13 @@ void write_packing_summary(const std::string& output, const packing_report& r, c
   w.number("/energy", r.energy).number("/energy_paper_units", w.to_paper(r.energy, "energy"));
   w.number("/kinetic_energy", r.kinetic_energy);
   w.integer("/steps", static_cast<std::int64_t>(r.steps)).number("/dt", r.dt).flag("/converged", r.converged);
+  w.number("/friction", r.friction);
+  if (r.servo_strain > 0.0) {
+    w.number("/sheared_pressure/value", r.sheared_pressure).number("/sheared_pressure/error", r.sheared_pressure_error);
+    w.number("/sheared_pressure_mpa/value", r.sheared_pressure * meta.units.pressure_pa() / 1e6);
+    w.number("/sheared_pressure_mpa/error", r.sheared_pressure_error * meta.units.pressure_pa() / 1e6);
+    w.number("/servo_strain", r.servo_strain);
+  }
   w.write(summary_path(output));
 }
 

@@ -133,6 +133,7 @@ restart_parameters restart_key(const population_parameters& p, double t_dyn) {
   r.push_back({"shear_modulus", "--shear-modulus", p.shear_modulus});
   r.push_back({"poisson_ratio", "--poisson-ratio", p.poisson_ratio});
   r.push_back({"blocked_tolerance", "--blocked-tolerance", p.blocked_tolerance});
+  r.push_back({"minimize_steps", "--minimize-steps", static_cast<std::int64_t>(p.minimize_steps)});
   r.push_back({"hessian", "--no-hessian", static_cast<std::int64_t>(p.hessian)});
   return r;
 }

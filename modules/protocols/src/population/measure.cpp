@@ -4,12 +4,16 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <numeric>
+
+#include <spdlog/spdlog.h>
 
 #include "edwards/core/rng.hpp"
 
 #include "detail.hpp"
 #include "edwards/core/parallel.hpp"
 #include "edwards/ensembles/blocked_state.hpp"
+#include "edwards/ensembles/fire_minimizer.hpp"
 #include "edwards/ensembles/hessian.hpp"
 #include "edwards/io/snapshot.hpp"
 
@@ -137,13 +141,40 @@ population_point measure_population(const annealer& pop, const std::string& name
                     measure_rows(pop.replicas(), pop.families(), pop.replicas(), p.blocked_tolerance, false), p);
 }
 
+namespace {
+
+// The quench (T* = T_aux = quench_temperature), then FIRE from where it ended to the nearest
+// minimum of E, replica by replica on all cores (each replica's work is its own: the numbers do not
+// depend on the thread count).
+void quench_to_blocked(std::vector<sampler>& reps, const population_parameters& p, const std::string& name) {
+  const std::vector<stage_t> quench{make_quench(p)};
+  std::vector<int> converged(reps.size(), 0);
+  std::vector<std::uint64_t> steps(reps.size(), 0);
+  fire_parameters fire;
+  fire.max_steps = std::max<std::uint64_t>(1, p.minimize_steps);
+  fire.force_tolerance = 0.5 * p.blocked_tolerance;
+  parallel_for(reps.size(), [&](std::size_t r) {
+    annealing_scheduler<sampler> s;
+    s.run(reps[r], quench);
+    if (p.minimize_steps > 0) {
+      const auto fr = fire_minimize(reps[r].state(), reps[r].box(), reps[r].field(), fire);
+      converged[r] = fr.converged ? 1 : 0;
+      steps[r] = fr.steps;
+      reps[r].compute_forces();
+    }
+  });
+  if (p.minimize_steps > 0) {
+    const int ok = std::accumulate(converged.begin(), converged.end(), 0);
+    spdlog::info("population: {}: FIRE reached force balance for {} of {} replicas (at most {} steps; limit {})", name,
+                 ok, reps.size(), *std::max_element(steps.begin(), steps.end()), p.minimize_steps);
+  }
+}
+
+}  // namespace
+
 population_point measure_quenched(const annealer& pop, const std::string& name, const population_parameters& p) {
   std::vector<sampler> quenched = pop.replicas();
-  const std::vector<stage_t> quench{make_quench(p)};
-  parallel_for(quenched.size(), [&](std::size_t r) {
-    annealing_scheduler<sampler> s;
-    s.run(quenched[r], quench);
-  });
+  quench_to_blocked(quenched, p, name);
   const auto& last = pop.levels().back().point;
   return make_point(name, last.at("T_star"), last.at("T_aux"),
                     measure_rows(quenched, pop.families(), pop.replicas(), p.blocked_tolerance, p.hessian), p);
@@ -175,11 +206,7 @@ population_point measure_shear_inherent(const population_parameters& p) {
     family.push_back(j);
   }
   const std::vector<sampler> before = reps;
-  const std::vector<stage_t> quench{make_quench(p)};
-  parallel_for(reps.size(), [&](std::size_t r) {
-    annealing_scheduler<sampler> s;
-    s.run(reps[r], quench);
-  });
+  quench_to_blocked(reps, p, "shear_inherent");
   return make_point("shear_inherent", 0.0, 0.0, measure_rows(reps, family, before, p.blocked_tolerance, p.hessian), p);
 }
 

@@ -301,6 +301,8 @@ void population_parameters::validate() const {
   require(gamma >= 0.0 && std::isfinite(gamma), "gamma", gamma, "finite, >= 0");
   require(quench_gamma >= 0.0 && std::isfinite(quench_gamma), "quench_gamma", quench_gamma, "finite, >= 0 (0: gamma)");
   require(dt_safety >= 0.0 && std::isfinite(dt_safety), "dt_safety", dt_safety, "finite, >= 0");
+  require(static_cast<double>(minimize_steps) <= max_run_steps, "minimize_steps", static_cast<double>(minimize_steps),
+          "[0, 1e12] (0: no FIRE after the quench)");
   require(positive(shear_modulus), "shear_modulus", shear_modulus, "finite, > 0");
   require(poisson_ratio > -1.0 && poisson_ratio < 0.5, "poisson_ratio", poisson_ratio, "(-1, 0.5)");
   require(positive(blocked_tolerance) && blocked_tolerance < 1.0, "blocked_tolerance", blocked_tolerance, "(0, 1)");

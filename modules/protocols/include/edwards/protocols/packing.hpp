@@ -14,8 +14,10 @@ namespace edwards {
 
 // How to prepare a packing (PHYSICS.md section 4): a random gas, isotropic compression with
 // dissipation, then a pressure servo (compression and extension) at fixed shape until the packing
-// holds the target pressure at rest. Prepared frictionless; friction is switched on by the run
-// that uses it.
+// holds the target pressure at rest. Frictionless unless contact.friction > 0: then the
+// compression and the servo run with friction on (a frictional packing at the target pressure).
+// The packing file holds positions, not the tangential springs: a run that starts from it starts
+// with them at zero (they rebuild within a fraction of the strain a shear's transient erases).
 struct packing_parameters {
   int grains = 200;
   double large_fraction = 0.5;         // number fraction of the first species
@@ -24,7 +26,7 @@ struct packing_parameters {
   double target_fraction = 0.0;        // if > 0: prepare at this volume fraction instead
   double initial_fraction = 0.30;      // of the random gas
   std::uint64_t seed = 1;
-  contact_parameters contact{};        // friction is forced to 0 during preparation
+  contact_parameters contact{};        // the contact law during preparation (friction included)
   double dt = 0.0;                     // 0: t_c / 50 at the target pressure
   double drag_rate = 0.05;             // background drag while preparing (1/time)
   double compression_rate = 2e-3;      // largest |d ln L / dt|
@@ -32,6 +34,12 @@ struct packing_parameters {
   double pressure_tolerance = 2e-3;    // relative, to stop the servo
   double kinetic_tolerance = 1e-8;     // kinetic / elastic energy, to call the packing at rest
   std::uint64_t max_steps = 2'000'000;
+  // If > 0: after the servo at rest, shear at shear_servo_rate for this strain with the box servoed
+  // on the sheared pressure, then keep the second half's mean volume: a packing whose pressure
+  // *during shear* at constant volume is the target (prepare_packing's comments say why).
+  double shear_servo_strain = 0.0;
+  double shear_servo_rate = 1e-4;
+  double shear_servo_gain = 2e-5;      // d ln L / dt = gain (P_sheared - P_target) / P_target
 
   void validate() const;  // throws std::invalid_argument naming field, value, accepted range
 };
@@ -48,6 +56,10 @@ struct packing_report {
   std::uint64_t steps = 0;
   double dt = 0.0;
   bool converged = false;
+  double friction = 0.0;                  // mu of the contact law it was prepared with
+  double sheared_pressure = 0.0;          // with a sheared servo: mean pressure under shear at the kept volume
+  double sheared_pressure_error = 0.0;
+  double servo_strain = 0.0;              // strain of the state written (0 without a sheared servo)
 };
 
 struct packing {

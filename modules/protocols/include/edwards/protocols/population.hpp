@@ -97,6 +97,9 @@ struct population_parameters {
   std::uint64_t seed = 1;
   double shear_modulus = 1.0, poisson_ratio = 0.2;
   double blocked_tolerance = 1e-3;
+  // After the quench, FIRE to the nearest local minimum of E (fire_minimizer.hpp), at most this
+  // many steps per replica (0: off): the quench alone leaves most states short of blocked.
+  std::uint64_t minimize_steps = 50'000;
   bool hessian = true;                        // ln |det' H| of every quenched state; the flat measure
   // Inherent structures of the shear: up to shear_frames frames of shear_trajectory (the fdt
   // file; frame 0, the state the shear started from, left out) quenched as the endpoints are and

@@ -1,0 +1,51 @@
+#pragma once
+#include <cstdint>
+
+#include "edwards/core/state.hpp"
+#include "edwards/ensembles/auxiliary_field.hpp"
+#include "edwards/geometry/lees_edwards_box.hpp"
+
+namespace edwards {
+
+// The nearest blocked state of a configuration: a local minimum of E at fixed volume, found by
+// FIRE (Bitzek, Koskinen, Gaehler, Moseler & Gumbsch, PRL 97, 170201, 2006): damped dynamics whose
+// velocity is turned towards the force and whose step grows while the power F . v stays positive,
+// and is reset (velocities zeroed, step halved) when it turns negative. Plain damped dynamics (the
+// sampler at a low temperature) needs far more steps near jamming, where the softest modes are
+// orders of magnitude softer than the contacts: a 5000-step quench left about 90 % of the states
+// short of the 1e-3 force-balance criterion (docs/tutorial.md, 4b).
+//
+// Converged: every grain's |F_a| below force_tolerance times the mean contact force (the
+// `blocked` criterion of blocked_state.hpp), or no contact left (a stress-free configuration:
+// E = 0 is a minimum too, and there is nothing to balance).
+struct fire_parameters {
+  std::uint64_t max_steps = 50000;
+  double force_tolerance = 5e-4;  // below the blocked criterion (1e-3), so converged states pass it
+  // 0: 0.05 / sqrt(kappa), kappa the field's bound on the largest mass-weighted curvature of E
+  // (hessian_bound) at the start. dt_max = dt_max_factor dt_initial = 0.5 / sqrt(kappa): with
+  // 2 / sqrt(kappa), at the stability limit of the starting state, FIRE stalled on sampled
+  // states at max |F_a| / <f> ~ 2 for 1e5 steps; with 0.5 / sqrt(kappa) the same states converge.
+  double dt_initial = 0.0;
+  double dt_max_factor = 10.0;
+  double max_move = 0.02;         // largest displacement per step, in units of the smallest radius
+  int delay_steps = 5;            // N_min: steps of positive power before the step may grow
+  double dt_grow = 1.1, dt_shrink = 0.5;
+  double alpha_start = 0.1, alpha_shrink = 0.99;
+
+  void validate() const;  // throws std::invalid_argument naming field, value and accepted range
+};
+
+struct fire_report {
+  std::uint64_t steps = 0;
+  bool converged = false;
+  bool stress_free = false;       // ended without contacts
+  double max_force_ratio = 0.0;   // max_a |F_a| / <f> at the end
+  double energy = 0.0;            // E at the end
+};
+
+// Minimises E (the field's Hertz energy; its weights are not used) from s in place: positions
+// change, velocities are left at zero. The field's last evaluation is of the final state.
+fire_report fire_minimize(particle_state& s, const lees_edwards_box& box, auxiliary_field& field,
+                          const fire_parameters& p = {});
+
+}  // namespace edwards

@@ -1,0 +1,84 @@
+#include "edwards/ensembles/fire_minimizer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/core.h>
+
+namespace edwards {
+
+void fire_parameters::validate() const {
+  const auto fail = [](const char* field, double value, const char* range) {
+    throw std::invalid_argument(fmt::format("fire: {} = {} is out of range; accepted: {}", field, value, range));
+  };
+  if (max_steps < 1) fail("max_steps", static_cast<double>(max_steps), ">= 1");
+  if (!(force_tolerance > 0.0)) fail("force_tolerance", force_tolerance, "> 0");
+  if (!(dt_initial >= 0.0) || !std::isfinite(dt_initial)) fail("dt_initial", dt_initial, "finite, >= 0 (0: automatic)");
+  if (!(dt_max_factor >= 1.0)) fail("dt_max_factor", dt_max_factor, ">= 1");
+  if (!(max_move > 0.0 && max_move <= 0.5)) fail("max_move", max_move, "(0, 0.5]");
+  if (delay_steps < 0) fail("delay_steps", delay_steps, ">= 0");
+  if (!(dt_grow >= 1.0)) fail("dt_grow", dt_grow, ">= 1");
+  if (!(dt_shrink > 0.0 && dt_shrink < 1.0)) fail("dt_shrink", dt_shrink, "(0, 1)");
+  if (!(alpha_start > 0.0 && alpha_start < 1.0)) fail("alpha_start", alpha_start, "(0, 1)");
+  if (!(alpha_shrink > 0.0 && alpha_shrink <= 1.0)) fail("alpha_shrink", alpha_shrink, "(0, 1]");
+}
+
+fire_report fire_minimize(particle_state& s, const lees_edwards_box& box, auxiliary_field& field,
+                          const fire_parameters& p) {
+  p.validate();
+  fire_report r;
+  const auto evaluate = [&] {
+    field.evaluate(s, box);
+    const double mean = field.mean_contact_force();
+    r.stress_free = field.contacts().empty();
+    r.max_force_ratio = mean > 0.0 ? field.max_grain_force() / mean : 0.0;
+    r.energy = field.energy();
+    return r.stress_free || r.max_force_ratio <= p.force_tolerance;
+  };
+  s.v.setZero();
+  if (evaluate()) {
+    r.converged = true;
+    return r;
+  }
+  // The step from the stiffest contact's curvature (mass-weighted), so that the first steps are
+  // stable; FIRE grows it where the landscape is soft.
+  const double dt0 = p.dt_initial > 0.0 ? p.dt_initial : 0.05 / std::sqrt(std::max(field.hessian_bound(), 1e-300));
+  const double dt_max = p.dt_max_factor * dt0;
+  const double max_move = p.max_move * s.radius.minCoeff();
+  double dt = dt0, alpha = p.alpha_start;
+  int positive = 0;
+  for (r.steps = 1; r.steps <= p.max_steps; ++r.steps) {
+    // Semi-implicit Euler with the FIRE mixing, on a = F / m.
+    const coords& f = field.grain_forces();
+    for (Eigen::Index i = 0; i < s.n(); ++i) s.v.col(i) += dt * f.col(i) / s.mass[i];
+    const double power = (f.array() * s.v.array()).sum();
+    if (power > 0.0) {
+      const double vnorm = s.v.norm(), fnorm = f.norm();
+      if (fnorm > 0.0) s.v = (1.0 - alpha) * s.v + (alpha * vnorm / fnorm) * f;
+      if (++positive > p.delay_steps) {
+        dt = std::min(dt * p.dt_grow, dt_max);
+        alpha *= p.alpha_shrink;
+      }
+    } else {
+      positive = 0;
+      dt *= p.dt_shrink;
+      alpha = p.alpha_start;
+      s.v.setZero();
+    }
+    // Never more than max_move per grain and step: a grown step must not jump across a contact.
+    const double vmax = std::sqrt(s.v.colwise().squaredNorm().maxCoeff());
+    const double h = vmax * dt > max_move ? max_move / vmax : dt;
+    s.x += h * s.v;
+    for (Eigen::Index i = 0; i < s.n(); ++i) box.wrap(s.x.col(i), s.v.col(i), s.image.col(i));
+    if (evaluate()) {
+      r.converged = true;
+      break;
+    }
+  }
+  r.steps = std::min(r.steps, p.max_steps);
+  s.v.setZero();
+  return r;
+}
+
+}  // namespace edwards

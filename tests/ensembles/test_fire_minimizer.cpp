@@ -1,0 +1,67 @@
+// FIRE to the nearest blocked state: a compressed random packing ends jammed and in force balance
+// (the blocked criterion it stops on, checked by an independent evaluation), with E lower than it
+// started and far fewer steps than damped dynamics needs; a dilute one ends stress-free; bad
+// parameters are refused by name.
+#include <doctest/doctest.h>
+
+#include "edwards/ensembles/auxiliary_langevin.hpp"
+#include "edwards/ensembles/blocked_state.hpp"
+#include "edwards/ensembles/fire_minimizer.hpp"
+#include "random_packing.hpp"
+
+using namespace edwards;
+
+TEST_CASE("FIRE takes a compressed random packing to a jammed blocked state") {
+  auto p = testing::random_packing(128, 0.70, 7, 0.3);
+  auxiliary_field field;
+  field.evaluate(p.state, p.box);
+  const double e0 = field.energy();
+  const auto r = fire_minimize(p.state, p.box, field);
+  MESSAGE("FIRE steps: ", r.steps, ", max |F_a| / <f> ", r.max_force_ratio);
+  REQUIRE(r.converged);
+  CHECK_FALSE(r.stress_free);
+  CHECK(r.energy < e0);
+  CHECK(r.energy > 0.0);
+  CHECK(r.max_force_ratio <= 5e-4);
+  // An independent evaluation (its own neighbour list) agrees that the state is blocked and jammed.
+  const auto rep = report_blocked_state(p.state, p.box, hertz_normal{}, 1e-3);
+  CHECK(rep.blocked());
+  CHECK(rep.jammed());
+  CHECK(rep.energy == doctest::Approx(r.energy).epsilon(1e-9));
+  CHECK(p.state.v.isZero());
+
+  // Damped dynamics (the sampler at T* = 1e-14, as relaxed_packing.hpp uses it) for as many steps
+  // is still short of the criterion: the reason the quench has FIRE behind it.
+  auto q = testing::random_packing(128, 0.70, 7, 0.3);
+  auxiliary_langevin_parameters par;
+  par.t_star = 1e-14;
+  par.t_aux = 1.0;
+  par.dt = 0.1;
+  par.gamma = 0.2;
+  auxiliary_langevin damped(q.state, q.box, auxiliary_field(), par);
+  for (std::uint64_t k = 0; k < r.steps; ++k) damped.step();
+  CHECK(report_blocked_state(damped.state(), damped.box()).max_force_ratio > 1e-3);
+}
+
+TEST_CASE("FIRE takes a dilute configuration to a stress-free one") {
+  auto p = testing::random_packing(64, 0.45, 3);
+  auxiliary_field field;
+  const auto r = fire_minimize(p.state, p.box, field);
+  CHECK(r.converged);
+  CHECK(r.stress_free);
+  CHECK(r.energy == 0.0);
+}
+
+TEST_CASE("FIRE refuses bad parameters by name") {
+  auto p = testing::random_packing(16, 0.6, 1);
+  auxiliary_field field;
+  fire_parameters bad;
+  bad.force_tolerance = 0.0;
+  CHECK_THROWS_WITH(fire_minimize(p.state, p.box, field, bad), doctest::Contains("force_tolerance"));
+  bad = {};
+  bad.dt_shrink = 1.5;
+  CHECK_THROWS_WITH(fire_minimize(p.state, p.box, field, bad), doctest::Contains("dt_shrink"));
+  bad = {};
+  bad.max_steps = 0;
+  CHECK_THROWS_WITH(fire_minimize(p.state, p.box, field, bad), doctest::Contains("max_steps"));
+}
