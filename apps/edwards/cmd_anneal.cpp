@@ -63,6 +63,9 @@ const edwards::cli::registrar anneal{{"anneal", 40, [](CLI::App& app) -> std::fu
   sub->add_option("--gamma", p.gamma, "Langevin friction per unit mass")->capture_default_str();
   sub->add_option("--quench-gamma", p.quench_gamma, "friction during the final quench (0: --gamma)")
       ->capture_default_str();
+  sub->add_option("--minimize-steps", p.minimize_steps,
+                  "after each path's quench, FIRE to the nearest minimum of E for at most this many steps (0: off)")
+      ->capture_default_str();
   sub->add_option("--dt-safety", p.dt_safety, "step <= dt_safety / sqrt(curvature bound); 0: no clamp")
       ->capture_default_str();
   sub->add_option("--seed", p.seed, "noise seed (route 2 uses seed + 1, the replica of route 1 seed + 2)")

@@ -184,6 +184,8 @@ void anneal_parameters::validate() const {
   require(gamma >= 0.0 && std::isfinite(gamma), "gamma", gamma, "finite, >= 0");
   require(quench_gamma >= 0.0 && std::isfinite(quench_gamma), "quench_gamma", quench_gamma, "finite, >= 0 (0: gamma)");
   require(dt_safety >= 0.0 && std::isfinite(dt_safety), "dt_safety", dt_safety, "finite, >= 0");
+  require(minimize_steps <= 1'000'000'000ULL, "minimize_steps", static_cast<double>(minimize_steps),
+          "[0, 1e9] (0: no FIRE after the quench)");
   require(positive(shear_modulus), "shear_modulus", shear_modulus, "finite, > 0");
   require(poisson_ratio > -1.0 && poisson_ratio < 0.5, "poisson_ratio", poisson_ratio, "(-1, 0.5)");
   require(positive(blocked_tolerance) && blocked_tolerance < 1.0, "blocked_tolerance", blocked_tolerance, "(0, 1)");
@@ -216,6 +218,7 @@ anneal_summary run_anneal(const io::loaded_packing& start, const shear_reference
   meta.set("anneal_steps", static_cast<std::int64_t>(p.anneal_steps));
   meta.set("path_steps", static_cast<std::int64_t>(p.path_steps));
   meta.set("quench_steps", static_cast<std::int64_t>(p.quench_steps));
+  meta.set("minimize_steps", static_cast<std::int64_t>(p.minimize_steps));
   meta.set("record_every", static_cast<std::int64_t>(p.record_every));
   meta.set("dt", p.dt).set("gamma", p.gamma).set("quench_gamma", p.quench_gamma).set("dt_safety", p.dt_safety);
   meta.set("shear_modulus", p.shear_modulus).set("poisson_ratio", p.poisson_ratio);

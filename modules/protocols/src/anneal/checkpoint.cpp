@@ -36,6 +36,7 @@ restart_parameters restart_key(const anneal_parameters& p, double t_dyn) {
   r.push_back({"dt", "--dt", p.dt});
   r.push_back({"gamma", "--gamma", p.gamma});
   r.push_back({"quench_gamma", "--quench-gamma", p.quench_gamma});
+  r.push_back({"minimize_steps", "--minimize-steps", static_cast<std::int64_t>(p.minimize_steps)});
   r.push_back({"dt_safety", "--dt-safety", p.dt_safety});
   r.push_back({"seed", "--seed", static_cast<std::int64_t>(p.seed)});
   r.push_back({"shear_modulus", "--shear-modulus, or the input file's", p.shear_modulus});

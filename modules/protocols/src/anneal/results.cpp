@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "detail.hpp"
+#include "edwards/ensembles/fire_minimizer.hpp"
 
 namespace edwards::anneal_detail {
 
@@ -32,6 +33,17 @@ void summarize(const anneal_run& run, const anneal_parameters& p, const shear_re
     const auto it = std::find(rec.s.step.begin(), rec.s.step.end(), before);
     r.energy_before_quench = it != rec.s.step.end() ? rec.s.values(it - rec.s.step.begin(), 0) : d.energy();
     r.report = report_blocked_state(d.field());
+    if (p.minimize_steps > 0) {
+      // Deterministic and cheap beside the path: recomputed from the final state on every
+      // summary (a restored run gives the same), never fed back into the checkpointed sampler.
+      sampler minimized = d;
+      fire_parameters fire;
+      fire.max_steps = p.minimize_steps;
+      fire.force_tolerance = 0.5 * p.blocked_tolerance;
+      fire_minimize(minimized.state(), minimized.box(), minimized.field(), fire);
+      minimized.compute_forces();
+      r.report = report_blocked_state(minimized.field());
+    }
     r.z_score = reference.z_score(r.report.energy);
     r.percentile = reference.percentile(r.report.energy);
     r.frame = run.final_frames[k];

@@ -30,7 +30,9 @@ namespace edwards {
 //            w_B = 1): damped descent of E + E_block to the nearest blocked state. From a state
 //            already near-blocked this moves E only by ~ E_block / stiffness; it resolves the
 //            rare ends in a local minimum of E_block alone (F along a soft mode, see
-//            auxiliary_langevin.hpp). E before and after is recorded.
+//            auxiliary_langevin.hpp). E before and after is recorded. The report's final state is
+//            the quench's end taken by FIRE (fire_minimizer.hpp, at most minimize_steps) to the
+//            nearest minimum of E: the quench alone leaves most ends short of force balance.
 // The branches from B share the noise stream (keys (seed, step, grain)): common random numbers,
 // so endpoint differences are not differences of noise. route2 uses seed + 1.
 //
@@ -56,6 +58,7 @@ struct anneal_parameters {
   std::uint64_t anneal_steps = 240'000;        // A -> B
   std::uint64_t path_steps = 240'000;          // B -> endpoint
   std::uint64_t quench_steps = 50'000;
+  std::uint64_t minimize_steps = 50'000;       // FIRE after the quench; 0: off
   std::uint64_t record_every = 0;              // steps between samples; 0: about 200 per stage
 
   double dt = 0.2;                             // sampler step (clamped by the curvature bound)
