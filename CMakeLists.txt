@@ -50,7 +50,7 @@ endif()
 enable_testing()
 
 # Modules in dependency order (no cycles): each is one CMake target edwards::<name>.
-foreach(module core geometry contact forces dynamics observables ensembles analysis io lammps protocols)
+foreach(module core mpi geometry contact forces dynamics observables ensembles analysis io lammps protocols)
   if(EXISTS ${CMAKE_SOURCE_DIR}/modules/${module}/CMakeLists.txt)
     add_subdirectory(modules/${module})
   endif()

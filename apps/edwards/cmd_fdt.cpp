@@ -2,6 +2,7 @@
 #include <fmt/core.h>
 
 #include "contact_options.hpp"
+#include "edwards/core/ranks.hpp"
 #include "edwards/core/units.hpp"
 #include "edwards/io/snapshot.hpp"
 #include "edwards/protocols/fdt.hpp"
@@ -55,7 +56,8 @@ const edwards::cli::registrar fdt{{"fdt", 30, [](CLI::App& app) -> std::function
   sub->add_flag("--control-variate", opt->p.control_variate,
                 "with --twin: chi = chi_pert - beta(t) chi_unpert, beta the variance-minimising weight in [0, 1]");
   sub->add_option("--trajectories", opt->p.trajectories,
-                  "independent sheared trajectories, run on all threads (--threads) and pooled; errors over trajectories")
+                  "independent sheared trajectories, run on all threads (--threads) and, under mpirun, spread over the ranks; "
+                  "pooled; errors over trajectories")
       ->capture_default_str()->check(edwards::cli::whole_number);
   sub->add_option("--trajectory-kick", opt->p.trajectory_kick,
                   "sd of the random start velocity of trajectories 2.., in units of rate L / 2 (decorrelates them)")
@@ -79,9 +81,15 @@ const edwards::cli::registrar fdt{{"fdt", 30, [](CLI::App& app) -> std::function
     meta.set("input_units", opt->units);
     const auto summary = opt->restart.empty() ? edwards::run_fdt(edwards::io::read_packing(opt->input), opt->p, meta)
                                               : edwards::resume_fdt(opt->restart, opt->p, meta);
+    // Under mpirun rank 0 holds the results, wrote the files and gives the exit code; the others
+    // only took part. They return 0 even for a stopped run: a non-zero exit makes mpirun kill the
+    // job, rank 0 included, which may still be writing its summary.
+    if (!edwards::ranks().root()) return 0;
     fmt::print("{}", edwards::format_summary(summary));
     for (const auto& pf : summary.per_force) fmt::print("\n{}", pf.fdt.summary_table());
     fmt::print("  output          {}\n", opt->p.output);
+    if (edwards::ranks().size() > 1)
+      fmt::print("  ranks           {} MPI ranks ({})\n", edwards::ranks().size(), edwards::ranks().implementation());
     if (opt->figures && !summary.interrupted) edwards::cli::draw_figures("fdt", opt->p.output);
     return summary.interrupted ? edwards::run_control::interrupted_exit_code() : 0;
   };

@@ -12,14 +12,17 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <exception>
 #include <new>
 #include <stdexcept>
 
 #include "edwards/core/parallel.hpp"
+#include "edwards/core/ranks.hpp"
 #include "edwards/core/version.hpp"
 #include "edwards/io/io_error.hpp"
 #include "edwards/protocols/numerical_health.hpp"
+#include "ranks_setup.hpp"
 #include "registry.hpp"
 
 namespace {
@@ -53,6 +56,16 @@ std::string option_hint(const CLI::App* sub, const std::string& message) {
                            sub->get_name());
   }
   return hints;
+}
+
+// An error ends the run. On several MPI ranks it ends every rank: the others may be waiting for
+// this one in a collective and would never return.
+int failed(int code) {
+  if (edwards::ranks().size() > 1) {
+    std::fflush(stderr);
+    edwards::ranks().abort(code);
+  }
+  return code;
 }
 
 }  // namespace
@@ -99,27 +112,29 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : exit_bad_input;
   }
+  const auto who = [] { return edwards::cli::who(); };
   try {
+    edwards::cli::start_ranks(chosen ? chosen->get_name() : std::string(), threads);
     if (threads > 0) edwards::set_thread_count(threads);
     return action ? action() : exit_bad_input;
   } catch (const edwards::numerical_failure& e) {
-    fmt::print(stderr, "edwards: error: {}\n", e.what());
-    return exit_numerical;
+    fmt::print(stderr, "{}: error: {}\n", who(), e.what());
+    return failed(exit_numerical);
   } catch (const edwards::io::io_error& e) {
-    fmt::print(stderr, "edwards: error: {}\n", e.what());
-    return exit_bad_input;
+    fmt::print(stderr, "{}: error: {}\n", who(), e.what());
+    return failed(exit_bad_input);
   } catch (const std::invalid_argument& e) {
     const auto hint = option_hint(chosen, e.what());
-    fmt::print(stderr, "edwards: error: {}{}\n", e.what(), hint.empty() ? "" : "; set by " + hint);
-    return exit_bad_input;
+    fmt::print(stderr, "{}: error: {}{}\n", who(), e.what(), hint.empty() ? "" : "; set by " + hint);
+    return failed(exit_bad_input);
   } catch (const std::logic_error& e) {
-    fmt::print(stderr, "edwards: internal error (a bug; please report it with the command line): {}\n", e.what());
-    return exit_internal;
+    fmt::print(stderr, "{}: internal error (a bug; please report it with the command line): {}\n", who(), e.what());
+    return failed(exit_internal);
   } catch (const std::bad_alloc&) {
-    fmt::print(stderr, "edwards: error: out of memory\n");
-    return exit_internal;
+    fmt::print(stderr, "{}: error: out of memory\n", who());
+    return failed(exit_internal);
   } catch (const std::exception& e) {
-    fmt::print(stderr, "edwards: error: {}\n", e.what());
-    return exit_internal;
+    fmt::print(stderr, "{}: error: {}\n", who(), e.what());
+    return failed(exit_internal);
   }
 }

@@ -12,8 +12,7 @@
 #include <string>
 
 #include "edwards/core/parallel.hpp"
-
-extern char** environ;
+#include "ranks_setup.hpp"
 
 namespace edwards::cli {
 
@@ -29,8 +28,13 @@ void start(child& c) {
     posix_spawn_file_actions_addopen(&actions, 1, c.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_adddup2(&actions, 1, 2);
   }
+  // Without the MPI launcher's variables: a child of a rank is a program of its own.
+  auto env_s = child_environment();
+  std::vector<char*> env;
+  for (auto& e : env_s) env.push_back(e.data());
+  env.push_back(nullptr);
   pid_t pid = 0;
-  const int rc = posix_spawn(&pid, "/proc/self/exe", &actions, nullptr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, "/proc/self/exe", &actions, nullptr, argv.data(), env.data());
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) throw std::runtime_error(std::string("cannot start a child process: ") + std::strerror(rc));
   c.pid = pid;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include <fmt/core.h>
@@ -22,6 +23,7 @@
 #include "edwards/protocols/summary.hpp"
 #include "edwards/protocols/sheared_checkpoint.hpp"
 #include "edwards/protocols/sheared_system.hpp"
+#include "fdt_ranks.hpp"
 #include "fdt_trajectory.hpp"
 
 namespace edwards {
@@ -125,23 +127,22 @@ constexpr std::uint64_t round_steps = 2048;
 // The main loop: rounds in which every unfinished trajectory advances on its own thread (by
 // parallel_for, per-index work only, so the numbers do not depend on the thread count), and
 // between rounds, on this thread alone, frames, progress, stops and checkpoints (HDF5).
+// Under mpirun each rank advances its own trajectories and the decisions are collective; rank 0
+// alone (out != nullptr) writes, after gathering the others' trajectories (fdt_ranks.hpp).
 // A round ends exactly at the next checkpoint by steps or at stop_after_steps for one
 // trajectory; with several, each takes an equal share of the steps to that event, so the event
 // falls at the first round boundary at or after it.
 template <contact_law Law>
-fdt_summary fdt_loop(std::vector<fdt_trajectory<Law>>& traj, run_output& out, const fdt_parameters& p,
+fdt_summary fdt_loop(std::vector<fdt_trajectory<Law>>& traj, run_output* out, const fdt_parameters& p,
                      const fdt_plan& plan, const io::run_metadata& meta) {
+  const fdt_detail::fdt_team team(traj.size());
   const std::string ckpt_path = p.checkpoint.empty() ? default_checkpoint_path(p.output) : p.checkpoint;
   health_monitor health(p.health, plan.energy_scale, "fdt");
   run_control::install_signal_handlers();
   run_control::options copt = p.control;
   copt.label = "fdt";
-  const auto steps_done = [&] {
-    std::uint64_t n = 0;
-    for (const auto& t : traj) n += t.position().done;
-    return n;
-  };
-  std::uint64_t done = steps_done();
+  if (!team.root()) copt.progress_seconds = 0.0;
+  std::uint64_t done = team.steps_done(traj);
   run_control control(copt, done, plan.total);
 
   fdt_summary sum;
@@ -155,19 +156,25 @@ fdt_summary fdt_loop(std::vector<fdt_trajectory<Law>>& traj, run_output& out, co
     return m;
   };
   auto flush_frames = [&] {
-    for (auto& f : traj.front().take_frames()) out.append(f.state, f.box, f.step, f.time);
+    for (auto& f : traj.front().take_frames())
+      if (out) out->append(f.state, f.box, f.step, f.time);
   };
   auto checkpoint_now = [&] {
-    for (const auto& t : traj) t.full_check(health);
-    write_raw_series(measurements(), out.writer(), p);
-    out.publish();
+    for (const auto k : team.mine()) traj[k].full_check(health);
+    team.gather(traj);
+    if (!out) {
+      control.checkpoint_written(done);
+      return;
+    }
+    write_raw_series(measurements(), out->writer(), p);
+    out->publish();
     io::checkpoint c;
     c.meta = meta;
     c.seed = p.seed;
     archive a;
     for (const auto& t : traj) t.save(c, a);
     save_plan(plan, a);
-    a.put_integers("output.frames", {out.frames()});
+    a.put_integers("output.frames", {out->frames()});
     a.put("output.path", p.output);
     put_archive(c, a);
     store_parameters(c, "fdt", restart_key(p));
@@ -178,31 +185,33 @@ fdt_summary fdt_loop(std::vector<fdt_trajectory<Law>>& traj, run_output& out, co
 
   checkpoint_now();
   for (;;) {
-    std::size_t active = 0;
-    for (const auto& t : traj) active += t.finished() ? 0 : 1;
+    const std::size_t active = team.active(traj);
     if (active == 0) break;
     const std::uint64_t share =
         std::max<std::uint64_t>(1, control.steps_to_next_event(done, round_steps * active) / active);
-    parallel_for(traj.size(), [&](std::size_t k) { traj[k].run(share, health); });
-    done = steps_done();
+    const auto& mine = team.mine();
+    parallel_for(mine.size(), [&](std::size_t i) { traj[mine[i]].run(share, health); });
+    done = team.steps_done(traj);
     flush_frames();
     control.report_now(done, traj.front().dynamics().box().strain());
-    if (run_control::stop_requested() || control.stop_due(done)) {
+    if (team.any(run_control::stop_requested()) || control.stop_due(done)) {
       sum.interrupted = true;
       break;
     }
-    if (control.checkpoint_due_now(done)) checkpoint_now();
+    if (team.root_says(control.checkpoint_due_now(done))) checkpoint_now();
   }
   checkpoint_now();
-  if (sum.interrupted)
+  if (sum.interrupted && out)
     spdlog::warn("fdt: {} after {} steps: checkpoint {} and output {} written; continue with --restart {}",
                  run_control::stop_signal() ? fmt::format("signal {} received", run_control::stop_signal())
                                             : std::string("stop requested"),
                  done, ckpt_path, p.output, ckpt_path);
   sum.steps_total = done;
-  fdt_detail::analyse_and_write(measurements(), p, out.writer(), sum);
   sum.seconds = control.elapsed_seconds();
-  out.finish();
+  if (!out) return sum;  // rank 0 has the results
+  fdt_detail::analyse_and_write(measurements(), p, out->writer(), sum);
+  sum.seconds = control.elapsed_seconds();
+  out->finish();
   // After the HDF5 file: a summary never names numbers its file does not hold yet.
   write_fdt_summary(summary_path(p.output), sum, p, meta);
   return sum;
@@ -243,6 +252,15 @@ sheared_dynamics<Law> start_trajectory(const io::loaded_packing& start, const fd
   return md;
 }
 
+// The rank count in the metadata (1 without mpirun), and a word on idle ranks.
+void record_ranks(io::run_metadata& meta, const char* key, const fdt_parameters& p) {
+  const auto& g = ranks();
+  meta.set(key, static_cast<std::int64_t>(g.size()));
+  if (g.root() && g.size() > p.trajectories)
+    spdlog::warn("fdt: {} MPI ranks for {} trajector{}: ranks {} to {} have none and wait (--trajectories >= {} uses them)",
+                 g.size(), p.trajectories, p.trajectories == 1 ? "y" : "ies", p.trajectories, g.size() - 1, g.size());
+}
+
 }  // namespace
 
 fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io::run_metadata meta) {
@@ -278,6 +296,7 @@ fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io
   meta.set("trajectories", static_cast<std::int64_t>(p.trajectories)).set("trajectory_kick", p.trajectory_kick);
   meta.set("fixed_window_fraction", p.analysis.window.min_fraction);
   for (std::size_t j = 0; j < p.forces.size(); ++j) meta.set(fmt::format("force_{}", j), p.forces[j]);
+  record_ranks(meta, "mpi_ranks", p);
 
   return with_contact_law(p.contact, [&](auto law) {
     using law_t = decltype(law);
@@ -287,10 +306,12 @@ fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io
       traj.emplace_back(k, start_trajectory(start, p, plan, law, k), p, plan);
       if (k == 0) plan.energy_scale = traj.front().dynamics().totals().energy;
     }
-    run_output out(p.output, meta);
-    const auto& md = traj.front().dynamics();
-    out.append(md.state(), md.box(), md.step_count(), md.time());
-    return fdt_loop(traj, out, p, plan, meta);
+    std::optional<run_output> out;  // rank 0 only
+    if (ranks().root()) {
+      const auto& md = traj.front().dynamics();
+      out.emplace(p.output, meta).append(md.state(), md.box(), md.step_count(), md.time());
+    }
+    return fdt_loop(traj, out ? &*out : nullptr, p, plan, meta);
   });
 }
 
@@ -300,7 +321,8 @@ fdt_summary resume_fdt(const std::string& checkpoint, const fdt_parameters& p, i
   check_parameters(c, checkpoint, "fdt", restart_key(p));
   const archive a = archive_of(c);
   const fdt_plan plan = load_plan(a);
-  const auto restarted = restart_output_of(c, a, checkpoint, p.output, meta.command_line);
+  auto restarted = restart_output_of(c, a, checkpoint, p.output, meta.command_line);
+  record_ranks(restarted.meta, "restart_mpi_ranks", p);
   return with_contact_law(p.contact, [&](auto law) {
     using law_t = decltype(law);
     const auto md = restore_dynamics(c, law);
@@ -310,11 +332,12 @@ fdt_summary resume_fdt(const std::string& checkpoint, const fdt_parameters& p, i
       traj.emplace_back(k, md, p, plan);
       traj.back().restore(a);
     }
-    run_output out(p.output, restarted.meta, restarted.frames, restarted.source);
+    std::optional<run_output> out;  // rank 0 only
+    if (ranks().root()) out.emplace(p.output, restarted.meta, restarted.frames, restarted.source);
     std::uint64_t done = 0;
     for (const auto& t : traj) done += t.position().done;
     spdlog::info("fdt: restarting from {} after {} of {} steps", checkpoint, done, plan.total);
-    return fdt_loop(traj, out, p, plan, restarted.meta);
+    return fdt_loop(traj, out ? &*out : nullptr, p, plan, restarted.meta);
   });
 }
 
