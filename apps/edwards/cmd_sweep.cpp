@@ -2,6 +2,8 @@
 // friction, restitution), beyond the paper. Every point is an `edwards fdt` run in a child process
 // (HDF5 is not thread-safe; processes are), -j at a time; its results are read back from the
 // attributes run_fdt writes (/results/f<j>/<species>, /results/kinetic/<species>, /results).
+// Under mpirun the points are spread over the ranks (point k on rank k mod P, each rank -j at a
+// time); rank 0 reads every point file and writes the table (the directory must be shared).
 #include <chrono>
 #include <cstdio>
 #include <cmath>
@@ -13,6 +15,7 @@
 #include <fmt/ranges.h>
 
 #include "contact_options.hpp"
+#include "edwards/core/ranks.hpp"
 #include "edwards/core/units.hpp"
 #include "edwards/io/snapshot.hpp"
 #include "edwards/io/trajectory_writer.hpp"
@@ -129,8 +132,25 @@ std::vector<std::string> fdt_args(const edwards::fdt_parameters& p, const std::s
 
 // Runs children -j at a time; returns their exit codes.
 std::vector<int> run(std::vector<child>& c, int jobs, const char* what) {
-  fmt::print(stderr, "sweep: {} ({} run{}, {} at a time)\n", what, c.size(), c.size() == 1 ? "" : "s", jobs);
+  const auto& g = edwards::ranks();
+  if (c.empty() && g.size() > 1) return {};
+  fmt::print(stderr, "sweep: {} ({} run{}, {} at a time{})\n", what, c.size(), c.size() == 1 ? "" : "s", jobs,
+             g.size() > 1 ? fmt::format(", on rank {} of {}", g.rank(), g.size()) : "");
   return edwards::cli::run_all(c, jobs);
+}
+
+// Every rank's point statuses on rank 0 (k and status, '\0'-separated: a status names a log path).
+void gather_status(std::vector<std::string>& status, const std::vector<std::size_t>& mine) {
+  const auto& g = edwards::ranks();
+  if (g.size() == 1) return;
+  std::string bytes;
+  for (const auto k : mine) bytes += std::to_string(k) + '\0' + status[k] + '\0';
+  for (const auto& part : g.gather(bytes))
+    for (std::size_t at = 0; at < part.size();) {
+      const auto a = part.find('\0', at), b = part.find('\0', a + 1);
+      status.at(std::stoul(part.substr(at, a - at))) = part.substr(a + 1, b - a - 1);
+      at = b + 1;
+    }
 }
 
 // One column of the summary table.
@@ -285,35 +305,38 @@ const edwards::cli::registrar sweep{{"sweep", 45, [](CLI::App& app) -> std::func
     const auto at = [&](const std::string& name) { return (fs::path(o.dir) / name).string(); };
     const auto t0 = std::chrono::steady_clock::now();
     const std::size_t n = o.values.size();
+    const auto& ranks = edwards::ranks();
+    const auto mine = edwards::items_of_rank(n, ranks.rank(), ranks.size());  // all of them on one process
 
-    // 1. Packings: one shared, or one per pressure.
+    // 1. Packings: one shared (rank 0's), or one per pressure (with its point).
     std::vector<std::string> packing(n, o.input.empty() ? at("packing.h5") : o.input);
     std::vector<std::string> status(n, "ok");
     if (o.input.empty()) {
       std::vector<child> packs;
       if (o.parameter == "pressure") {
-        for (std::size_t k = 0; k < n; ++k) {
-          packing[k] = at(fmt::format("packing_{:02d}.h5", k));
+        for (std::size_t k = 0; k < n; ++k) packing[k] = at(fmt::format("packing_{:02d}.h5", k));
+        for (const auto k : mine)
           packs.push_back({pack_args(o, o.values[k], packing[k]), at(fmt::format("packing_{:02d}.log", k))});
-        }
-      } else {
+      } else if (ranks.root()) {
         packs.push_back({pack_args(o, o.pack.target_pressure, packing[0]), at("packing.log")});
       }
       const auto codes = run(packs, o.jobs, "preparing packings");
-      for (std::size_t k = 0; k < packs.size(); ++k) {
+      for (std::size_t m = 0; m < packs.size(); ++m) {
+        const std::size_t k = o.parameter == "pressure" ? mine[m] : 0;
         // Exit 3: the servo did not converge, the packing was written anyway; the point runs.
         if (codes[k] == 0 || codes[k] == 3) continue;
         if (o.parameter != "pressure")
           throw std::runtime_error(fmt::format("`edwards {}` failed with exit code {}; see {}",
-                                               fmt::join(packs[k].args, " "), codes[k], packs[k].log));
-        status[k] = fmt::format("pack failed (exit {}), see {}", codes[k], packs[k].log);
+                                               fmt::join(packs[m].args, " "), codes[m], packs[m].log));
+        status[k] = fmt::format("pack failed (exit {}), see {}", codes[m], packs[m].log);
       }
     }
+    ranks.barrier();  // the shared packing is there before any rank starts a point
 
     // 2. The points.
     std::vector<child> points;
     std::vector<std::size_t> point_of;
-    for (std::size_t k = 0; k < n; ++k) {
+    for (const auto k : mine) {
       if (status[k] != "ok") continue;
       points.push_back({fdt_args(point_parameters(o, o.values[k]), packing[k], at(fmt::format("point_{:02d}.h5", k))),
                         at(fmt::format("point_{:02d}.log", k))});
@@ -322,6 +345,10 @@ const edwards::cli::registrar sweep{{"sweep", 45, [](CLI::App& app) -> std::func
     const auto codes = run(points, o.jobs, fmt::format("fdt over {} = {}", o.parameter, fmt::join(o.values, ", ")).c_str());
     for (std::size_t m = 0; m < points.size(); ++m)
       if (codes[m] != 0) status[point_of[m]] = fmt::format("fdt failed (exit {}), see {}", codes[m], points[m].log);
+    gather_status(status, mine);
+    // Rank 0 writes the table; the others are done (exit 0 whatever the points did: rank 0's code
+    // is the run's, and a non-zero exit would make mpirun stop rank 0 while it writes).
+    if (!ranks.root()) return 0;
 
     // 3. The table, from the point files.
     std::vector<std::string> species;
@@ -395,6 +422,7 @@ const edwards::cli::registrar sweep{{"sweep", 45, [](CLI::App& app) -> std::func
     meta.set("base_friction", o.fdt.contact.friction).set("base_damping", o.fdt.contact.damping);
     meta.set("base_eta_n", o.fdt.contact.eta_n).set("base_restitution", o.fdt.contact.restitution);
     meta.set("species", fmt::format("{}", fmt::join(species, " ")));
+    meta.set("mpi_ranks", static_cast<std::int64_t>(ranks.size()));
     meta.set("input_units", o.units).set("units", "reduced: G = 1, rho = 1, R_u = R1; *_paper columns: R_u = R1 + R2");
     {
       edwards::io::trajectory_writer h5(at("sweep.h5"), meta);
