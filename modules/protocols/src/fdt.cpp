@@ -257,8 +257,11 @@ void record_ranks(io::run_metadata& meta, const char* key, const fdt_parameters&
   const auto& g = ranks();
   meta.set(key, static_cast<std::int64_t>(g.size()));
   if (g.root() && g.size() > p.trajectories)
-    spdlog::warn("fdt: {} MPI ranks for {} trajector{}: ranks {} to {} have none and wait (--trajectories >= {} uses them)",
-                 g.size(), p.trajectories, p.trajectories == 1 ? "y" : "ies", p.trajectories, g.size() - 1, g.size());
+    spdlog::warn("fdt: {} MPI ranks for {} trajector{}: {} no trajectory and wait{} (--trajectories {} uses every rank)",
+                 g.size(), p.trajectories, p.trajectories == 1 ? "y" : "ies",
+                 g.size() - p.trajectories == 1 ? fmt::format("rank {} has", p.trajectories)
+                                                : fmt::format("ranks {} to {} have", p.trajectories, g.size() - 1),
+                 g.size() - p.trajectories == 1 ? "s" : "", g.size());
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <fmt/core.h>
 
 #include "edwards/core/parallel.hpp"
+#include "edwards/core/ranks.hpp"
 #include "edwards/core/rng.hpp"
 #include "edwards/io/trajectory_writer.hpp"
 #include "edwards/observables/energy.hpp"
@@ -156,9 +157,10 @@ class fdt_trajectory {
  public:
   fdt_trajectory(std::size_t index, sheared_dynamics<Law> md, const fdt_parameters& p, const fdt_plan& plan)
       : index_(index), p_(&p), plan_(&plan), md_(std::move(md)), ob_(p, plan, trajectory_seed(p.seed, index)) {
-    // The trajectories already share the threads (fdt_loop): each contact loop takes its share.
-    // The numbers do not depend on it (pair_block_count).
-    const auto share = thread_count() / static_cast<unsigned>(std::max<std::size_t>(1, p.trajectories));
+    // The trajectories of this rank already share its threads (fdt_loop): each contact loop takes
+    // its share. The numbers do not depend on it (pair_block_count).
+    const auto here = items_of_rank(p.trajectories, ranks().rank(), ranks().size()).size();
+    const auto share = thread_count() / static_cast<unsigned>(std::max<std::size_t>(1, here));
     contacts_of(md_).set_threads(std::max(1u, share));
   }
 
