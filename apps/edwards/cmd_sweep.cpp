@@ -273,7 +273,7 @@ const edwards::cli::registrar sweep{{"sweep", 45, [](CLI::App& app) -> std::func
   sub->add_option("--values", base.values, "the values of the swept parameter, one point each")->required()->expected(1, -1);
   sub->add_option("-d,--output-dir", base.dir, "directory for the packings, the point files, logs, table (sweep.h5, sweep.summary.json) and plot")
       ->capture_default_str();
-  sub->add_option("-j,--jobs", base.jobs, "points run in parallel (child processes)")->capture_default_str()
+  sub->add_option("-j,--jobs", base.jobs, "points run in parallel (child processes; per rank under mpirun)")->capture_default_str()
       ->check(CLI::Range(1, 64));
   sub->add_option("-i,--input", base.input, "an existing packing for every point (default: `edwards pack` one)");
   sub->add_option("--grains", base.pack.grains, "grains of the prepared packing(s)")->capture_default_str();
