@@ -1,14 +1,14 @@
 #include "ranks_setup.hpp"
 
+#include <fmt/core.h>
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <array>
 #include <cstdlib>
 #include <stdexcept>
 #include <string_view>
 #include <thread>
-
-#include <fmt/core.h>
-#include <spdlog/spdlog.h>
 
 #include "edwards/core/parallel.hpp"
 #include "edwards/core/ranks.hpp"
@@ -25,7 +25,8 @@ namespace {
 // The variables by which Open MPI, PMIx launchers (srun --mpi=pmix, prterun) and MPICH / Intel
 // MPI's hydra tell a process its rank. A child must not inherit them (child_environment).
 constexpr std::array<std::string_view, 5> launcher_prefixes{"OMPI_", "PMIX_", "PMI_", "HYDRA_", "MPI_LOCAL"};
-constexpr std::array<const char*, 4> launcher_rank_variables{"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"};
+constexpr std::array<const char*, 4> launcher_rank_variables{"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK",
+                                                             "PMI_SIZE"};
 
 // The size the launcher announced, when it says (1 otherwise).
 long announced_size() {
@@ -62,7 +63,10 @@ void start_ranks(const std::string& subcommand, unsigned threads) {
         "{} under an MPI launcher with {} ranks: every rank would run the whole {} and write the same files; "
         "accepted: mpirun -np P for {}shear --backend lammps, one process for {}{}",
         subcommand, size, subcommand, with_mpi ? "fdt, sweep and " : "", subcommand,
-        with_mpi ? "" : " (this program was built without MPI: install libopenmpi-dev and rebuild for fdt and sweep)"));
+        with_mpi
+            ? ""
+            : " (this program was built without MPI: install libopenmpi-dev, configure with -DEDWARDS_MPI=ON "
+              "and rebuild for fdt and sweep)"));
   if (subcommand == "shear" || subcommand == "info") return;  // LAMMPS starts MPI itself
 #ifdef EDWARDS_HAVE_MPI
   set_rank_group(mpi::start());
@@ -83,7 +87,8 @@ std::vector<std::string> child_environment() {
   std::vector<std::string> env;
   for (char** e = environ; e && *e; ++e) {
     const std::string_view v(*e);
-    if (std::none_of(launcher_prefixes.begin(), launcher_prefixes.end(), [&](std::string_view p) { return v.starts_with(p); }))
+    if (std::none_of(launcher_prefixes.begin(), launcher_prefixes.end(),
+                     [&](std::string_view p) { return v.starts_with(p); }))
       env.emplace_back(v);
   }
   return env;

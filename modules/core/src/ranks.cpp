@@ -30,8 +30,8 @@ std::shared_ptr<const rank_group>& current() {
 
 std::vector<std::size_t> items_of_rank(std::size_t n, std::size_t rank, std::size_t ranks) {
   if (ranks == 0 || rank >= ranks)
-    throw std::invalid_argument("items_of_rank: rank " + std::to_string(rank) + " of " + std::to_string(ranks) +
-                                "; accepted: rank < ranks, ranks >= 1");
+    throw std::invalid_argument("items_of_rank: rank " + std::to_string(rank) + " of " +
+                                std::to_string(ranks) + "; accepted: rank < ranks, ranks >= 1");
   std::vector<std::size_t> items;
   for (std::size_t k = rank; k < n; k += ranks) items.push_back(k);
   return items;

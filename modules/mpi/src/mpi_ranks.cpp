@@ -17,7 +17,8 @@ void check(int rc, const char* what) {
   char text[MPI_MAX_ERROR_STRING];
   int length = 0;
   MPI_Error_string(rc, text, &length);
-  throw std::runtime_error(std::string("MPI: ") + what + " failed: " + std::string(text, static_cast<std::size_t>(length)));
+  throw std::runtime_error(std::string("MPI: ") + what +
+                           " failed: " + std::string(text, static_cast<std::size_t>(length)));
 }
 
 // MPI's counts are ints: a message of 2 GiB or more is refused by name rather than truncated.
@@ -53,7 +54,8 @@ class world final : public rank_group {
   [[nodiscard]] std::size_t rank() const override { return rank_; }
   [[nodiscard]] std::size_t size() const override { return size_; }
   void sum(std::vector<std::uint64_t>& v) const override {
-    check(MPI_Allreduce(MPI_IN_PLACE, v.data(), count_of(v.size(), "sum"), MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD),
+    check(MPI_Allreduce(MPI_IN_PLACE, v.data(), count_of(v.size(), "sum"), MPI_UINT64_T, MPI_SUM,
+                        MPI_COMM_WORLD),
           "MPI_Allreduce");
   }
   void broadcast(std::vector<std::uint64_t>& v) const override {
@@ -73,19 +75,21 @@ class world final : public rank_group {
       all.resize(total);
       count_of(total, "gather (all ranks)");
     }
-    check(MPI_Gatherv(bytes.data(), mine, MPI_BYTE, all.data(), counts.data(), displacements.data(), MPI_BYTE, 0,
-                      MPI_COMM_WORLD),
+    check(MPI_Gatherv(bytes.data(), mine, MPI_BYTE, all.data(), counts.data(), displacements.data(), MPI_BYTE,
+                      0, MPI_COMM_WORLD),
           "MPI_Gatherv");
     std::vector<std::string> out;
     for (std::size_t r = 0; root() && r < size_; ++r)
-      out.push_back(all.substr(static_cast<std::size_t>(displacements[r]), static_cast<std::size_t>(counts[r])));
+      out.push_back(
+          all.substr(static_cast<std::size_t>(displacements[r]), static_cast<std::size_t>(counts[r])));
     return out;
   }
   void broadcast(std::string& bytes) const override {
     std::vector<std::uint64_t> n{bytes.size()};
     broadcast(n);
     bytes.resize(n[0]);
-    check(MPI_Bcast(bytes.data(), count_of(bytes.size(), "broadcast"), MPI_BYTE, 0, MPI_COMM_WORLD), "MPI_Bcast");
+    check(MPI_Bcast(bytes.data(), count_of(bytes.size(), "broadcast"), MPI_BYTE, 0, MPI_COMM_WORLD),
+          "MPI_Bcast");
   }
   void barrier() const override { check(MPI_Barrier(MPI_COMM_WORLD), "MPI_Barrier"); }
   [[noreturn]] void abort(int code) const override {
@@ -115,7 +119,8 @@ std::shared_ptr<const rank_group> start() {
 
 std::size_t ranks_on_this_node() {
   MPI_Comm node;
-  check(MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node), "MPI_Comm_split_type");
+  check(MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node),
+        "MPI_Comm_split_type");
   int n = 1;
   MPI_Comm_size(node, &n);
   MPI_Comm_free(&node);

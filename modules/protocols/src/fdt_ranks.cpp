@@ -53,7 +53,9 @@ std::string archive_bytes(const archive& a) {
     put_text(out, key);
     put(out, static_cast<std::int64_t>(m.rows()));
     put(out, static_cast<std::int64_t>(m.cols()));
-    if (m.size() > 0) out.append(reinterpret_cast<const char*>(m.data()), static_cast<std::size_t>(m.size()) * sizeof(double));
+    if (m.size() > 0)
+      out.append(reinterpret_cast<const char*>(m.data()),
+                 static_cast<std::size_t>(m.size()) * sizeof(double));
   }
   put(out, static_cast<std::uint64_t>(a.strings.size()));
   for (const auto& [key, s] : a.strings) {
@@ -71,7 +73,8 @@ archive archive_from_bytes(const std::string& bytes) {
     auto key = r.text();
     const auto rows = r.get<std::int64_t>();
     const auto cols = r.get<std::int64_t>();
-    if (rows < 0 || cols < 0) throw std::runtime_error("fdt: a gathered matrix '" + key + "' has a negative shape");
+    if (rows < 0 || cols < 0)
+      throw std::runtime_error("fdt: a gathered matrix '" + key + "' has a negative shape");
     Eigen::MatrixXd m(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
     const auto n = static_cast<std::size_t>(m.size()) * sizeof(double);
     r.need(n);
@@ -84,7 +87,8 @@ archive archive_from_bytes(const std::string& bytes) {
     auto key = r.text();
     a.strings.emplace(std::move(key), r.text());
   }
-  if (r.at != bytes.size()) throw std::runtime_error("fdt: the trajectories gathered from another rank have trailing bytes");
+  if (r.at != bytes.size())
+    throw std::runtime_error("fdt: the trajectories gathered from another rank have trailing bytes");
   return a;
 }
 
