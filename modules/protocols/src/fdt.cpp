@@ -207,8 +207,10 @@ fdt_summary fdt_loop(std::vector<fdt_trajectory<Law>>& traj, run_output* out, co
                                             : std::string("stop requested"),
                  done, ckpt_path, p.output, ckpt_path);
   sum.steps_total = done;
-  sum.seconds = control.elapsed_seconds();
-  if (!out) return sum;  // rank 0 has the results
+  if (!out) {  // another rank: rank 0 has the results
+    sum.seconds = control.elapsed_seconds();
+    return sum;
+  }
   fdt_detail::analyse_and_write(measurements(), p, out->writer(), sum);
   sum.seconds = control.elapsed_seconds();
   out->finish();

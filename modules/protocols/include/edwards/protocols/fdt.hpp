@@ -42,6 +42,12 @@ namespace edwards {
 // branch, observables and position) and are written between rounds of at most 2048 steps per
 // trajectory; with K >= 2 a stop after N steps or a checkpoint every N steps falls at the first
 // round boundary at or after N steps in all (exact for K = 1). A restart is bit for bit either way.
+//
+// Under `mpirun -np P` (edwards::ranks(), core/ranks.hpp) trajectory k advances on rank k mod P
+// in the same rounds, and rank 0 gathers the others before every checkpoint and the analysis and
+// alone writes the output, the checkpoint and the summary: the same numbers as on one process,
+// and a restart on any rank count. On the other ranks run_fdt returns only the counts (steps,
+// interrupted); rank 0's summary holds the results.
 struct fdt_parameters {
   contact_parameters contact{};
   double shear_rate = 1e-4;
