@@ -324,7 +324,7 @@ const edwards::cli::registrar sweep{{"sweep", 45, [](CLI::App& app) -> std::func
       for (std::size_t m = 0; m < packs.size(); ++m) {
         const std::size_t k = o.parameter == "pressure" ? mine[m] : 0;
         // Exit 3: the servo did not converge, the packing was written anyway; the point runs.
-        if (codes[k] == 0 || codes[k] == 3) continue;
+        if (codes[m] == 0 || codes[m] == 3) continue;
         if (o.parameter != "pressure")
           throw std::runtime_error(fmt::format("`edwards {}` failed with exit code {}; see {}",
                                                fmt::join(packs[m].args, " "), codes[m], packs[m].log));

@@ -1,6 +1,6 @@
 # Ensembles over MPI ranks (label mpi, integration): `edwards fdt --trajectories 3` on one process
 # and under mpirun -np 1 and -np 2, stops and restarts across rank counts, the same numbers bit
-# for bit (compare_ranks.py, h5py; ~15 s). Built only with the MPI rank group (modules/mpi) and
+# for bit (compare_ranks.py, h5py; ~20 s). Built only with the MPI rank group (modules/mpi) and
 # an mpirun; otherwise a placeholder says it skipped.
 find_program(EDWARDS_MPIEXEC NAMES mpirun mpiexec)
 find_program(EDWARDS_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)

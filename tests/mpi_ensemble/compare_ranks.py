@@ -4,8 +4,9 @@ under `mpirun -np 2` (trajectories 0, 2 on rank 0 and 1 on rank 1) gives the sam
 for bit: every dataset and attribute under /results and /observables, the frames under
 /particles, and every number of summary.json except the wall time. A run stopped on two ranks
 continues on one, and one stopped on one continues on two, to the same numbers. The rank count is
-recorded in /parameters (mpi_ranks). A sweep's points and table are the same on one process
-and on two ranks. An experiment that is not spread over ranks is refused under
+recorded in /parameters (mpi_ranks). A sweep's points and table (over the rate: one packing,
+prepared by rank 0; over the pressure: one per point, on its rank) are the same on one process and
+on two ranks. An experiment that is not spread over ranks is refused under
 mpirun, naming the subcommand and what is accepted.
 
 usage: compare_ranks.py EDWARDS MPIRUN SCRATCH_DIR
@@ -155,22 +156,29 @@ with h5py.File(os.path.join(scratch, "plain.h5"), "r") as f:
     if f["results"].attrs["trajectories"] != 3 or f["results"].attrs["completed_origins"] != 9:
         failures.append("plain.h5: not 3 trajectories of 3 complete origins")
 
-print("a sweep of two points on one process and on two ranks (point k on rank k mod 2):")
-sweep = ["sweep", "--parameter", "rate", "--values", "2e-4", "1e-4", "-i", "packing.h5", "--transient-strain", "0.005",
-         "--origins", "3", "--window-strain", "0.01", "--lags", "8", "--twin", "--seed", "11", "--no-figures"]
-run(sweep + ["-d", "sweep1"])
-run(sweep + ["-d", "sweep2"], ranks=2)
-for k in range(2):
-    compared += compare_h5(f"sweep1/point_{k:02d}.h5", f"sweep2/point_{k:02d}.h5")
-with h5py.File(os.path.join(scratch, "sweep1/sweep.h5"), "r") as fa, \
-        h5py.File(os.path.join(scratch, "sweep2/sweep.h5"), "r") as fb:
-    for n, oa in objects(fa, "sweep").items():
-        if isinstance(oa, h5py.Dataset):
-            compared += 1
-            if n not in fb["sweep"] or not same(oa[()], fb["sweep"][n][()]):
-                failures.append(f"sweep.h5: /sweep/{n} differs between one process and two ranks")
-    if fb["parameters"].attrs.get("mpi_ranks") != 2:
-        failures.append("sweep2/sweep.h5: /parameters@mpi_ranks is not 2")
+print("sweeps of two points on one process and on two ranks (point k on rank k mod 2):")
+# Over the rate, rank 0 prepares the one packing; over the pressure, each rank its points' packings.
+sweep = ["sweep", "--grains", "32", "--seed", "5", "--transient-strain", "0.005", "--origins", "3",
+         "--window-strain", "0.01", "--lags", "8", "--twin", "--no-figures"]
+for what, values in (("rate", ["2e-4", "1e-4"]), ("pressure", ["2e-4", "3.45e-4"])):
+    one, two = f"sweep_{what}_1", f"sweep_{what}_2"
+    run(sweep + ["--parameter", what, "--values"] + values + ["-d", one])
+    run(sweep + ["--parameter", what, "--values"] + values + ["-d", two], ranks=2)
+    for k in range(2):
+        compared += compare_h5(f"{one}/point_{k:02d}.h5", f"{two}/point_{k:02d}.h5")
+    with h5py.File(os.path.join(scratch, one, "sweep.h5"), "r") as fa, \
+            h5py.File(os.path.join(scratch, two, "sweep.h5"), "r") as fb:
+        for n, oa in objects(fa, "sweep").items():
+            if isinstance(oa, h5py.Dataset):
+                compared += 1
+                if n not in fb["sweep"] or not same(oa[()], fb["sweep"][n][()]):
+                    failures.append(f"{two}/sweep.h5: /sweep/{n} differs from one process")
+            if n.startswith("points/") and oa.attrs.get("status") != "ok":
+                failures.append(f"{one}/sweep.h5: /sweep/{n}@status = {oa.attrs.get('status')}")
+            if n.startswith("points/") and fb["sweep"][n].attrs.get("status") != "ok":
+                failures.append(f"{two}/sweep.h5: /sweep/{n}@status = {fb['sweep'][n].attrs.get('status')}")
+        if fb["parameters"].attrs.get("mpi_ranks") != 2:
+            failures.append(f"{two}/sweep.h5: /parameters@mpi_ranks is not 2")
 
 print("refusals:")
 bad = run(["pack", "--grains", "32", "-o", "bad.h5"], ranks=2, expect=2)
@@ -179,6 +187,6 @@ if "pack under an MPI launcher with 2 ranks" not in bad.stderr or "accepted: mpi
 
 for f in failures:
     print("FAIL:", f)
-print(f"{compared} datasets and attributes compared (4 fdt runs and a sweep against one process); "
+print(f"{compared} datasets and attributes compared (4 fdt runs and 2 sweeps against one process); "
       f"{len(failures)} failure(s)")
 sys.exit(1 if failures else 0)
