@@ -1,3 +1,4 @@
+#include "edwards/protocols/input_order.hpp"
 #include "edwards/protocols/fdt.hpp"
 
 #include <algorithm>
@@ -268,7 +269,8 @@ void record_ranks(io::run_metadata& meta, const char* key, const fdt_parameters&
 
 }  // namespace
 
-fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io::run_metadata meta) {
+fdt_summary run_fdt(const io::loaded_packing& input, const fdt_parameters& p, io::run_metadata meta) {
+  const io::loaded_packing start = in_spatial_order(input, meta);
   p.validate();
   io::validate_packing(start.state, start.box, "the starting packing");
   fdt_plan plan;

@@ -1,3 +1,4 @@
+#include "edwards/protocols/input_order.hpp"
 #include "edwards/protocols/shear.hpp"
 
 #include <cmath>
@@ -248,7 +249,8 @@ shear_summary shear_loop(sheared_dynamics<Law>& md, observable_set& obs, run_out
 
 }  // namespace
 
-shear_summary run_shear(const io::loaded_packing& start, const shear_parameters& p, io::run_metadata meta) {
+shear_summary run_shear(const io::loaded_packing& input, const shear_parameters& p, io::run_metadata meta) {
+  const io::loaded_packing start = in_spatial_order(input, meta);
   p.validate();
   io::validate_packing(start.state, start.box, "the starting packing");
   shear_plan plan;
