@@ -49,7 +49,8 @@ TEST_CASE("FIRE takes a dilute configuration to a stress-free one") {
   const auto r = fire_minimize(p.state, p.box, field);
   CHECK(r.converged);
   CHECK(r.stress_free);
-  CHECK(r.energy == 0.0);
+  CHECK(r.energy < 1e-12 * 1e-3);
+  CHECK(r.steps < 50000);
 }
 
 TEST_CASE("FIRE refuses bad parameters by name") {

@@ -14,6 +14,7 @@ void fire_parameters::validate() const {
   };
   if (max_steps < 1) fail("max_steps", static_cast<double>(max_steps), ">= 1");
   if (!(force_tolerance > 0.0)) fail("force_tolerance", force_tolerance, "> 0");
+  if (!(energy_floor >= 0.0 && energy_floor < 1.0)) fail("energy_floor", energy_floor, "[0, 1)");
   if (!(dt_initial >= 0.0) || !std::isfinite(dt_initial)) fail("dt_initial", dt_initial, "finite, >= 0 (0: automatic)");
   if (!(dt_max_factor >= 1.0)) fail("dt_max_factor", dt_max_factor, ">= 1");
   if (!(max_move > 0.0 && max_move <= 0.5)) fail("max_move", max_move, "(0, 0.5]");
@@ -28,10 +29,11 @@ fire_report fire_minimize(particle_state& s, const lees_edwards_box& box, auxili
                           const fire_parameters& p) {
   p.validate();
   fire_report r;
+  double floor = 0.0;
   const auto evaluate = [&] {
     field.evaluate(s, box);
     const double mean = field.mean_contact_force();
-    r.stress_free = field.contacts().empty();
+    r.stress_free = field.contacts().empty() || field.energy() < floor;
     r.max_force_ratio = mean > 0.0 ? field.max_grain_force() / mean : 0.0;
     r.energy = field.energy();
     return r.stress_free || r.max_force_ratio <= p.force_tolerance;
@@ -41,6 +43,7 @@ fire_report fire_minimize(particle_state& s, const lees_edwards_box& box, auxili
     r.converged = true;
     return r;
   }
+  floor = p.energy_floor * field.energy();
   // The step from the stiffest contact's curvature (mass-weighted), so that the first steps are
   // stable; FIRE grows it where the landscape is soft.
   const double dt0 = p.dt_initial > 0.0 ? p.dt_initial : 0.05 / std::sqrt(std::max(field.hessian_bound(), 1e-300));

@@ -4,7 +4,6 @@
 #include <array>
 #include <cmath>
 #include <map>
-#include <numeric>
 
 #include <spdlog/spdlog.h>
 
@@ -158,15 +157,16 @@ void quench_to_blocked(std::vector<sampler>& reps, const population_parameters& 
     s.run(reps[r], quench);
     if (p.minimize_steps > 0) {
       const auto fr = fire_minimize(reps[r].state(), reps[r].box(), reps[r].field(), fire);
-      converged[r] = fr.converged ? 1 : 0;
+      converged[r] = fr.converged ? (fr.stress_free ? 2 : 1) : 0;
       steps[r] = fr.steps;
       reps[r].compute_forces();
     }
   });
   if (p.minimize_steps > 0) {
-    const int ok = std::accumulate(converged.begin(), converged.end(), 0);
-    spdlog::info("population: {}: FIRE reached force balance for {} of {} replicas (at most {} steps; limit {})", name,
-                 ok, reps.size(), *std::max_element(steps.begin(), steps.end()), p.minimize_steps);
+    const auto count = [&](int v) { return std::count(converged.begin(), converged.end(), v); };
+    spdlog::info("population: {}: FIRE took {} of {} replicas to force balance and {} to a stress-free state "
+                 "(E below 1e-12 of its start: unjammed); at most {} steps, limit {}",
+                 name, count(1), reps.size(), count(2), *std::max_element(steps.begin(), steps.end()), p.minimize_steps);
   }
 }
 

@@ -16,11 +16,14 @@ namespace edwards {
 // short of the 1e-3 force-balance criterion (docs/tutorial.md, 4b).
 //
 // Converged: every grain's |F_a| below force_tolerance times the mean contact force (the
-// `blocked` criterion of blocked_state.hpp), or no contact left (a stress-free configuration:
-// E = 0 is a minimum too, and there is nothing to balance).
+// `blocked` criterion of blocked_state.hpp), or stress-free: no contact left, or E fallen below
+// energy_floor times its starting value (an unjammed configuration relaxing to E = 0, whose
+// vanishing forces a relative criterion never catches: at the 10 MPa packing's volume, 60 of 64
+// random-start replicas went from E ~ 1e-4 to 1e-21 and spent the whole step budget there).
 struct fire_parameters {
   std::uint64_t max_steps = 50000;
   double force_tolerance = 5e-4;  // below the blocked criterion (1e-3), so converged states pass it
+  double energy_floor = 1e-12;    // relative to E at the start: below it, stress-free
   // 0: 0.05 / sqrt(kappa), kappa the field's bound on the largest mass-weighted curvature of E
   // (hessian_bound) at the start. dt_max = dt_max_factor dt_initial = 0.5 / sqrt(kappa): with
   // 2 / sqrt(kappa), at the stability limit of the starting state, FIRE stalled on sampled
@@ -38,7 +41,7 @@ struct fire_parameters {
 struct fire_report {
   std::uint64_t steps = 0;
   bool converged = false;
-  bool stress_free = false;       // ended without contacts
+  bool stress_free = false;       // ended without contacts, or with E below the energy floor
   double max_force_ratio = 0.0;   // max_a |F_a| / <f> at the end
   double energy = 0.0;            // E at the end
 };
