@@ -1,14 +1,18 @@
 // `edwards reproduce`: the whole of Makse & Kurchan (2002) from built-in defaults: packing,
-// frictionless shear with four forces, frictional shear with two, Edwards annealing, figures, report.
+// frictionless shear with four forces, frictional shear with two, Edwards annealing, the rate
+// sweep (the quasi-static plateau), figures, report.
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include <fmt/core.h>
 #include <fmt/ranges.h>
 
+#include "edwards/core/units.hpp"
 #include "edwards/core/version.hpp"
 #include "edwards/io/snapshot.hpp"
+#include "edwards/io/trajectory_writer.hpp"
 #include "edwards/protocols/packing.hpp"
 #include "edwards/protocols/summary.hpp"
 #include "figures.hpp"
@@ -36,8 +40,18 @@ struct fdt_stage {
   std::vector<std::string> forces;
 };
 
+// The quasi-static plateau (issue 11, item 5): T_dyn and T_kin against the shear rate, one
+// `edwards sweep` of frictionless fdt points on the run's packing, rates given in the paper's units.
+struct sweep_stage {
+  std::vector<double> rates_paper;  // the paper's rate is 1e-4 (5.8e-5 in R1 units)
+  int origins, lags, trajectories;
+  double window, transient;
+  std::string force;                // reduced units
+};
+
 struct stage_plan {
   fdt_stage frictionless, frictional;
+  sweep_stage rate_sweep;
   std::string anneal_scale;
   std::vector<std::string> population;  // options of the population stage
 };
@@ -60,10 +74,74 @@ stage_plan plan(bool quick) {
       "--replicas", "64", "--melt-steps", "10000", "--melt-to-a-steps", "30000", "--equilibrate-steps", "30000",
       "--a-to-b-steps", "50000", "--hold-b-steps", "2000", "--path-steps", "10000", "--t-aux-ramp-steps", "20000",
       "--hold-end-steps", "2000", "--quench-steps", "5000", "--curve-points", "6"};
+  // Rate sweep: the cost of a point is proportional to 1 / rate (windows are in strain), so the
+  // slowest rate is most of it; the sweep runs its points one at a time, each point's trajectories
+  // on both cores. f = 1e-4 as the frictionless stage's first force (linear response: the drift
+  // f sqrt(B) per window stays below T_dyn / 3 at every rate here, B per strain being about the
+  // same). Quick: a smoke run (3 rates, one trajectory of 3 origins of 0.05 strain, ~0.1 M steps,
+  // a few seconds): it shows the pipeline and T_kin, not T_dyn. Full: 4 trajectories x PLACEHOLDER.
+  const sweep_stage sweep_quick{{1e-4, 3e-4, 1e-3}, 3, 20, 1, 0.05, 0.05, "1e-4"};
+  const sweep_stage sweep_full{{3e-5, 1e-4, 3e-4, 1e-3}, 4, 50, 4, 0.4, 0.5, "1e-4"};
   if (quick)
-    return {{8, 50, 4, 0.3, 1.0, {"1e-4"}}, {6, 50, 1, 0.3, 0.2, {"6e-4", "6e-5"}}, "0.15", population_quick};
-  return {{16, 100, 8, 0.5, 1.0, {"1e-4", "5e-5", "7.6e-5"}}, {20, 100, 1, 1.0, 1.0, {"6e-4", "6e-5"}}, "1",
-          population_full};
+    return {{8, 50, 4, 0.3, 1.0, {"1e-4"}}, {6, 50, 1, 0.3, 0.2, {"6e-4", "6e-5"}}, sweep_quick, "0.15",
+            population_quick};
+  return {{16, 100, 8, 0.5, 1.0, {"1e-4", "5e-5", "7.6e-5"}}, {20, 100, 1, 1.0, 1.0, {"6e-4", "6e-5"}}, sweep_full,
+          "1", population_full};
+}
+
+// Runs the rate sweep as a child (`edwards sweep`, its points one at a time with all threads:
+// the slowest rate dominates, so trajectories in parallel balance the cores better than points
+// in parallel) into <dir>/rate_sweep/ and draws rate_sweep.png. A failed point is kept as a row
+// with its status (exit 1 of sweep); any other failure stops the run like the other stages.
+void run_rate_sweep(const sweep_stage& st, const std::string& packing, const std::string& dir, const std::string& log,
+                    std::uint64_t seed, const std::string& figure) {
+  std::vector<edwards::cli::child> c(1);
+  c[0].args = {"sweep", "--parameter", "rate", "-i", packing, "-d", dir, "-j", "1", "--no-figures", "--twin",
+               "--control-variate", "--trajectories", std::to_string(st.trajectories), "--origins",
+               std::to_string(st.origins), "--lags", std::to_string(st.lags), "--window-strain",
+               fmt::format("{}", st.window), "--transient-strain", fmt::format("{}", st.transient), "-f", st.force,
+               "--seed", std::to_string(seed), "--values"};
+  // Reduced rates in the command (the sweep's table gives both); converted here once.
+  for (double r : st.rates_paper)
+    c[0].args.push_back(fmt::format(
+        "{}", edwards::unit_system::convert(r, "rate", edwards::unit_system::paper(), edwards::unit_system{})));
+  c[0].log = log;
+  if (const int rc = edwards::cli::run_all(c, 1)[0]; rc != 0 && rc != 1)
+    throw std::runtime_error(fmt::format("stage `edwards {}` failed with exit code {}; see {}",
+                                         fmt::join(c[0].args, " "), rc, log));
+  edwards::cli::run_script("plot_sweep", {(std::filesystem::path(dir) / "sweep.h5").string(), "--out", figure});
+}
+
+// summary.json's `rate_sweep`: one entry per rate, from the sweep's table (sweep.h5; the same
+// numbers as sweep.summary.json, embedded whole under /stages/rate_sweep).
+void write_rate_sweep(edwards::summary_writer& w, const std::string& h5) {
+  namespace io = edwards::io;
+  const auto col = [&](const std::string& name) { return io::read_dataset(h5, "/sweep/" + name); };
+  const auto species_text = std::get<std::string>(io::read_attribute(h5, "/parameters", "species"));
+  std::vector<std::string> species;
+  for (std::size_t a = 0, b = 0; a < species_text.size(); a = b + 1) {
+    b = species_text.find(' ', a);
+    if (b == std::string::npos) b = species_text.size();
+    if (b > a) species.push_back(species_text.substr(a, b - a));
+  }
+  const auto rate = col("value");
+  const auto rate_paper = col("value_paper");
+  const double force = std::stod(std::get<std::string>(io::read_attribute(h5, "/parameters", "forces")));
+  const double mpa = edwards::unit_system{}.pressure_pa() / 1e6;
+  for (Eigen::Index k = 0; k < rate.size(); ++k) {
+    const std::string at = fmt::format("/rate_sweep/{}", k);
+    w.number(at + "/rate", rate(k)).number(at + "/rate_paper_units", rate_paper(k));
+    w.text(at + "/status", std::get<std::string>(io::read_attribute(h5, fmt::format("/sweep/points/{:02d}", k), "status")));
+    w.quantity(at + "/force", force, std::numeric_limits<double>::quiet_NaN(), "force");
+    for (const auto& sp : species) {
+      w.quantity_in(at + "/t_dyn", sp, col("T_dyn_" + sp)(k), col("T_dyn_" + sp + "_error")(k), "temperature");
+      w.quantity_in(at + "/t_kin_x", sp, col("T_kin_x_" + sp)(k), col("T_kin_x_" + sp + "_error")(k), "temperature");
+    }
+    if (species.size() >= 2) w.value_error(at + "/species_ratio", col("species_ratio")(k), col("species_ratio_error")(k));
+    w.value_error(at + "/pressure_during_shear_mpa", col("pressure")(k) * mpa, col("pressure_error")(k) * mpa);
+    w.quantity(at + "/energy_shear", col("energy_mean")(k), col("energy_mean_error")(k), "energy");
+    w.integer(at + "/origins", static_cast<std::int64_t>(col("origins")(k)));
+  }
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -93,7 +171,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     edwards::packing_parameters pp;
     pp.grains = opt->grains;
     pp.seed = opt->seed;
-    fmt::print(stderr, "reproduce: 1/5 packing ({} grains at {:.3g} G)\n", pp.grains, pp.target_pressure);
+    fmt::print(stderr, "reproduce: 1/6 packing ({} grains at {:.3g} G)\n", pp.grains, pp.target_pressure);
     const auto pk = edwards::prepare_packing(pp);
     auto meta = edwards::io::run_metadata::from_command_line(edwards::cli::command_line().argc,
                                                             edwards::cli::command_line().argv, "pack");
@@ -120,7 +198,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     shear[1].args = fdt_args("fdt_frictional.h5", p.frictional, "0.3");
     shear[1].log = at("fdt_frictional.log");
     fmt::print(stderr,
-               "reproduce: 2-3/5 frictionless shear ({} trajectories x {} origins, window {} strain) and frictional "
+               "reproduce: 2-3/6 frictionless shear ({} trajectories x {} origins, window {} strain) and frictional "
                "shear ({} origins), logs in {}\n",
                p.frictionless.trajectories, p.frictionless.origins, p.frictionless.window, p.frictional.origins, opt->dir);
     t0 = std::chrono::steady_clock::now();
@@ -136,7 +214,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
 
     // 4. Edwards annealing at the frictionless packing's volume, T* endpoints from its T_dyn.
     t0 = std::chrono::steady_clock::now();
-    fmt::print(stderr, "reproduce: 4/5 Edwards annealing (one trajectory, the paper's protocol)\n");
+    fmt::print(stderr, "reproduce: 4/6 Edwards annealing (one trajectory, the paper's protocol)\n");
     std::vector<edwards::cli::child> anneal(1);
     anneal[0].args = {"anneal", "-i", at("fdt_frictionless.h5"), "-o", at("anneal.h5"), "--scale", p.anneal_scale,
                       "--seed", std::to_string(opt->seed)};
@@ -148,7 +226,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
 
     // 5. Edwards' measure by population annealing, from a random and from the sheared start.
     t0 = std::chrono::steady_clock::now();
-    fmt::print(stderr, "reproduce: 5/5 population annealing of the auxiliary model (random and sheared starts)\n");
+    fmt::print(stderr, "reproduce: 5/6 population annealing of the auxiliary model (random and sheared starts)\n");
     std::vector<edwards::cli::child> population(1);
     population[0].args = {"population", "-i", at("fdt_frictionless.h5"), "-o", at("population.h5"), "--seed",
                           std::to_string(opt->seed), "--progress-seconds", "30"};
@@ -158,6 +236,15 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
       throw std::runtime_error(fmt::format("stage `edwards {}` failed with exit code {}; see {}",
                                            fmt::join(population[0].args, " "), rc, population[0].log));
     timings.emplace_back("Edwards measure (population annealing)", seconds_since(t0));
+
+    // 6. The quasi-static plateau: T_dyn and T_kin against the shear rate.
+    t0 = std::chrono::steady_clock::now();
+    fmt::print(stderr, "reproduce: 6/6 rate sweep ({} rates, paper units {}; {} trajectories x {} origins of {} strain)\n",
+               p.rate_sweep.rates_paper.size(), fmt::join(p.rate_sweep.rates_paper, ", "), p.rate_sweep.trajectories,
+               p.rate_sweep.origins, p.rate_sweep.window);
+    run_rate_sweep(p.rate_sweep, at("packing.h5"), at("rate_sweep"), at("rate_sweep.log"), opt->seed,
+                   at("rate_sweep.png"));
+    timings.emplace_back("rate sweep (quasi-static plateau)", seconds_since(t0));
 
     // Figures and report, from the files alone.
     t0 = std::chrono::steady_clock::now();
@@ -191,6 +278,9 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
         w.embed("/stages/" + stage, edwards::summary_path(at(file)));
         w.text("/stages/" + stage + "/output", file);
       }
+      w.embed("/stages/rate_sweep", at("rate_sweep/sweep.summary.json"));
+      w.text("/stages/rate_sweep/output", "rate_sweep/sweep.h5");
+      write_rate_sweep(w, at("rate_sweep/sweep.h5"));
       for (std::size_t k = 0; k < timings.size(); ++k)
         w.text(fmt::format("/timings/{}/stage", k), timings[k].first).number(fmt::format("/timings/{}/seconds", k),
                                                                               timings[k].second);

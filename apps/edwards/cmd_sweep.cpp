@@ -1,5 +1,5 @@
 // `edwards sweep`: T_dyn (and T_kin) against one parameter (shear rate, damping, pressure,
-// friction, restitution), beyond the paper. Every point is an `edwards fdt` run in a child process
+// friction, restitution, system size), beyond the paper. Every point is an `edwards fdt` run in a child process
 // (HDF5 is not thread-safe; processes are), -j at a time; its results are read back from the
 // attributes run_fdt writes (/results/f<j>/<species>, /results/kinetic/<species>, /results).
 #include <chrono>
@@ -53,7 +53,10 @@ void to_reduced_units(sweep_options& o) {
     for (double& v : o.values) v = c(v, "rate");
 }
 
-const std::vector<std::string> parameters{"rate", "eta-n", "pressure", "friction", "restitution"};
+const std::vector<std::string> parameters{"rate", "eta-n", "pressure", "friction", "restitution", "grains"};
+
+// Pressure and grains sweeps prepare one packing per point; the others share one.
+bool packing_per_point(const std::string& parameter) { return parameter == "pressure" || parameter == "grains"; }
 
 // The fdt parameters of one point: the base with the swept value in place.
 edwards::fdt_parameters point_parameters(const sweep_options& o, double v) {
@@ -74,9 +77,9 @@ edwards::fdt_parameters point_parameters(const sweep_options& o, double v) {
 // Refuses a bad sweep before any child starts, naming the option and the field.
 void validate(sweep_options& o) {
   if (o.values.empty()) throw std::invalid_argument("--values: empty; accepted: one or more numbers");
-  if (o.parameter == "pressure" && !o.input.empty())
-    throw std::invalid_argument("--input = " + o.input +
-                                ": a pressure sweep prepares one packing per point; accepted: no --input");
+  if (packing_per_point(o.parameter) && !o.input.empty())
+    throw std::invalid_argument("--input = " + o.input + ": a " + o.parameter +
+                                " sweep prepares one packing per point; accepted: no --input");
   if (!o.input.empty() && !fs::exists(o.input))
     throw std::invalid_argument("--input = " + o.input + ": no such file; accepted: an existing packing file");
   // The options that are not swept first, with a valid value in the swept one, so that their
@@ -98,15 +101,21 @@ void validate(sweep_options& o) {
         pp.target_pressure = v;
         pp.validate();
       }
+      if (o.parameter == "grains") {
+        // A whole number of grains, at least 8: fewer leave no grain of one species inside the
+        // box's interior, and the packing's own range (>= 2) would pass them.
+        if (v != std::floor(v) || v < 8 || v > 1e7)
+          throw std::invalid_argument(fmt::format("grains = {} is out of range; accepted: a whole number in [8, 1e7]", v));
+      }
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(fmt::format("--values[{}] = {} for --parameter {}: {}", k, v, o.parameter, e.what()));
     }
   }
-  if (o.input.empty() && o.parameter != "pressure") o.pack.validate();
+  if (o.input.empty() && !packing_per_point(o.parameter)) o.pack.validate();
 }
 
-std::vector<std::string> pack_args(const sweep_options& o, double pressure, const std::string& out) {
-  return {"pack", "--grains", std::to_string(o.pack.grains), "--pressure", fmt::format("{}", pressure), "--seed",
+std::vector<std::string> pack_args(const sweep_options& o, double pressure, int grains, const std::string& out) {
+  return {"pack", "--grains", std::to_string(grains), "--pressure", fmt::format("{}", pressure), "--seed",
           std::to_string(o.pack.seed), "-o", out};
 }
 
@@ -124,6 +133,8 @@ std::vector<std::string> fdt_args(const edwards::fdt_parameters& p, const std::s
                              "--poisson-ratio", fmt::format("{}", c.poisson_ratio), "-f"};
   for (double f : p.forces) a.push_back(fmt::format("{}", f));
   if (p.twin) a.emplace_back("--twin");
+  if (p.control_variate) a.emplace_back("--control-variate");
+  a.insert(a.end(), {"--trajectories", std::to_string(p.trajectories)});
   return a;
 }
 
@@ -194,7 +205,9 @@ void write_tables(const std::string& dir, const std::string& parameter, const st
     for (const auto& c : shown) md << "| " << c.cells[r] << " ";
     md << "|\n";
   }
-  md << "\nErrors are one-sigma jackknife errors over time origins. Columns:\n\n";
+  md << "\nErrors are one standard error: T_dyn and the species ratio by jackknife, over trajectories with "
+        "--trajectories >= 4, else over time origins (each point's summary says which: `error_over`); T_kin, "
+        "pressure and energy by batch means. Columns:\n\n";
   for (const auto& c : cols) md << "- `" << c.name << "`: " << c.description << "\n";
 }
 
@@ -248,7 +261,7 @@ const edwards::cli::registrar sweep{{"sweep", 45, [](CLI::App& app) -> std::func
   auto& base = *opt;
   base.fdt.forces = {1.7e-5};  // one branch per point by default: each force costs one more shear
   auto* sub = app.add_subcommand("sweep", "T_dyn and T_kin against shear rate, damping, pressure, friction or restitution");
-  sub->add_option("--parameter", base.parameter, "what to sweep: rate, eta-n, pressure, friction, restitution")
+  sub->add_option("--parameter", base.parameter, "what to sweep: rate, eta-n, pressure, friction, restitution, grains")
       ->required()->check(CLI::IsMember(parameters));
   sub->add_option("--values", base.values, "the values of the swept parameter, one point each")->required()->expected(1, -1);
   sub->add_option("-d,--output-dir", base.dir, "directory for the packings, the point files, logs, table (sweep.h5, sweep.summary.json) and plot")
@@ -256,7 +269,7 @@ const edwards::cli::registrar sweep{{"sweep", 45, [](CLI::App& app) -> std::func
   sub->add_option("-j,--jobs", base.jobs, "points run in parallel (child processes)")->capture_default_str()
       ->check(CLI::Range(1, 64));
   sub->add_option("-i,--input", base.input, "an existing packing for every point (default: `edwards pack` one)");
-  sub->add_option("--grains", base.pack.grains, "grains of the prepared packing(s)")->capture_default_str();
+  sub->add_option("--grains", base.pack.grains, "grains of the prepared packing(s) (unless swept)")->capture_default_str();
   sub->add_option("--pressure", base.pack.target_pressure, "pressure of the prepared packing (unless swept)")
       ->capture_default_str();
   sub->add_option("--seed", base.pack.seed, "seed of the packing(s) and of the response signs (the same at every point)")
@@ -270,6 +283,11 @@ const edwards::cli::registrar sweep{{"sweep", 45, [](CLI::App& app) -> std::func
   sub->add_option("--lags", base.fdt.lags, "samples per window")->capture_default_str();
   sub->add_option("--force,-f", base.fdt.forces, "force amplitude(s) f")->capture_default_str()->expected(1, -1);
   sub->add_flag("--twin", base.fdt.twin, "twin runs: chi from perturbed minus unperturbed displacement");
+  sub->add_flag("--control-variate", base.fdt.control_variate,
+                "with --twin: chi = chi_pert - beta(t) chi_unpert, the variance-minimising beta (as fdt)");
+  sub->add_option("--trajectories", base.fdt.trajectories,
+                  "independent sheared trajectories per point, pooled, errors over trajectories (as fdt)")
+      ->capture_default_str();
   sub->add_flag("!--no-figures", base.figures, "do not draw sweep.png");
   sub->add_option("--units", base.units,
                   "units of --rate, --dt, --force and rate values: reduced (R_u = R1) or paper (R_u = R1 + R2); "
@@ -291,19 +309,22 @@ const edwards::cli::registrar sweep{{"sweep", 45, [](CLI::App& app) -> std::func
     std::vector<std::string> status(n, "ok");
     if (o.input.empty()) {
       std::vector<child> packs;
-      if (o.parameter == "pressure") {
+      if (packing_per_point(o.parameter)) {
         for (std::size_t k = 0; k < n; ++k) {
           packing[k] = at(fmt::format("packing_{:02d}.h5", k));
-          packs.push_back({pack_args(o, o.values[k], packing[k]), at(fmt::format("packing_{:02d}.log", k))});
+          const bool p = o.parameter == "pressure";
+          packs.push_back({pack_args(o, p ? o.values[k] : o.pack.target_pressure,
+                                     p ? o.pack.grains : static_cast<int>(o.values[k]), packing[k]),
+                           at(fmt::format("packing_{:02d}.log", k))});
         }
       } else {
-        packs.push_back({pack_args(o, o.pack.target_pressure, packing[0]), at("packing.log")});
+        packs.push_back({pack_args(o, o.pack.target_pressure, o.pack.grains, packing[0]), at("packing.log")});
       }
       const auto codes = run(packs, o.jobs, "preparing packings");
       for (std::size_t k = 0; k < packs.size(); ++k) {
         // Exit 3: the servo did not converge, the packing was written anyway; the point runs.
         if (codes[k] == 0 || codes[k] == 3) continue;
-        if (o.parameter != "pressure")
+        if (!packing_per_point(o.parameter))
           throw std::runtime_error(fmt::format("`edwards {}` failed with exit code {}; see {}",
                                                fmt::join(packs[k].args, " "), codes[k], packs[k].log));
         status[k] = fmt::format("pack failed (exit {}), see {}", codes[k], packs[k].log);
@@ -366,12 +387,24 @@ const edwards::cli::registrar sweep{{"sweep", 45, [](CLI::App& app) -> std::func
             [&](const std::string& f) { return attribute(f, group, "species_ratio_error"); });
       }
     }
-    for (const auto& s : species)
+    for (const auto& s : species) {
       add("T_kin_x_" + s, "kinetic temperature m <(v_x - <v_x>)^2> of species " + s,
           [&](const std::string& f) { return attribute(f, "/results/kinetic/" + s, "T_kin_x"); });
+      add("T_kin_x_" + s + "_error", "its batch-means error",
+          [&](const std::string& f) { return attribute(f, "/results/kinetic/" + s, "T_kin_x_error"); });
+      add("T_kin_x_paper_" + s, "the same in the paper's units (R_u = R1 + R2)",
+          [&](const std::string& f) { return to_paper(attribute(f, "/results/kinetic/" + s, "T_kin_x"), "temperature"); });
+    }
     add("pressure", "mean pressure during the shear", [](const std::string& f) { return attribute(f, "/results", "pressure"); });
+    add("pressure_error", "its batch-means error",
+        [](const std::string& f) { return attribute(f, "/results", "pressure_error"); });
+    add("pressure_mpa", "the same in MPa (glass: G = 29 GPa)", [](const std::string& f) {
+      return attribute(f, "/results", "pressure") * edwards::unit_system{}.pressure_pa() / 1e6;
+    });
     add("energy_mean", "mean elastic energy during the shear",
         [](const std::string& f) { return attribute(f, "/results", "energy_mean"); });
+    add("energy_mean_error", "its batch-means error",
+        [](const std::string& f) { return attribute(f, "/results", "energy_mean_error"); });
     add("origins", "completed time origins",
         [](const std::string& f) { return attribute(f, "/results", "completed_origins"); });
     // Last, so the table's first columns stay value, T_dyn_<species>, ...
@@ -392,6 +425,8 @@ const edwards::cli::registrar sweep{{"sweep", 45, [](CLI::App& app) -> std::func
     meta.set("origins", static_cast<std::int64_t>(o.fdt.origins)).set("window_strain", o.fdt.window_strain);
     meta.set("transient_strain", o.fdt.transient_strain).set("lags", static_cast<std::int64_t>(o.fdt.lags));
     meta.set("forces", fmt::format("{}", fmt::join(forces, " "))).set("twin", static_cast<std::int64_t>(o.fdt.twin));
+    meta.set("control_variate", static_cast<std::int64_t>(o.fdt.control_variate));
+    meta.set("trajectories", static_cast<std::int64_t>(o.fdt.trajectories));
     meta.set("base_friction", o.fdt.contact.friction).set("base_damping", o.fdt.contact.damping);
     meta.set("base_eta_n", o.fdt.contact.eta_n).set("base_restitution", o.fdt.contact.restitution);
     meta.set("species", fmt::format("{}", fmt::join(species, " ")));
