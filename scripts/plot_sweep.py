@@ -26,13 +26,17 @@ import h5py  # noqa: E402
 import numpy as np  # noqa: E402
 
 LABELS = {
-    "rate": r"shear rate $\dot\gamma$",
+    "rate": r"shear rate $\dot\gamma$ (units of $R_1^{-1} \sqrt{G/\rho}$)",
+    "grains": "grains N",
     "eta-n": r"viscoelastic damping $\eta_n$",
     "pressure": "pressure (units of G)",
     "friction": r"friction $\mu$",
     "restitution": "coefficient of restitution e",
 }
-T_DYN = re.compile(r"^T_dyn_(.+?)(_f(\d+))?$")
+# T_dyn_<species>[_f<j>]; the T_dyn_paper_<species> columns (the same in the paper's units) are not
+# species of their own.
+T_DYN = re.compile(r"^T_dyn_(?!paper_)(.+?)(_f(\d+))?$")
+PAPER_RATE = 1e-4  # the paper's shear rate, in its units (R_u = R1 + R2)
 
 
 def text(v):
@@ -84,8 +88,15 @@ def main():
                 right.errorbar(xs, y / kin[order], yerr=e / kin[order], fmt=mk, color=c, capsize=3,
                                label=rf"{sp}{flabel}")
         if kin is not None:
-            middle.plot(xs, kin[order], "x--", color=c, label=rf"$T_{{kin,x}}$ {sp}")
-    logx = parameter in ("rate", "eta-n", "pressure") and np.all(x > 0) and x.max() > 3 * x.min()
+            kin_err = cols.get("T_kin_x_" + sp + "_error")
+            middle.errorbar(xs, kin[order], yerr=None if kin_err is None else kin_err[order], fmt="x--", color=c,
+                            capsize=3, label=rf"$T_{{kin,x}}$ {sp}")
+    # A rate sweep marks the paper's rate (its 1e-4 in the toolkit's units, from the value_paper column).
+    if parameter == "rate" and "value_paper" in cols and np.all(cols["value_paper"] > 0):
+        paper_rate = PAPER_RATE * float(np.median(x / cols["value_paper"]))
+        for ax in (left, middle, right):
+            ax.axvline(paper_rate, color="0.4", ls=":", lw=1.2, label="the paper's rate")
+    logx = parameter in ("rate", "eta-n", "pressure", "grains") and np.all(x > 0) and x.max() > 3 * x.min()
     for ax in (left, middle, right):
         if logx:
             ax.set_xscale("log")

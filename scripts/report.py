@@ -203,8 +203,52 @@ def parameters(s):
     return ", ".join(f"{k} = {v}" for k, v in s.get("parameters", {}).items() if k != "species")
 
 
+RATE_HEAD = ["rate (R1 units)", "rate (paper units)", "T_dyn large", "T_dyn small", "T_dyn large (paper units)",
+             "T_dyn small (paper units)", "T_dyn(large) / T_dyn(small)", "T_kin,x large", "T_kin,x small",
+             "T_kin,x large (paper units)", "T_kin,x small (paper units)", "pressure (MPa)", "origins", "status"]
+
+
+def pm(q, digits=2):
+    """value +- error of a {value, error} entry ("nan" for a missing one)."""
+    v, e = value(q), value(q, "error")
+    return f"{num(v, digits)} +- {num(e, 1)}" + unresolved(v, e) if v is not None else "nan"
+
+
+def rate_rows(summary):
+    """One row per rate of summary.json's rate_sweep, in the order of RATE_HEAD."""
+    out = []
+    for r in summary.get("rate_sweep") or []:
+        td, tdp = r.get("t_dyn", {}), r.get("t_dyn_paper_units", {})
+        tk, tkp = r.get("t_kin_x", {}), r.get("t_kin_x_paper_units", {})
+        sr = r.get("species_ratio")
+        out.append([num(r["rate"], 2), num(r["rate_paper_units"], 2), pm(td.get("large")), pm(td.get("small")),
+                    pm(tdp.get("large")), pm(tdp.get("small")),
+                    f"{fix(value(sr), 2)} +- {fix(value(sr, 'error'), 2)}" if sr else "",
+                    pm(tk.get("large")), pm(tk.get("small")), num(value(tkp.get("large")), 2),
+                    num(value(tkp.get("small")), 2), fix(value(r.get("pressure_during_shear_mpa")), 1),
+                    str(r.get("origins")), str(r.get("status"))])
+    return out
+
+
+def rate_intro(summary):
+    s = stage(summary, "rate_sweep")
+    prm = s.get("parameters", {})
+    forces = ", ".join(f"{float(f):.3g}" for f in str(prm.get("forces", "")).split()) or "?"
+    text = (f"`edwards sweep --parameter rate` on the run's packing, frictionless, f = {forces} "
+            f"(R1 units), {prm.get('trajectories', '?')} trajectories x {prm.get('origins', '?')} origins of "
+            f"{prm.get('window_strain', '?')} strain per rate after a transient of {prm.get('transient_strain', '?')}, "
+            "twin runs with the control variate. The paper's rate is 1e-4 in its units (5.8e-5 in R1 units); its "
+            "claim: T_dyn approaches a rate-independent value as the rate falls while T_kin keeps falling "
+            "(figure rate_sweep.png). Errors: T_dyn jackknife (over trajectories with 4 or more, else origins), "
+            "T_kin batch means.")
+    if summary.get("quick"):
+        text += (" Quick run: a smoke test of the stage (windows of 0.05 strain, far too short for the B(chi) line "
+                 "to form): its T_dyn is not a measurement, its T_kin is.")
+    return text
+
+
 STAGES = [("packing", "packing.h5"), ("fdt_frictionless", "fdt_frictionless.h5"), ("fdt_frictional", "fdt_frictional.h5"),
-          ("anneal", "anneal.h5"), ("population", "population.h5")]
+          ("anneal", "anneal.h5"), ("population", "population.h5"), ("rate_sweep", "rate_sweep/sweep.h5")]
 
 
 def main(out):
@@ -240,6 +284,11 @@ def main(out):
                "| " + " | ".join(PATH_HEAD) + " |", "|" + " --- |" * len(PATH_HEAD)]
         md += ["| " + " | ".join(row) + " |" for row in paths]
     md += population_sections(out)
+    rates = rate_rows(summary)
+    if rates:
+        md += ["", "## The quasi-static plateau: T_dyn and T_kin against the shear rate", "", rate_intro(summary), "",
+               "| " + " | ".join(RATE_HEAD) + " |", "|" + " --- |" * len(RATE_HEAD)]
+        md += ["| " + " | ".join(row) + " |" for row in rates]
     md += ["", "## Time per stage", "", "| stage | seconds |", "| --- | --- |"]
     md += [f"| {s['stage']} | {s['seconds']:.1f} |" for s in timings.get("stages", [])]
     md += ["", "## Parameters", ""]
@@ -262,6 +311,12 @@ def main(out):
         h += ["<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>" for row in paths]
         h += ["</table>"]
     h += population_html(out)
+    if rates:
+        h += ["<h2>The quasi-static plateau: T_dyn and T_kin against the shear rate</h2>",
+              f"<p>{html.escape(rate_intro(summary))}</p><table><tr>"
+              + "".join(f"<th>{html.escape(c)}</th>" for c in RATE_HEAD) + "</tr>"]
+        h += ["<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>" for row in rates]
+        h += ["</table>"]
     h += ["<h2>Time per stage</h2><table>"]
     h += [f"<tr><td>{html.escape(s['stage'])}</td><td>{s['seconds']:.1f} s</td></tr>" for s in timings.get("stages", [])]
     h += ["</table><h2>Parameters</h2><ul>"]

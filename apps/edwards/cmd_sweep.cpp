@@ -34,6 +34,7 @@ struct sweep_options {
   edwards::fdt_parameters fdt;  // the base point: every option not swept
   edwards::packing_parameters pack;
   std::string input;            // an existing packing instead of `edwards pack`
+  std::vector<std::string> packings;  // pressure and grains sweeps: one existing packing per value
   std::string dir = "sweep";
   int jobs = 2;
   bool figures = true;
@@ -82,6 +83,31 @@ void validate(sweep_options& o) {
                                 " sweep prepares one packing per point; accepted: no --input");
   if (!o.input.empty() && !fs::exists(o.input))
     throw std::invalid_argument("--input = " + o.input + ": no such file; accepted: an existing packing file");
+  if (!o.packings.empty()) {
+    // Per-point packings made beforehand (a 2,000-grain packing takes longer than its points):
+    // each must be what the sweep would have prepared at its value, as its /parameters record.
+    if (!packing_per_point(o.parameter))
+      throw std::invalid_argument("--packings: given for --parameter " + o.parameter +
+                                  "; accepted: only with --parameter pressure or grains (else --input)");
+    if (o.packings.size() != o.values.size())
+      throw std::invalid_argument(fmt::format("--packings: {} files for {} values; accepted: one per value",
+                                              o.packings.size(), o.values.size()));
+    for (std::size_t k = 0; k < o.packings.size(); ++k) {
+      const auto& f = o.packings[k];
+      if (!fs::exists(f))
+        throw std::invalid_argument(fmt::format("--packings[{}] = {}: no such file; accepted: an existing packing", k, f));
+      const bool p = o.parameter == "pressure";
+      const auto v = edwards::io::read_attribute(f, "/parameters", p ? "target_pressure" : "grains");
+      const double got = std::holds_alternative<double>(v) ? std::get<double>(v)
+                         : std::holds_alternative<std::int64_t>(v) ? static_cast<double>(std::get<std::int64_t>(v))
+                                                                   : std::nan("");
+      const double want = o.values[k];
+      if (!(std::abs(got - want) <= 1e-9 * std::abs(want)))
+        throw std::invalid_argument(fmt::format("--packings[{}] = {}: prepared with {} = {}, not --values[{}] = {}; "
+                                                "accepted: a packing prepared at the point's value",
+                                                k, f, p ? "target_pressure" : "grains", got, k, want));
+    }
+  }
   // The options that are not swept first, with a valid value in the swept one, so that their
   // errors are reported as theirs and not as a value's.
   const edwards::fdt_parameters defaults;
@@ -269,6 +295,9 @@ const edwards::cli::registrar sweep{{"sweep", 45, [](CLI::App& app) -> std::func
   sub->add_option("-j,--jobs", base.jobs, "points run in parallel (child processes)")->capture_default_str()
       ->check(CLI::Range(1, 64));
   sub->add_option("-i,--input", base.input, "an existing packing for every point (default: `edwards pack` one)");
+  sub->add_option("--packings", base.packings,
+                  "pressure or grains sweeps: one existing packing per value, in order, instead of preparing them")
+      ->expected(1, -1);
   sub->add_option("--grains", base.pack.grains, "grains of the prepared packing(s) (unless swept)")->capture_default_str();
   sub->add_option("--pressure", base.pack.target_pressure, "pressure of the prepared packing (unless swept)")
       ->capture_default_str();
@@ -307,7 +336,8 @@ const edwards::cli::registrar sweep{{"sweep", 45, [](CLI::App& app) -> std::func
     // 1. Packings: one shared, or one per pressure.
     std::vector<std::string> packing(n, o.input.empty() ? at("packing.h5") : o.input);
     std::vector<std::string> status(n, "ok");
-    if (o.input.empty()) {
+    if (!o.packings.empty()) packing = o.packings;
+    if (o.input.empty() && o.packings.empty()) {
       std::vector<child> packs;
       if (packing_per_point(o.parameter)) {
         for (std::size_t k = 0; k < n; ++k) {
@@ -421,6 +451,7 @@ const edwards::cli::registrar sweep{{"sweep", 45, [](CLI::App& app) -> std::func
     meta.seed = o.pack.seed;
     meta.set("parameter", o.parameter).set("values", fmt::format("{}", fmt::join(o.values, " ")));
     meta.set("grains", static_cast<std::int64_t>(o.pack.grains)).set("input", o.input);
+    meta.set("packings", fmt::format("{}", fmt::join(o.packings, " ")));
     meta.set("base_pressure", o.pack.target_pressure).set("base_shear_rate", o.fdt.shear_rate);
     meta.set("origins", static_cast<std::int64_t>(o.fdt.origins)).set("window_strain", o.fdt.window_strain);
     meta.set("transient_strain", o.fdt.transient_strain).set("lags", static_cast<std::int64_t>(o.fdt.lags));

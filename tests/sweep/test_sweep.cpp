@@ -1,7 +1,8 @@
 // `edwards sweep`: a tiny sweep (64 grains, two shear rates, three short origins) runs every point
 // as a child process and writes one row per point to the table, the HDF5 summary and
-// sweep.summary.json; bad options are refused before any child runs, with a message naming the
-// option or field.
+// sweep.summary.json; a grains sweep prepares a packing per size (or takes them, --packings) and
+// passes --trajectories and --control-variate on; bad options are refused before any child runs,
+// with a message naming the option or field.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -79,6 +80,9 @@ TEST_CASE("a tiny rate sweep writes every point to the table and the summary") {
       CHECK(std::isfinite(t(p)));
       CHECK(e(p) > 0.0);
       CHECK(k(p) > 0.0);
+      const Eigen::MatrixXd ke = edwards::io::read_dataset(h5, fmt::format("/sweep/T_kin_x_{}_error", sp));
+      CHECK(ke(p) > 0.0);
+      CHECK(ke(p) < k(p));
       const auto point = (dir / fmt::format("point_{:02d}.h5", p)).string();
       CHECK(t(p) == std::get<double>(edwards::io::read_attribute(point, fmt::format("/results/f0/{}", sp), "T_dyn")));
     }
@@ -131,6 +135,52 @@ TEST_CASE("a tiny rate sweep writes every point to the table and the summary") {
   }
 }
 
+TEST_CASE("a grains sweep prepares one packing per size and passes --trajectories to every point") {
+  // Two sizes, two trajectories each (errors over origins: fewer than 4), the control variate on;
+  // then the same sweep on the packings already made (--packings), which must give the same table.
+  const auto dir = fs::path(SWEEP_WORK_DIR) / "grains";
+  fs::remove_all(dir);
+  const std::string common = "--parameter grains --values 16 32 --origins 2 --window-strain 0.02 --transient-strain 0.01 "
+                             "--lags 10 -f 1e-4 --twin --control-variate --trajectories 2 --rate 1e-3 -j 2 --no-figures";
+  const auto r = run_edwards(fmt::format("sweep {} -d '{}'", common, dir.string()), "grains");
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  const std::string h5 = (dir / "sweep.h5").string();
+  for (int p = 0; p < 2; ++p) {
+    const auto packing = (dir / fmt::format("packing_{:02d}.h5", p)).string();
+    CHECK(std::get<std::int64_t>(edwards::io::read_attribute(packing, "/parameters", "grains")) == 16 * (p + 1));
+    const auto point = (dir / fmt::format("point_{:02d}.h5", p)).string();
+    CHECK(std::get<std::int64_t>(edwards::io::read_attribute(point, "/results", "trajectories")) == 2);
+    CHECK(edwards::io::read_dataset(h5, "/sweep/origins")(p) == 4.0);  // 2 trajectories x 2 origins
+  }
+  const auto summary = nlohmann::json::parse(read_text(dir / "sweep.summary.json"));
+  CHECK(summary["parameters"]["trajectories"] == 2);
+  CHECK(summary["parameters"]["control_variate"] == 1);
+  REQUIRE(summary["rows"].size() == 2);
+  const auto point = nlohmann::json::parse(read_text(summary["rows"][1]["summary"].get<std::string>()));
+  CHECK(point["command_line"].get<std::string>().find("--control-variate") != std::string::npos);
+  CHECK(summary["rows"][1]["T_kin_x_small"]["error"].get<double>() > 0.0);
+
+  const auto again = fs::path(SWEEP_WORK_DIR) / "grains-again";
+  fs::remove_all(again);
+  const auto r2 = run_edwards(fmt::format("sweep {} -d '{}' --packings '{}' '{}'", common, again.string(),
+                                          (dir / "packing_00.h5").string(), (dir / "packing_01.h5").string()),
+                              "grains_again");
+  INFO(r2.output);
+  REQUIRE(r2.code == 0);
+  CHECK_FALSE(fs::exists(again / "packing_00.h5"));
+  for (const char* c : {"T_dyn_large", "T_dyn_small", "T_kin_x_small", "energy_mean"})
+    CHECK(edwards::io::read_dataset((again / "sweep.h5").string(), fmt::format("/sweep/{}", c))(1) ==
+          edwards::io::read_dataset(h5, fmt::format("/sweep/{}", c))(1));
+  // Packings in the wrong order: refused, naming the file's grains and the value.
+  const auto r3 = run_edwards(fmt::format("sweep {} -d '{}' --packings '{}' '{}'", common, again.string(),
+                                          (dir / "packing_01.h5").string(), (dir / "packing_00.h5").string()),
+                              "grains_swapped");
+  INFO(r3.output);
+  CHECK(r3.code != 0);
+  CHECK(r3.output.find("prepared with grains = 32, not --values[0] = 16") != std::string::npos);
+}
+
 TEST_CASE("bad sweep options are refused naming the option or field") {
   const auto dir = (fs::path(SWEEP_WORK_DIR) / "refused").string();
   const std::string tiny = fmt::format(" --grains 64 --origins 3 -d '{}' --no-figures", dir);
@@ -146,6 +196,12 @@ TEST_CASE("bad sweep options are refused naming the option or field") {
       {"sweep --parameter friction --values -0.1" + tiny, "negative_friction", "friction"},
       {"sweep --parameter pressure --values 0" + tiny, "zero_pressure", "target_pressure"},
       {"sweep --parameter pressure --values 1e-4 --input some.h5" + tiny, "pressure_with_input", "--input"},
+      {"sweep --parameter grains --values 100 --input some.h5" + tiny, "grains_with_input", "--input"},
+      {"sweep --parameter grains --values 100.5" + tiny, "fractional_grains", "grains = 100.5"},
+      {"sweep --parameter grains --values 4" + tiny, "too_few_grains", "grains = 4"},
+      {"sweep --parameter grains --values 16 32 --packings a.h5" + tiny, "packings_count", "--packings"},
+      {"sweep --parameter rate --values 1e-4 --packings a.h5" + tiny, "packings_for_rate", "--packings"},
+      {"sweep --parameter grains --values 16 --packings missing.h5" + tiny, "packings_missing", "--packings[0]"},
       {"sweep --parameter rate --values 1e-4 --grains 64 --origins 1 -d '" + dir + "'", "one_origin", "origins"},
       {"sweep --parameter rate --values 1e-4 --grains 64 --lags 2 -d '" + dir + "'", "two_lags", "lags"},
   };
