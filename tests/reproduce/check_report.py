@@ -6,7 +6,9 @@ summary.json (the report's only source) must embed every stage's summary, each w
 force and species of both fdt files T_dyn, its error and the automatic window's T_dyn equal the
 file's /results/f<k>/<species> attributes, and so do <E>, the pressure and the anneal's final E
 per path. The report's T_dyn row must print the file's T_dyn (to the report's 4 digits); the
-Edwards part must list paths 1-3 with their final E; the HTML must embed every figure.
+Edwards part must list paths 1-3 with their final E; rate_sweep must hold the rate sweep's
+table (3 or more rates over a decade around the paper's, T_dyn and T_kin per species) and the
+report a row per rate; the HTML must embed every figure.
 Usage: check_report.py OUTPUT_DIR
 """
 import json
@@ -91,6 +93,37 @@ if curve_rows < 6:
 for key in ("t_edw", "t_edw_over_t_dyn", "e_blocked_curve", "ergodicity", "population", "units"):
     if key not in summary:
         failures.append(f"population.summary.json lacks '{key}'")
+# The rate sweep (the quasi-static plateau): summary.json's rate_sweep holds, per rate, the numbers
+# of the sweep's own table (rate_sweep/sweep.h5), the rates span a decade around the paper's
+# (1e-4 in its units), both unit systems agree with the conversion, and the report shows a row per
+# rate with its T_dyn.
+rate_sweep = run.get("rate_sweep") or []
+stage("rate_sweep")
+if len(rate_sweep) < 3:
+    failures.append(f"summary.json: rate_sweep has {len(rate_sweep)} rates (expected >= 3)")
+with h5py.File(os.path.join(out, "rate_sweep", "sweep.h5"), "r") as f:
+    col = {k: f["sweep"][k][()] for k in f["sweep"] if k != "points"}
+    length = float(run["units"]["paper_length_in_R_u"])
+    if len(rate_sweep) != len(col["value"]):
+        failures.append(f"rate_sweep: {len(rate_sweep)} entries, sweep.h5 {len(col['value'])} points")
+    for k, r in enumerate(rate_sweep[:len(col["value"])]):
+        same(r.get("rate"), col["value"][k], f"rate_sweep[{k}] rate")
+        same(r.get("rate_paper_units"), r.get("rate", 0) * length, f"rate_sweep[{k}] rate in paper units")
+        if r.get("status") != "ok":
+            failures.append(f"rate_sweep[{k}]: status {r.get('status')}")
+        for sp in ("large", "small"):
+            same(r["t_dyn"][sp]["value"], col[f"T_dyn_{sp}"][k], f"rate_sweep[{k}] T_dyn {sp}")
+            same(r["t_dyn"][sp]["error"], col[f"T_dyn_{sp}_error"][k], f"rate_sweep[{k}] T_dyn error {sp}")
+            same(r["t_dyn_paper_units"][sp]["value"], col[f"T_dyn_{sp}"][k] / length**3, f"rate_sweep[{k}] T_dyn paper {sp}")
+            same(r["t_kin_x"][sp]["value"], col[f"T_kin_x_{sp}"][k], f"rate_sweep[{k}] T_kin {sp}")
+            if not r["t_kin_x"][sp]["error"] > 0:
+                failures.append(f"rate_sweep[{k}] T_kin {sp}: error {r['t_kin_x'][sp]['error']}")
+        row = f"| {float(r['rate']):.2e} | {float(r['rate_paper_units']):.2e} | {float(r['t_dyn']['large']['value']):.2e} +- "
+        if row not in md:
+            failures.append(f"rate sweep row missing: {row}")
+    rates = [float(r["rate_paper_units"]) for r in rate_sweep]
+    if rates and not (min(rates) <= 1e-4 <= max(rates) and max(rates) >= 10 * min(rates)):
+        failures.append(f"rate_sweep: paper-unit rates {rates} do not span a decade around 1e-4")
 figures = [x for x in os.listdir(out) if x.endswith(".png")]
 if html.count("data:image/png;base64,") != len(figures):
     failures.append(f"report.html embeds {html.count('data:image/png;base64,')} images, {len(figures)} PNGs exist")
@@ -98,6 +131,7 @@ if rows < 6:
     failures.append(f"only {rows} T_dyn rows checked (expected 4 forces x 2 species + 2 x 2)")
 for x in failures:
     print("check_report:", x, file=sys.stderr)
-print(f"check_report: {rows} T_dyn rows, 3 path rows, {curve_rows} population curve rows, {len(figures)} figures checked; "
+print(f"check_report: {rows} T_dyn rows, 3 path rows, {curve_rows} population curve rows, {len(rate_sweep)} rate-sweep "
+      f"rows, {len(figures)} figures checked; "
       f"{len(failures)} failures")
 sys.exit(1 if failures else 0)
