@@ -96,12 +96,16 @@ def main():
         paper_rate = PAPER_RATE * float(np.median(x / cols["value_paper"]))
         for ax in (left, middle, right):
             ax.axvline(paper_rate, color="0.4", ls=":", lw=1.2, label="the paper's rate")
+        # The same rates in the paper's units on top of the middle panel.
+        to_paper = float(np.median(cols["value_paper"] / x))
+        top = middle.secondary_xaxis("top", functions=(lambda v: v * to_paper, lambda v: v / to_paper))
+        top.set_xlabel("shear rate in the paper's units (R_u = R1 + R2)", fontsize=8)
     logx = parameter in ("rate", "eta-n", "pressure", "grains") and np.all(x > 0) and x.max() > 3 * x.min()
     for ax in (left, middle, right):
         if logx:
             ax.set_xscale("log")
             ax.set_xticks(xs)
-            ax.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+            ax.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%.3g"))
             ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         ax.set_xlabel(LABELS.get(parameter, parameter))
         ax.grid(True, which="both", alpha=0.3)
