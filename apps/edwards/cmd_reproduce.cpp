@@ -74,12 +74,15 @@ stage_plan plan(bool quick) {
       "--replicas", "64", "--melt-steps", "10000", "--melt-to-a-steps", "30000", "--equilibrate-steps", "30000",
       "--a-to-b-steps", "50000", "--hold-b-steps", "2000", "--path-steps", "10000", "--t-aux-ramp-steps", "20000",
       "--hold-end-steps", "2000", "--quench-steps", "5000", "--curve-points", "6"};
-  // Rate sweep: the cost of a point is proportional to 1 / rate (windows are in strain), so the
-  // slowest rate is most of it; the sweep runs its points one at a time, each point's trajectories
-  // on both cores. f = 1e-4 as the frictionless stage's first force (linear response: the drift
-  // f sqrt(B) per window stays below T_dyn / 3 at every rate here, B per strain being about the
-  // same). Quick: a smoke run (3 rates, one trajectory of 3 origins of 0.05 strain, ~0.1 M steps,
-  // a few seconds): it shows the pipeline and T_kin, not T_dyn. Full: 4 trajectories x PLACEHOLDER.
+  // Rate sweep (paper units 3e-5 to 1e-3 around its 1e-4): the cost of a point is proportional to
+  // 1 / rate (windows are in strain), so the slowest rate is 70 % of it; the sweep runs its points
+  // one at a time, each point's trajectories on both cores. f = 1e-4 as the frictionless stage's
+  // first force (linear response: the drift f sqrt(B) per window stays below T_dyn / 3 at every
+  // rate, B per strain being about the same). Quick: a smoke run (3 rates, one trajectory of 3
+  // origins of 0.05 strain, ~0.1 M steps, 18 s at load 10): the pipeline and T_kin, not T_dyn.
+  // Full: 4 trajectories x 4 origins of 0.4 strain (7.8 M steps, 46 % of the frictionless stage's
+  // 17 M on twice its threads: ~3 min at that stage's speed; measured 126 s of CPU, 5.6 min wall
+  // at load 9). Errors 20-30 % on the small grains' T_dyn, more on the large (docs/tutorial.md 3b).
   const sweep_stage sweep_quick{{1e-4, 3e-4, 1e-3}, 3, 20, 1, 0.05, 0.05, "1e-4"};
   const sweep_stage sweep_full{{3e-5, 1e-4, 3e-4, 1e-3}, 4, 50, 4, 0.4, 0.5, "1e-4"};
   if (quick)
