@@ -431,7 +431,7 @@ const edwards::cli::registrar sweep{{"sweep", 45, [](CLI::App& app) -> std::func
     add("pressure_mpa", "the same in MPa (glass: G = 29 GPa)", [](const std::string& f) {
       return attribute(f, "/results", "pressure") * edwards::unit_system{}.pressure_pa() / 1e6;
     });
-    add("energy_mean", "mean elastic energy during the shear",
+    add("energy_mean", "mean elastic energy of the whole packing (all grains) during the shear",
         [](const std::string& f) { return attribute(f, "/results", "energy_mean"); });
     add("energy_mean_error", "its batch-means error",
         [](const std::string& f) { return attribute(f, "/results", "energy_mean_error"); });
