@@ -39,13 +39,8 @@ find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 
-# The code version recorded in every output file.
-execute_process(COMMAND git describe --always --dirty --tags
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE EDWARDS_GIT_VERSION
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT EDWARDS_GIT_VERSION)
-  set(EDWARDS_GIT_VERSION "unknown")
-endif()
+# The code version recorded in every output file: modules/core writes it at every build
+# (cmake/write_version.cmake).
 
 enable_testing()
 
