@@ -1,4 +1,3 @@
-#include "edwards/protocols/input_order.hpp"
 #include "edwards/protocols/fdt.hpp"
 
 #include <algorithm>
@@ -269,8 +268,7 @@ void record_ranks(io::run_metadata& meta, const char* key, const fdt_parameters&
 
 }  // namespace
 
-fdt_summary run_fdt(const io::loaded_packing& input, const fdt_parameters& p, io::run_metadata meta) {
-  const io::loaded_packing start = in_spatial_order(input, meta);
+fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io::run_metadata meta) {
   p.validate();
   io::validate_packing(start.state, start.box, "the starting packing");
   fdt_plan plan;

@@ -1,4 +1,3 @@
-#include "edwards/protocols/input_order.hpp"
 #include "edwards/protocols/shear.hpp"
 
 #include <cmath>
@@ -249,8 +248,7 @@ shear_summary shear_loop(sheared_dynamics<Law>& md, observable_set& obs, run_out
 
 }  // namespace
 
-shear_summary run_shear(const io::loaded_packing& input, const shear_parameters& p, io::run_metadata meta) {
-  const io::loaded_packing start = in_spatial_order(input, meta);
+shear_summary run_shear(const io::loaded_packing& start, const shear_parameters& p, io::run_metadata meta) {
   p.validate();
   io::validate_packing(start.state, start.box, "the starting packing");
   shear_plan plan;
