@@ -4,10 +4,9 @@
 // parameters are refused by name.
 #include <doctest/doctest.h>
 
-#include "edwards/ensembles/auxiliary_langevin.hpp"
 #include "edwards/ensembles/blocked_state.hpp"
 #include "edwards/ensembles/fire_minimizer.hpp"
-#include "random_packing.hpp"
+#include "relaxed_packing.hpp"
 
 using namespace edwards;
 
@@ -32,24 +31,20 @@ TEST_CASE("FIRE takes a compressed random packing to a jammed blocked state") {
 
   // Damped dynamics (the sampler at T* = 1e-14, as relaxed_packing.hpp uses it) for as many steps
   // is still short of the criterion: the reason the quench has FIRE behind it.
-  auto q = testing::random_packing(128, 0.70, 7, 0.3);
-  auxiliary_langevin_parameters par;
-  par.t_star = 1e-14;
-  par.t_aux = 1.0;
-  par.dt = 0.1;
-  par.gamma = 0.2;
-  auxiliary_langevin damped(q.state, q.box, auxiliary_field(), par);
-  for (std::uint64_t k = 0; k < r.steps; ++k) damped.step();
-  CHECK(report_blocked_state(damped.state(), damped.box()).max_force_ratio > 1e-3);
+  const auto damped = testing::relaxed_packing(128, 0.70, 7, 0.3, static_cast<long>(r.steps));
+  CHECK(report_blocked_state(damped.state, damped.box).max_force_ratio > 1e-3);
 }
 
 TEST_CASE("FIRE takes a dilute configuration to a stress-free one") {
   auto p = testing::random_packing(64, 0.45, 3);
   auxiliary_field field;
+  field.evaluate(p.state, p.box);
+  const double e0 = field.energy();
+  REQUIRE(e0 > 0.0);  // it starts with overlaps
   const auto r = fire_minimize(p.state, p.box, field);
   CHECK(r.converged);
   CHECK(r.stress_free);
-  CHECK(r.energy < 1e-12 * 1e-3);
+  CHECK(r.energy < 1e-12 * e0);
   CHECK(r.steps < 50000);
 }
 

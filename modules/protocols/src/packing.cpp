@@ -1,6 +1,7 @@
 #include "edwards/protocols/packing.hpp"
 #include "edwards/protocols/summary.hpp"
 #include "edwards/protocols/parameters.hpp"
+#include "edwards/protocols/series_tools.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -101,28 +102,16 @@ sheared_servo_outcome shear_under_pressure_servo(Dynamics& md, const packing_par
   md.box().set_length(md.box().length() * scale);
   st.x *= scale;
   md.compute_forces();
-  // The pressure at the volume kept, in batches of 0.025 strain (10 batches).
-  const std::uint64_t measure_steps = steps_for(0.25 * p.shear_servo_strain);
-  const std::uint64_t batch = std::max<std::uint64_t>(1, measure_steps / 10);
-  std::vector<double> batches;
-  double sum = 0.0;
-  for (std::uint64_t step = 1; step <= measure_steps; ++step) {
+  // The pressure at the volume kept, every step, its error by batch means (10 batches).
+  Eigen::VectorXd pressure(static_cast<Eigen::Index>(steps_for(0.25 * p.shear_servo_strain)));
+  for (Eigen::Index k = 0; k < pressure.size(); ++k) {
     md.step();
-    sum += pressure_now();
-    if (step % batch == 0) {
-      batches.push_back(sum / static_cast<double>(batch));
-      sum = 0.0;
-    }
+    pressure(k) = pressure_now();
   }
   sheared_servo_outcome out;
   out.strain = md.box().strain();
-  double mean = 0.0, var = 0.0;
-  for (double b : batches) mean += b;
-  mean /= static_cast<double>(batches.size());
-  for (double b : batches) var += (b - mean) * (b - mean);
-  out.mean_pressure = mean;
-  out.pressure_error = batches.size() > 1 ? std::sqrt(var / static_cast<double>(batches.size() * (batches.size() - 1)))
-                                          : 0.0;
+  out.mean_pressure = pressure.mean();
+  out.pressure_error = batch_mean_error(pressure);
   return out;
 }
 

@@ -41,15 +41,20 @@ inline std::pair<double, double> column_mean(const series& s, Eigen::Index colum
 // The error of column_mean's mean by batch means (samples along a run are correlated): the
 // samples after the skip in `batches` consecutive blocks, the scatter of the block means over
 // sqrt(batches). NaN with fewer than one sample per block.
+// The same for a plain run of samples v, all of them.
+inline double batch_mean_error(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Index batches = 10) {
+  const Eigen::Index size = v.size() / batches;
+  if (size <= 0 || batches < 2) return std::nan("");
+  Eigen::VectorXd block(batches);
+  for (Eigen::Index b = 0; b < batches; ++b) block(b) = v.segment(b * size, size).mean();
+  const double mean = block.mean();
+  return std::sqrt((block.array() - mean).square().sum() / static_cast<double>(batches - 1) / static_cast<double>(batches));
+}
+
 inline double batch_mean_error(const series& s, Eigen::Index column, double skip_fraction, Eigen::Index batches = 10) {
   const auto n = s.samples();
   const auto first = static_cast<Eigen::Index>(std::floor(skip_fraction * static_cast<double>(n)));
-  const Eigen::Index size = (n - first) / batches;
-  if (size <= 0 || batches < 2) return std::nan("");
-  Eigen::VectorXd block(batches);
-  for (Eigen::Index b = 0; b < batches; ++b) block(b) = s.values.col(column).segment(first + b * size, size).mean();
-  const double mean = block.mean();
-  return std::sqrt((block.array() - mean).square().sum() / static_cast<double>(batches - 1) / static_cast<double>(batches));
+  return batch_mean_error(s.values.col(column).segment(first, n - first), batches);
 }
 
 }  // namespace edwards
