@@ -11,8 +11,9 @@ namespace edwards {
 
 // No damping (energy-conserving tests, the LAMMPS force oracle).
 struct no_damping {
-  [[nodiscard]] damping_coefficients coefficients(const contact_geometry&, const normal_response&) const {
-    return {0.0, 0.0};
+  [[nodiscard]] damping_coefficients coefficients(double /*m_eff*/, const normal_response&) const { return {0.0, 0.0}; }
+  [[nodiscard]] damping_coefficients coefficients(const contact_geometry& g, const normal_response& nr) const {
+    return coefficients(g.m_eff, nr);
   }
 };
 
@@ -20,8 +21,11 @@ struct no_damping {
 struct constant_damping {
   double gamma_n = 0.0;
   double gamma_t = 0.0;
-  [[nodiscard]] damping_coefficients coefficients(const contact_geometry&, const normal_response&) const {
+  [[nodiscard]] damping_coefficients coefficients(double /*m_eff*/, const normal_response&) const {
     return {gamma_n, gamma_t};
+  }
+  [[nodiscard]] damping_coefficients coefficients(const contact_geometry& g, const normal_response& nr) const {
+    return coefficients(g.m_eff, nr);
   }
 };
 
@@ -30,9 +34,12 @@ struct constant_damping {
 struct viscoelastic_damping {
   double eta_n = 0.5;
   double tangential_ratio = 1.0;
-  [[nodiscard]] damping_coefficients coefficients(const contact_geometry& g, const normal_response& nr) const {
-    const double gn = eta_n * nr.a * g.m_eff;
+  [[nodiscard]] damping_coefficients coefficients(double m_eff, const normal_response& nr) const {
+    const double gn = eta_n * nr.a * m_eff;
     return {gn, tangential_ratio * gn};
+  }
+  [[nodiscard]] damping_coefficients coefficients(const contact_geometry& g, const normal_response& nr) const {
+    return coefficients(g.m_eff, nr);
   }
 };
 
@@ -42,11 +49,14 @@ struct viscoelastic_damping {
 struct restitution_damping {
   double restitution = 0.9;
   double k_t = 4.0 / 1.8;  // K_t of the material, for S_t
-  [[nodiscard]] damping_coefficients coefficients(const contact_geometry& g, const normal_response& nr) const {
+  [[nodiscard]] damping_coefficients coefficients(double m_eff, const normal_response& nr) const {
     const double le = std::log(restitution);
     const double beta = le / std::sqrt(le * le + std::numbers::pi * std::numbers::pi);
     const double c = -2.0 * std::sqrt(5.0 / 6.0) * beta;
-    return {c * std::sqrt(nr.stiffness * g.m_eff), c * std::sqrt(k_t * nr.a * g.m_eff)};
+    return {c * std::sqrt(nr.stiffness * m_eff), c * std::sqrt(k_t * nr.a * m_eff)};
+  }
+  [[nodiscard]] damping_coefficients coefficients(const contact_geometry& g, const normal_response& nr) const {
+    return coefficients(g.m_eff, nr);
   }
 };
 

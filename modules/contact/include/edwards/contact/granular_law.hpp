@@ -1,4 +1,6 @@
 #pragma once
+#include <cstddef>
+
 #include "edwards/contact/contact_law.hpp"
 #include "edwards/contact/damping.hpp"
 #include "edwards/contact/hertz.hpp"
@@ -16,6 +18,24 @@ struct granular_law {
 
   using history = typename Tangential::history;
   static constexpr bool has_history = Tangential::has_history;
+  static constexpr std::size_t lane_state = Tangential::lane_state;
+  static void pack(const history& h, double* state) { Tangential::pack(h, state); }
+  static void unpack(const double* state, history& h) { Tangential::unpack(state, h); }
+
+  // One contact on plain doubles (the pair loop's blocks, vectorised); state: the packed history.
+  [[nodiscard]] lane_force evaluate_lane(const contact_lane& g, double* state) const
+    requires lane_damping_model<Damping> && lane_tangential_model<Tangential>
+  {
+    const normal_response nr = normal.evaluate(g.delta, g.r_eff);
+    const damping_coefficients gamma = damping.coefficients(g.m_eff, nr);
+    const double fn = nr.force - gamma.normal * g.v_n;
+    lane_force out;
+    tangential.force_lane(g, nr, fn, gamma.tangential, state, out.tangential);
+    for (int k = 0; k < 3; ++k) out.force[k] = fn * g.n[k] + out.tangential[k];
+    out.energy = nr.energy;
+    out.normal_elastic = nr.force;
+    return out;
+  }
 
   [[nodiscard]] contact_force evaluate(const contact_geometry& g, history& h) const {
     const normal_response nr = normal.evaluate(g.delta, g.r_eff);
@@ -28,5 +48,7 @@ struct granular_law {
 
 static_assert(contact_law<granular_law<hertz_normal, no_damping, frictionless>>);
 static_assert(contact_law<granular_law<hertz_normal, viscoelastic_damping, mindlin_coulomb>>);
+static_assert(lane_contact_law<granular_law<hertz_normal, no_damping, frictionless>>);
+static_assert(lane_contact_law<granular_law<hertz_normal, viscoelastic_damping, mindlin_coulomb>>);
 
 }  // namespace edwards

@@ -1,5 +1,6 @@
 #pragma once
 #include <cmath>
+#include <cstddef>
 
 #include "edwards/contact/contact_law.hpp"
 
@@ -9,9 +10,15 @@ namespace edwards {
 struct frictionless {
   struct history {};
   static constexpr bool has_history = false;
+  static constexpr std::size_t lane_state = 0;
   [[nodiscard]] vec3 force(const contact_geometry&, const normal_response&, double, double, history&) const {
     return vec3::Zero();
   }
+  void force_lane(const contact_lane&, const normal_response&, double, double, double*, double* ft) const {
+    ft[0] = ft[1] = ft[2] = 0.0;
+  }
+  static void pack(const history&, double*) {}
+  static void unpack(const double*, history&) {}
 };
 
 // Mindlin tangential spring with Coulomb sliding.
@@ -40,42 +47,64 @@ struct mindlin_coulomb {
     return {4.0 * shear_modulus / (2.0 - poisson_ratio), friction};
   }
 
-  // Written on scalars (the same operations in the same order as the vector form): inlined in
-  // the pair loop, Eigen's two-wide packets fit 3-vectors badly.
-  [[nodiscard]] vec3 force(const contact_geometry& g, const normal_response& nr, double fn_total,
-                           double gamma_t, history& h) const {
-    double xi[3] = {h.xi[0], h.xi[1], h.xi[2]};
-    rotate_into_tangent_plane(xi, g.n.data());
-    const double vt[3] = {g.v_t[0], g.v_t[1], g.v_t[2]};
-    for (int k = 0; k < 3; ++k) xi[k] += vt[k] * g.dt;
-    const double kt = k_t * nr.a;
+  static constexpr std::size_t lane_state = 3;  // xi
+  static void pack(const history& h, double* state) {
+    for (int k = 0; k < 3; ++k) state[k] = h.xi[k];
+  }
+  static void unpack(const double* state, history& h) { h.xi = vec3(state[0], state[1], state[2]); }
+
+  [[nodiscard]] vec3 force(const contact_geometry& g, const normal_response& nr, double fn_total, double gamma_t,
+                           history& h) const {
+    double xi[3];
+    pack(h, xi);
     double ft[3];
-    for (int k = 0; k < 3; ++k) ft[k] = -kt * xi[k] - gamma_t * vt[k];
-    const double cap = mu * std::abs(fn_total);
-    const double ft2 = ft[0] * ft[0] + ft[1] * ft[1] + ft[2] * ft[2];
-    if (ft2 > cap * cap) {
-      // Sliding is common in a sheared packing: one division for 1/k_t, not one per component.
-      const double scale = ft2 > 0.0 ? cap / std::sqrt(ft2) : 0.0;
-      const double inv_kt = kt > 0.0 ? 1.0 / kt : 0.0;
-      for (int k = 0; k < 3; ++k) {
-        ft[k] *= scale;
-        xi[k] = -(ft[k] + gamma_t * vt[k]) * inv_kt;
-      }
-    }
-    h.xi = vec3(xi[0], xi[1], xi[2]);
+    force_lane(lane_of(g), nr, fn_total, gamma_t, xi, ft);
+    unpack(xi, h);
     return vec3(ft[0], ft[1], ft[2]);
   }
 
-  // Removes the normal component of xi and restores its length.
+  // The law on plain doubles and without branches (selects; both sides computed, denominators
+  // kept away from zero where their side is not selected), so that the pair loop's block of
+  // lanes vectorises. The same operations in the same order as the branching form, so the same
+  // bits. xi is the history, updated in place; F_t on i goes to ft.
+  void force_lane(const contact_lane& g, const normal_response& nr, double fn_total, double gamma_t, double* xi,
+                  double* ft) const {
+    rotate_into_tangent_plane(xi, g.n);
+    for (int k = 0; k < 3; ++k) xi[k] += g.v_t[k] * g.dt;
+    const double kt = k_t * nr.a;
+    for (int k = 0; k < 3; ++k) ft[k] = -kt * xi[k] - gamma_t * g.v_t[k];
+    const double cap = mu * std::abs(fn_total);
+    const double ft2 = ft[0] * ft[0] + ft[1] * ft[1] + ft[2] * ft[2];
+    // Sliding (common in a sheared packing): F_t capped at mu |F_n|, xi reset to match; one
+    // division for 1/k_t, not one per component.
+    // The divisions are unconditional, their results selected: a division on one side of a
+    // branch may trap, and GCC does not vectorise it. Where a lane does not use its quotient
+    // (ft2 = 0 or kt = 0) it may be inf or NaN; nothing here enables floating-point traps.
+    const bool slides = ft2 > cap * cap;  // implies ft2 > 0
+    const double scale = cap / std::sqrt(ft2);
+    const double inv_kt_any = 1.0 / kt;
+    const double inv_kt = kt > 0.0 ? inv_kt_any : 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double capped = ft[k] * scale;
+      const double reset = -(capped + gamma_t * g.v_t[k]) * inv_kt;
+      ft[k] = slides ? capped : ft[k];
+      xi[k] = slides ? reset : xi[k];
+    }
+  }
+
+  // Removes the normal component of xi and restores its length (branch-free, as above).
   static void rotate_into_tangent_plane(double* xi, const double* n) {
     const double before = xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2];
-    if (before == 0.0) return;
     const double dn = n[0] * xi[0] + n[1] * xi[1] + n[2] * xi[2];
-    for (int k = 0; k < 3; ++k) xi[k] -= dn * n[k];
-    const double after = xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2];
-    if (after > 0.0) {
-      const double q = std::sqrt(before / after);
-      for (int k = 0; k < 3; ++k) xi[k] *= q;
+    double in_plane[3];
+    for (int k = 0; k < 3; ++k) in_plane[k] = xi[k] - dn * n[k];
+    const double after = in_plane[0] * in_plane[0] + in_plane[1] * in_plane[1] + in_plane[2] * in_plane[2];
+    const bool rescale = after > 0.0;
+    const double q = std::sqrt(before / after);  // unconditional, as in force_lane; unused unless rescale
+    for (int k = 0; k < 3; ++k) {
+      const double scaled = in_plane[k] * q;  // computed outside the select (see force_lane)
+      const double rotated = rescale ? scaled : in_plane[k];
+      xi[k] = before == 0.0 ? xi[k] : rotated;  // a zero history stays as it is
     }
   }
   static void rotate_into_tangent_plane(vec3& xi, const vec3& n) { rotate_into_tangent_plane(xi.data(), n.data()); }

@@ -6,6 +6,7 @@
 #include "edwards/core/parallel.hpp"
 
 #include "edwards/contact/contact_law.hpp"
+#include "edwards/forces/contact_block.hpp"
 #include "edwards/forces/force_field.hpp"
 #include "edwards/geometry/neighbor_list.hpp"
 
@@ -21,10 +22,11 @@ namespace edwards {
   return static_cast<std::size_t>(std::clamp<Eigen::Index>(n < 4096 ? 1 : n / 2048, 1, 4));
 }
 
-// The contact loop: one generic pass over the half neighbour list, with the contact law inlined.
-// The per-contact history lives in an array parallel to the list and is carried across rebuilds
-// by matching (i, j); it is erased as soon as a pair is found apart.
-template <contact_law Law>
+// The contact loop over the half neighbour list, the contact law inlined and evaluated over
+// blocks of touching pairs (accumulate_rows). The per-contact history lives in an array parallel
+// to the list and is carried across rebuilds by matching (i, j); it is erased as soon as a pair
+// is found apart.
+template <lane_contact_law Law>
 class pair_force_field {
  public:
   using history = typename Law::history;
@@ -50,6 +52,11 @@ class pair_force_field {
   // on it: the blocks and their reduction order are a function of the grain count alone.
   void set_threads(unsigned threads) { threads_ = std::max(1u, threads); }
   [[nodiscard]] unsigned threads() const { return threads_; }
+
+  // Whether the law's blocks run four lanes wide (AVX2; default when the processor has it) or
+  // two (SSE2). The same bits either way (tested); the switch is for that test and the benchmark.
+  void set_wide_lanes(bool wide) { wide_ = wide && avx2_available(); }
+  [[nodiscard]] bool wide_lanes() const { return wide_; }
 
   // Wall seconds spent so far in the list check and rebuilds, and in the contact loop (with its
   // reduction): the benchmark's per-phase profile. Two clock reads per evaluation.
@@ -120,154 +127,208 @@ class pair_force_field {
     std::size_t contacts = 0;
   };
 
+  // Everything a block of contacts needs from the state and the box, read once per call.
+  struct loop_inputs {
+    const std::int32_t* nbr;
+    const std::uint8_t* code;
+    const std::uint8_t* moved;
+    bool images_fixed;
+    const int* type;
+    std::size_t types;
+    bool by_species;
+    const double *x, *v, *w, *radius, *mass;
+    double jump, dt;
+  };
+  // The row whose force and torque on i are being summed (flushed when the row changes, so every
+  // sum has the order of the row-by-row loop), and the block's totals.
+  struct row_sums {
+    Eigen::Index i = -1;
+    double f[3] = {0, 0, 0}, t[3] = {0, 0, 0};
+  };
+  using block_t = contact_block<Law::lane_state>;
+
   // Rows [first_row, last_row) of the list, adding into f, torque and z (3n, 3n and n entries).
   // Writes only there and to the histories of these rows, so blocks run on threads side by side.
-  // The loop is written on scalars rather than Eigen 3-vectors: SSE2 packets of two fit a
-  // 3-vector badly, and the shuffles cost more than the arithmetic they vectorise.
+  // Two passes: the first finds the touching pairs (branch-free: every listed pair is written to
+  // the next slot of a block, which advances only when it touches) and resets the histories of
+  // the others; when a block is full, its data are gathered, the law runs over it in one
+  // vectorised loop (contact_block.hpp), and the results are added to the grains in list order.
   block_totals accumulate_rows(const particle_state& s, const lees_edwards_box& box, double dt, Eigen::Index first_row,
                                Eigen::Index last_row, double* f, double* torque, int* z) {
     const auto n = s.n();
-    const std::int32_t* nbr = list_.neighbors().data();
+    const loop_inputs in{list_.neighbors().data(),
+                         list_.image_codes().data(),
+                         moved_.data(),
+                         list_.images_fixed() && moved_.size() == static_cast<std::size_t>(n),
+                         s.type.data(),
+                         s.species_table.size(),
+                         by_species_,
+                         s.x.data(),
+                         s.v.data(),
+                         s.w.data(),
+                         s.radius.data(),
+                         s.mass.data(),
+                         box.velocity_jump(),
+                         dt};
     const std::int32_t* start = list_.row_start().data();
-    const std::uint8_t* code = list_.image_codes().data();
-    const bool images_fixed = list_.images_fixed() && moved_.size() == static_cast<std::size_t>(n);
-    const std::uint8_t* moved = moved_.data();
-    const double length = box.length();
-    const double offset = box.offset();
-    const double jump = box.velocity_jump();
-    const bool by_species = by_species_;
-    const std::size_t types = s.species_table.size();
-    const int* type = s.type.data();
-    const double* x = s.x.data();
-    const double* v = s.v.data();
-    const double* w = s.w.data();
-    const double* radius = s.radius.data();
-    const double* mass = s.mass.data();
-    double energy = 0.0;
-    double vir[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-    std::size_t contacts = 0;
-    for (Eigen::Index i = first_row; i < last_row; ++i) {
-      const double* xi = x + 3 * i;
-      const double* vi = v + 3 * i;
-      const double* wi = w + 3 * i;
-      const double ri = radius[i];
-      const double mi = mass[i];
-      const std::size_t ti_row = by_species ? static_cast<std::size_t>(type[i]) * types : 0;
-      const bool i_fixed = images_fixed && !moved[i];
-      double fi[3] = {0, 0, 0}, ti[3] = {0, 0, 0};
-      const auto row_end = start[i + 1];
-      for (auto k = start[i]; k < row_end; ++k) {
-        const Eigen::Index j = nbr[k];
-        const double* xj = x + 3 * j;
-        double r[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
-        double kz = 0.0;
-        if (i_fixed && !moved[j]) {
-          // The image found at the build, applied with the arithmetic of minimum_image.
-          const auto c = code[k];
-          if (c != neighbor_list::no_shift) {
-            const double kx = static_cast<double>(c % 3) - 1.0;
-            const double ky = static_cast<double>((c / 3) % 5) - 2.0;
-            kz = static_cast<double>(c / 15) - 1.0;
-            r[2] -= kz * length;
-            r[1] -= kz * offset;
-            r[1] -= ky * length;
-            r[0] -= kx * length;
-          }
-        } else {
-          int nz = 0;
-          const vec3 m = box.minimum_image(vec3(r[0], r[1], r[2]), nz);
-          r[0] = m.x();
-          r[1] = m.y();
-          r[2] = m.z();
-          kz = nz;
-        }
-        const double rj = radius[j];
-        const double sum = ri + rj;
-        const double d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-        if (d2 >= sum * sum) {
-          if constexpr (Law::has_history) history_[static_cast<std::size_t>(k)] = history{};
-          continue;
-        }
-        const double d = std::sqrt(d2);
-        const double inv_d = 1.0 / d;  // one division, not three: the divider is the loop's bottleneck
-        const double nx = r[0] * inv_d, ny = r[1] * inv_d, nz = r[2] * inv_d;
-        contact_geometry g;
-        g.n = vec3(nx, ny, nz);
-        g.delta = sum - d;
-        g.r_i = ri;
-        g.r_j = rj;
-        if (by_species) {
-          const auto p = ti_row + static_cast<std::size_t>(type[j]);
-          g.r_eff = r_eff_[p];
-          g.m_eff = m_eff_[p];
-        } else {
-          g.r_eff = ri * rj / sum;
-          const double mj = mass[j];
-          g.m_eff = mi * mj / (mi + mj);
-        }
-        const double* vj = v + 3 * j;
-        const double* wj = w + 3 * j;
-        const double ux = vi[0] - vj[0];
-        const double uy = vi[1] - vj[1] - kz * jump;
-        const double uz = vi[2] - vj[2];
-        const double vn = ux * nx + uy * ny + uz * nz;
-        // v_t = u - v_n n - (R_i w_i + R_j w_j) x n
-        const double ax = ri * wi[0] + rj * wj[0];
-        const double ay = ri * wi[1] + rj * wj[1];
-        const double az = ri * wi[2] + rj * wj[2];
-        g.v_n = vn;
-        g.v_t = vec3(ux - vn * nx - (ay * nz - az * ny), uy - vn * ny - (az * nx - ax * nz),
-                     uz - vn * nz - (ax * ny - ay * nx));
-        g.dt = dt;
-        history dummy{};  // per call: blocks on other threads have their own
-        history& h = Law::has_history ? history_[static_cast<std::size_t>(k)] : dummy;
-        const contact_force c = law_.evaluate(g, h);
-        const double fx = c.force.x(), fy = c.force.y(), fz = c.force.z();
-        fi[0] += fx;
-        fi[1] += fy;
-        fi[2] += fz;
-        double* fj = f + 3 * j;
-        fj[0] -= fx;
-        fj[1] -= fy;
-        fj[2] -= fz;
-        if constexpr (Law::has_history) {
-          // Torques -R n x F_t on both grains.
-          const double tx = c.tangential.x(), ty = c.tangential.y(), tz = c.tangential.z();
-          const double cx = ny * tz - nz * ty, cy = nz * tx - nx * tz, cz = nx * ty - ny * tx;
-          ti[0] -= ri * cx;
-          ti[1] -= ri * cy;
-          ti[2] -= ri * cz;
-          double* tj = torque + 3 * j;
-          tj[0] -= rj * cx;
-          tj[1] -= rj * cy;
-          tj[2] -= rj * cz;
-        }
-        energy += c.energy;
-        vir[0] += r[0] * fx;
-        vir[1] += r[0] * fy;
-        vir[2] += r[0] * fz;
-        vir[3] += r[1] * fx;
-        vir[4] += r[1] * fy;
-        vir[5] += r[1] * fz;
-        vir[6] += r[2] * fx;
-        vir[7] += r[2] * fy;
-        vir[8] += r[2] * fz;
-        ++contacts;
-        ++z[i];
-        ++z[j];
-      }
-      double* fo = f + 3 * i;
-      double* to = torque + 3 * i;
-      for (int a = 0; a < 3; ++a) {
-        fo[a] += fi[a];
-        to[a] += ti[a];
-      }
+    // The listed image shifts, by code: kx L, ky L, kz L, kz D and kz, each product exact
+    // (|k| <= 2), so subtracting them is subtracting what the code stands for; zero for no shift.
+    double shift[45][5];
+    for (int c = 0; c < 45; ++c) {
+      const double kx = static_cast<double>(c % 3) - 1.0;
+      const double ky = static_cast<double>((c / 3) % 5) - 2.0;
+      const double kz = static_cast<double>(c / 15) - 1.0;
+      const double length = box.length(), offset = box.offset();
+      shift[c][0] = kx != 0.0 ? kx * length : 0.0;
+      shift[c][1] = ky != 0.0 ? ky * length : 0.0;
+      shift[c][2] = kz != 0.0 ? kz * length : 0.0;
+      shift[c][3] = kz != 0.0 ? kz * offset : 0.0;
+      shift[c][4] = kz;
     }
     block_totals out;
-    out.energy = energy;
-    std::copy(vir, vir + 9, out.virial);
-    out.contacts = contacts;
+    row_sums row;
+    block_t b;
+    history sink{};  // where the first pass writes the reset of a touching pair's history
+    for (Eigen::Index i = first_row; i < last_row; ++i) {
+      const double* xi = in.x + 3 * i;
+      const double ri = in.radius[i];
+      const bool i_fixed = in.images_fixed && !in.moved[i];
+      const auto row_end = start[i + 1];
+      for (auto k = start[i]; k < row_end; ++k) {
+        const std::int32_t j = in.nbr[k];
+        const double* xj = in.x + 3 * j;
+        double r[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
+        double kz = 0.0;
+        if (i_fixed && !in.moved[j]) {
+          // The image found at the build, applied with the arithmetic of minimum_image.
+          const double* sh = shift[in.code[k]];
+          r[2] -= sh[2];
+          r[1] -= sh[3];
+          r[1] -= sh[1];
+          r[0] -= sh[0];
+          kz = sh[4];
+        } else {
+          int nz = 0;
+          const vec3 mi = box.minimum_image(vec3(r[0], r[1], r[2]), nz);
+          r[0] = mi.x();
+          r[1] = mi.y();
+          r[2] = mi.z();
+          kz = nz;
+        }
+        const double sum = ri + in.radius[j];
+        const double d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+        const bool touching = !(d2 >= sum * sum);
+        if constexpr (Law::has_history) {
+          history& h = touching ? sink : history_[static_cast<std::size_t>(k)];
+          h = history{};
+        }
+        const int c = b.count;
+        b.k[c] = k;
+        b.i[c] = static_cast<std::int32_t>(i);
+        b.j[c] = j;
+        b.rx[c] = r[0];
+        b.ry[c] = r[1];
+        b.rz[c] = r[2];
+        b.d2[c] = d2;
+        b.sum[c] = sum;
+        b.kz[c] = kz;
+        b.count = c + static_cast<int>(touching);
+        if (b.count == block_t::lanes) flush(b, in, row, out, f, torque, z);
+      }
+    }
+    flush(b, in, row, out, f, torque, z);
+    close_row(row, f, torque);
     return out;
+  }
+
+  void close_row(row_sums& row, double* f, double* torque) const {
+    if (row.i < 0) return;
+    double* fo = f + 3 * row.i;
+    double* to = torque + 3 * row.i;
+    for (int a = 0; a < 3; ++a) {
+      fo[a] += row.f[a];
+      to[a] += row.t[a];
+      row.f[a] = 0.0;
+      row.t[a] = 0.0;
+    }
+  }
+
+  // Gathers the block's contacts, evaluates the law over them and adds the results, in list order.
+  void flush(block_t& b, const loop_inputs& in, row_sums& row, block_totals& out, double* f, double* torque,
+             int* z) {
+    const int m = b.count;
+    if (m == 0) return;
+    for (int c = 0; c < m; ++c) {
+      const auto i = b.i[c], j = b.j[c];
+      const double ri = in.radius[i], rj = in.radius[j];
+      b.r_i[c] = ri;
+      b.r_j[c] = rj;
+      if (in.by_species) {
+        const auto p = static_cast<std::size_t>(in.type[i]) * in.types + static_cast<std::size_t>(in.type[j]);
+        b.r_eff[c] = r_eff_[p];
+        b.m_eff[c] = m_eff_[p];
+      } else {
+        const double mi = in.mass[i], mj = in.mass[j];
+        b.r_eff[c] = ri * rj / b.sum[c];
+        b.m_eff[c] = mi * mj / (mi + mj);
+      }
+      const double* vi = in.v + 3 * i;
+      const double* vj = in.v + 3 * j;
+      const double* wi = in.w + 3 * i;
+      const double* wj = in.w + 3 * j;
+      const double kz = b.kz[c];
+      b.ux[c] = vi[0] - vj[0];
+      b.uy[c] = vi[1] - vj[1] - kz * in.jump;
+      b.uz[c] = vi[2] - vj[2];
+      b.ax[c] = ri * wi[0] + rj * wj[0];
+      b.ay[c] = ri * wi[1] + rj * wj[1];
+      b.az[c] = ri * wi[2] + rj * wj[2];
+      if constexpr (Law::has_history) {
+        double st[Law::lane_state];
+        Law::pack(history_[static_cast<std::size_t>(b.k[c])], st);
+        for (std::size_t q = 0; q < Law::lane_state; ++q) b.state[q][c] = st[q];
+      }
+    }
+    evaluate_block(law_, b, in.dt, wide_);
+    for (int c = 0; c < m; ++c) {
+      const auto i = b.i[c], j = b.j[c];
+      if (i != row.i) {
+        close_row(row, f, torque);
+        row.i = i;
+      }
+      const double fx = b.fx[c], fy = b.fy[c], fz = b.fz[c];
+      row.f[0] += fx;
+      row.f[1] += fy;
+      row.f[2] += fz;
+      double* fj = f + 3 * j;
+      fj[0] -= fx;
+      fj[1] -= fy;
+      fj[2] -= fz;
+      if constexpr (Law::has_history) {
+        // Torques -R n x F_t on both grains.
+        const double ri = b.r_i[c], rj = b.r_j[c];
+        const double cx = b.cx[c], cy = b.cy[c], cz = b.cz[c];
+        row.t[0] -= ri * cx;
+        row.t[1] -= ri * cy;
+        row.t[2] -= ri * cz;
+        double* tj = torque + 3 * j;
+        tj[0] -= rj * cx;
+        tj[1] -= rj * cy;
+        tj[2] -= rj * cz;
+        double st[Law::lane_state];
+        for (std::size_t q = 0; q < Law::lane_state; ++q) st[q] = b.state[q][c];
+        Law::unpack(st, history_[static_cast<std::size_t>(b.k[c])]);
+      }
+      out.energy += b.energy[c];
+      const double r[3] = {b.rx[c], b.ry[c], b.rz[c]};
+      const double fc[3] = {fx, fy, fz};
+      for (int a = 0; a < 3; ++a)
+        for (int e = 0; e < 3; ++e) out.virial[3 * a + e] += r[a] * fc[e];
+      ++out.contacts;
+      ++z[i];
+      ++z[j];
+    }
+    b.count = 0;
   }
 
   // state += buffer 1 + buffer 2 + ..., grain by grain in block order; grains split over threads.
@@ -350,6 +411,7 @@ class pair_force_field {
   std::vector<double> r_eff_, m_eff_;
   bool by_species_ = false;
   unsigned threads_ = 1;
+  bool wide_ = avx2_available();
   std::vector<double> f_buf_, t_buf_;  // blocks 1.. of the loop: forces and torques, 3n each
   std::vector<int> z_buf_;
   phase_seconds phases_;
