@@ -25,6 +25,11 @@ endif()
 # sqrt as one instruction: without this each call checks its argument to set errno, which
 # nothing here reads (results are unchanged; the contact loop takes three square roots).
 add_compile_options(-fno-math-errno)
+# Lets GCC if-convert and vectorise the contact law over a block of contacts (branch-free on
+# selects, forces/contact_block.hpp): with trapping math it keeps a division or product used on
+# one side of a select inside a branch, in case it traps. Nothing here enables floating-point
+# traps, and the results are the same bits (docs/performance.md).
+add_compile_options(-fno-trapping-math)
 if(EDWARDS_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -150,8 +150,7 @@ class pair_force_field {
   // Rows [first_row, last_row) of the list, adding into f, torque and z (3n, 3n and n entries).
   // Writes only there and to the histories of these rows, so blocks run on threads side by side.
   // Two passes: the first finds the touching pairs (branch-free: every listed pair is written to
-  // the next slot of a block, which advances only when it touches) and resets the histories of
-  // the others; when a block is full, its data are gathered, the law runs over it in one
+  // the next slot of a block, which advances only when it touches); when a block is full, its data are gathered, the law runs over it in one
   // vectorised loop (contact_block.hpp), and the results are added to the grains in list order.
   block_totals accumulate_rows(const particle_state& s, const lees_edwards_box& box, double dt, Eigen::Index first_row,
                                Eigen::Index last_row, double* f, double* torque, int* z) {
@@ -188,7 +187,6 @@ class pair_force_field {
     block_totals out;
     row_sums row;
     block_t b;
-    history sink{};  // where the first pass writes the reset of a touching pair's history
     for (Eigen::Index i = first_row; i < last_row; ++i) {
       const double* xi = in.x + 3 * i;
       const double ri = in.radius[i];
@@ -218,11 +216,16 @@ class pair_force_field {
         const double sum = ri + in.radius[j];
         const double d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
         const bool touching = !(d2 >= sum * sum);
+        const int c = b.count;
         if constexpr (Law::has_history) {
-          history& h = touching ? sink : history_[static_cast<std::size_t>(k)];
+          // Every listed pair's history goes to the next slot and is reset in the list: a pair
+          // apart keeps the reset, a touching one gets the law's update back at the flush.
+          history& h = history_[static_cast<std::size_t>(k)];
+          double st[Law::lane_state];
+          Law::pack(h, st);
+          for (std::size_t q = 0; q < Law::lane_state; ++q) b.state[q][c] = st[q];
           h = history{};
         }
-        const int c = b.count;
         b.k[c] = k;
         b.i[c] = static_cast<std::int32_t>(i);
         b.j[c] = j;
@@ -283,11 +286,6 @@ class pair_force_field {
       b.ax[c] = ri * wi[0] + rj * wj[0];
       b.ay[c] = ri * wi[1] + rj * wj[1];
       b.az[c] = ri * wi[2] + rj * wj[2];
-      if constexpr (Law::has_history) {
-        double st[Law::lane_state];
-        Law::pack(history_[static_cast<std::size_t>(b.k[c])], st);
-        for (std::size_t q = 0; q < Law::lane_state; ++q) b.state[q][c] = st[q];
-      }
     }
     evaluate_block(law_, b, in.dt, wide_);
     for (int c = 0; c < m; ++c) {
