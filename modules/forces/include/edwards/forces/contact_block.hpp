@@ -33,7 +33,8 @@ struct contact_block {
 
 // The vectorised loop over a block: geometry from r, the law, the torque arm. The same
 // operations in the same order as one contact at a time, so the same bits on every lane width
-// (the project builds in ISO C++ mode, so GCC contracts nothing into FMA).
+// (neither SSE2 nor the AVX2 target has FMA, so GCC contracts nothing into a fused multiply-add;
+// an AVX-512 version would need -ffp-contract=off to keep the bits, and gained 0-10 %).
 template <lane_contact_law Law>
 [[gnu::always_inline]] inline void evaluate_block_lanes(const Law& law, contact_block<Law::lane_state>& b, double dt) {
   constexpr std::size_t S = Law::lane_state;

@@ -150,8 +150,9 @@ class pair_force_field {
   // Rows [first_row, last_row) of the list, adding into f, torque and z (3n, 3n and n entries).
   // Writes only there and to the histories of these rows, so blocks run on threads side by side.
   // Two passes: the first finds the touching pairs (branch-free: every listed pair is written to
-  // the next slot of a block, which advances only when it touches); when a block is full, its data are gathered, the law runs over it in one
-  // vectorised loop (contact_block.hpp), and the results are added to the grains in list order.
+  // the next slot of a block, which advances only when it touches); when a block is full, its
+  // data are gathered, the law runs over it in one vectorised loop (contact_block.hpp), and the
+  // results are added to the grains in list order.
   block_totals accumulate_rows(const particle_state& s, const lees_edwards_box& box, double dt, Eigen::Index first_row,
                                Eigen::Index last_row, double* f, double* torque, int* z) {
     const auto n = s.n();
@@ -187,6 +188,7 @@ class pair_force_field {
     block_totals out;
     row_sums row;
     block_t b;
+    int count = 0;  // b.count, kept in a register (b's int arrays could alias it)
     for (Eigen::Index i = first_row; i < last_row; ++i) {
       const double* xi = in.x + 3 * i;
       const double ri = in.radius[i];
@@ -216,7 +218,7 @@ class pair_force_field {
         const double sum = ri + in.radius[j];
         const double d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
         const bool touching = !(d2 >= sum * sum);
-        const int c = b.count;
+        const int c = count;
         if constexpr (Law::has_history) {
           // Every listed pair's history goes to the next slot and is reset in the list: a pair
           // apart keeps the reset, a touching one gets the law's update back at the flush.
@@ -235,10 +237,15 @@ class pair_force_field {
         b.d2[c] = d2;
         b.sum[c] = sum;
         b.kz[c] = kz;
-        b.count = c + static_cast<int>(touching);
-        if (b.count == block_t::lanes) flush(b, in, row, out, f, torque, z);
+        count = c + static_cast<int>(touching);
+        if (count == block_t::lanes) {
+          b.count = count;
+          flush(b, in, row, out, f, torque, z);
+          count = 0;
+        }
       }
     }
+    b.count = count;
     flush(b, in, row, out, f, torque, z);
     close_row(row, f, torque);
     return out;
@@ -288,16 +295,20 @@ class pair_force_field {
       b.az[c] = ri * wi[2] + rj * wj[2];
     }
     evaluate_block(law_, b, in.dt, wide_);
+    // Local copies of the running sums, so that they stay in registers (the stores to f and
+    // torque could otherwise alias them).
+    row_sums r = row;
+    block_totals t = out;
     for (int c = 0; c < m; ++c) {
       const auto i = b.i[c], j = b.j[c];
-      if (i != row.i) {
-        close_row(row, f, torque);
-        row.i = i;
+      if (i != r.i) {
+        close_row(r, f, torque);
+        r.i = i;
       }
       const double fx = b.fx[c], fy = b.fy[c], fz = b.fz[c];
-      row.f[0] += fx;
-      row.f[1] += fy;
-      row.f[2] += fz;
+      r.f[0] += fx;
+      r.f[1] += fy;
+      r.f[2] += fz;
       double* fj = f + 3 * j;
       fj[0] -= fx;
       fj[1] -= fy;
@@ -306,9 +317,9 @@ class pair_force_field {
         // Torques -R n x F_t on both grains.
         const double ri = b.r_i[c], rj = b.r_j[c];
         const double cx = b.cx[c], cy = b.cy[c], cz = b.cz[c];
-        row.t[0] -= ri * cx;
-        row.t[1] -= ri * cy;
-        row.t[2] -= ri * cz;
+        r.t[0] -= ri * cx;
+        r.t[1] -= ri * cy;
+        r.t[2] -= ri * cz;
         double* tj = torque + 3 * j;
         tj[0] -= rj * cx;
         tj[1] -= rj * cy;
@@ -317,15 +328,17 @@ class pair_force_field {
         for (std::size_t q = 0; q < Law::lane_state; ++q) st[q] = b.state[q][c];
         Law::unpack(st, history_[static_cast<std::size_t>(b.k[c])]);
       }
-      out.energy += b.energy[c];
-      const double r[3] = {b.rx[c], b.ry[c], b.rz[c]};
+      t.energy += b.energy[c];
+      const double rc[3] = {b.rx[c], b.ry[c], b.rz[c]};
       const double fc[3] = {fx, fy, fz};
       for (int a = 0; a < 3; ++a)
-        for (int e = 0; e < 3; ++e) out.virial[3 * a + e] += r[a] * fc[e];
-      ++out.contacts;
+        for (int e = 0; e < 3; ++e) t.virial[3 * a + e] += rc[a] * fc[e];
+      ++t.contacts;
       ++z[i];
       ++z[j];
     }
+    row = r;
+    out = t;
     b.count = 0;
   }
 
