@@ -3,3 +3,4 @@ edwards_test(test_energy_conservation test_energy_conservation.cpp LIBS edwards:
 edwards_test(test_neighbor_list test_neighbor_list.cpp LIBS edwards::protocols LABEL integration)
 edwards_test(test_packing test_packing.cpp LIBS edwards::protocols LABEL integration)
 edwards_test(test_thread_identity test_thread_identity.cpp LIBS edwards::protocols LABEL integration)
+edwards_test(test_contact_lanes test_contact_lanes.cpp LIBS edwards::protocols)
