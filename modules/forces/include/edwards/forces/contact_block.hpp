@@ -13,7 +13,7 @@ namespace edwards {
 // SSE2, four with AVX2). docs/performance.md says why and what it gains.
 template <std::size_t State>
 struct contact_block {
-  static constexpr int lanes = 64;  // 64 contacts: ~20 kB, well inside L1 with the grains' data
+  static constexpr int lanes = 64;  // ~14 kB: inside L1 with the grains' data; 32 and 128 were no faster
   int count = 0;
   // From the first pass, in list order.
   std::int32_t k[lanes], i[lanes], j[lanes];
