@@ -26,7 +26,7 @@ namespace edwards {
 // blocks of touching pairs (accumulate_rows). The per-contact history lives in an array parallel
 // to the list and is carried across rebuilds by matching (i, j); it is erased as soon as a pair
 // is found apart.
-template <lane_contact_law Law>
+template <contact_law Law>
 class pair_force_field {
  public:
   using history = typename Law::history;
@@ -145,7 +145,7 @@ class pair_force_field {
     Eigen::Index i = -1;
     double f[3] = {0, 0, 0}, t[3] = {0, 0, 0};
   };
-  using block_t = contact_block<Law::lane_state>;
+  using block_t = contact_block<Law>;
 
   // Rows [first_row, last_row) of the list, adding into f, torque and z (3n, 3n and n entries).
   // Writes only there and to the histories of these rows, so blocks run on threads side by side.
@@ -223,9 +223,13 @@ class pair_force_field {
           // Every listed pair's history goes to the next slot and is reset in the list: a pair
           // apart keeps the reset, a touching one gets the law's update back at the flush.
           history& h = history_[static_cast<std::size_t>(k)];
-          double st[Law::lane_state];
-          Law::pack(h, st);
-          for (std::size_t q = 0; q < Law::lane_state; ++q) b.state[q][c] = st[q];
+          if constexpr (lane_contact_law<Law>) {
+            double st[Law::lane_state];
+            Law::pack(h, st);
+            for (std::size_t q = 0; q < Law::lane_state; ++q) b.state[q][c] = st[q];
+          } else {
+            b.hist[c] = h;
+          }
           h = history{};
         }
         b.k[c] = k;
@@ -324,9 +328,14 @@ class pair_force_field {
         tj[0] -= rj * cx;
         tj[1] -= rj * cy;
         tj[2] -= rj * cz;
-        double st[Law::lane_state];
-        for (std::size_t q = 0; q < Law::lane_state; ++q) st[q] = b.state[q][c];
-        Law::unpack(st, history_[static_cast<std::size_t>(b.k[c])]);
+        history& h = history_[static_cast<std::size_t>(b.k[c])];
+        if constexpr (lane_contact_law<Law>) {
+          double st[Law::lane_state];
+          for (std::size_t q = 0; q < Law::lane_state; ++q) st[q] = b.state[q][c];
+          Law::unpack(st, h);
+        } else {
+          h = b.hist[c];
+        }
       }
       t.energy += b.energy[c];
       const double rc[3] = {b.rx[c], b.ry[c], b.rz[c]};
