@@ -296,6 +296,7 @@ TEST_CASE("write_snapshot output is readable by Debian's h5py with the H5MD layo
       "assert f['parameters'].attrs['law'] == 'hertz-mindlin'\n"
       "assert f['parameters'].attrs['grains'] == 50\n"
       "assert int(f.attrs['seed']) == 0xfedcba9876543210\n"
+      "assert int(f['parameters'].attrs['seed']) == 0xfedcba9876543210\n"
       "assert list(f['parameters/species/names'].asstr()[()]) == ['large', 'small']\n";
   const std::string script_path = dir.file("check.py");
   test::write_text(script_path, script);

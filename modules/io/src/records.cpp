@@ -72,6 +72,9 @@ void write_metadata(hid_t file, const run_metadata& m) {
   h5::handle params = h5::require_group(file, "/parameters");
   for (const auto& p : m.parameters)  // no structured binding: clang 14 cannot capture one
     std::visit([&](const auto& v) { h5::write_attr(params, p.first, v); }, p.second);
+  // The seed also among the parameters, where a reader looking for what made the run looks
+  // (the root attribute stays: older readers use it). Read back from the root alone.
+  if (!h5::has_attr(params, "seed")) h5::write_attr(params, "seed", m.seed);
 }
 
 run_metadata read_metadata(hid_t file) {
@@ -98,6 +101,7 @@ run_metadata read_metadata(hid_t file) {
   if (h5::exists(file, "/parameters")) {
     h5::handle params = h5::open_group(file, "/parameters");
     for (const auto& name : h5::attr_names(params)) {
+      if (name == "seed") continue;  // written from m.seed (above), read from the root
       switch (h5::attr_class(params, name)) {
         case H5T_FLOAT: m.parameters.emplace_back(name, h5::read_attr_double(params, name)); break;
         case H5T_INTEGER: m.parameters.emplace_back(name, h5::read_attr_int(params, name)); break;
