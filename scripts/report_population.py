@@ -52,7 +52,12 @@ def population_sections(out):
     s = load(out)
     if not s:
         return []
-    md = ["", "## Edwards' measure by population annealing", "",
+    pop = s.get("population", {})
+    params = s.get("parameters", {})
+    md = ["", "## Edwards' measure by the auxiliary model", "",
+          f"Sampler: {pop.get('sampler', 'population annealing')}, {pop.get('replicas')} replicas per start; the curve's "
+          f"branches leave from {'the melt' if params.get('curve_from') == 'melt' else params.get('curve_from', 'A')} "
+          "(docs/tutorial.md 4b says why).", "",
           f"T_Edw: {'found' if s.get('t_edw_found') else 'not found'}. {s.get('t_edw_note', '')}", "",
           f"<E> during shear {ve(s.get('energy_shear'))} (paper units {ve(s.get('energy_shear_paper_units'))}); "
           f"T_dyn {ve(s.get('t_dyn'))}.", ""]
@@ -70,11 +75,11 @@ def population_sections(out):
             md += ["", f"T_Edw with the auxiliary model's measure: {ve(st.get('t_edw'))} ({st.get('t_edw_note') or 'found'}); "
                        f"with the flat measure (reweighted by |det' H|): {ve(st.get('t_edw_flat_measure'))} "
                        f"({st.get('t_edw_flat_measure_note') or 'found'})."]
-        md += ["", "| point | T* | T_aux | E | pressure | coordination | blocked | jammed | families |",
-               "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+        md += ["", "| point | T* | T_aux | E | pressure | shear stress yz | coordination | blocked | jammed | families |",
+               "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
         for p in st.get("points", []):
             md.append(f"| {p['name']} | {fmt(p['t_star'])} | {fmt(p['t_aux'])} | {ve(p['energy'])} | {ve(p['pressure'])} | "
-                      f"{ve(p['coordination'])} | {100 * p['blocked_fraction']:.0f} % | "
+                      f"{ve(p.get('shear_stress'))} | {ve(p['coordination'])} | {100 * p['blocked_fraction']:.0f} % | "
                       f"{100 * p.get('jammed_fraction', 0):.0f} % | {p['families']} |")
         md += ["", "| branch | ln Z | min effective size | min families |", "| --- | --- | --- | --- |"]
         md += [f"| {b['name']} | {fmt(b['ln_z'], 5)} | {fmt(b['effective_size_min'])} | {b['families_min']} |"
@@ -84,7 +89,8 @@ def population_sections(out):
     if inh:
         md += ["### Inherent structures of the shear against the endpoints", "",
                f"{inh['frames']} frames of the sheared trajectory quenched like the endpoints: E {ve(inh['energy'])}, "
-               f"pressure {ve(inh['pressure'])}, coordination {ve(inh['coordination'])}, "
+               f"pressure {ve(inh['pressure'])}, shear stress yz {ve(inh.get('shear_stress'))}, "
+               f"coordination {ve(inh['coordination'])}, "
                f"jammed {100 * inh.get('jammed_fraction', 0):.0f} %.", "",
                "| endpoint | quantity | endpoint value | inherent structures | z | agree (2 sigma) |",
                "| --- | --- | --- | --- | --- | --- |"]

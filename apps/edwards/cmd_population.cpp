@@ -67,12 +67,15 @@ const edwards::cli::registrar population{{"population", 45, [](CLI::App& app) ->
   sub->add_option("--t-aux-reweight", p.t_aux_reweight,
                   "below this T_aux the reweighting leaves E_block out (its freeze-out; see docs/tutorial.md)")
       ->capture_default_str();
+  sub->add_flag("!--no-reweight", p.reweight,
+                "R independent runs of the schedule: no reweighting, no resampling (errors over independent replicas)");
   sub->add_option("--quench-temperature", p.quench_temperature, "T* = T_aux of the final quench")->capture_default_str();
   sub->add_option("--t-dyn", p.t_dyn, "centre of the T* curve (0: T_dyn of the reference file)")->capture_default_str();
   sub->add_option("--curve-points", p.curve_points, "endpoints T_dyn x span^u, u evenly in [-1, 1]")->capture_default_str();
   sub->add_option("--curve-span", p.curve_span, "largest curve endpoint / T_dyn")->capture_default_str();
   sub->add_option("--curve-from", p.curve_from,
-                  "A: the curve's branches leave from A (T* set, then T_aux -> 0 at fixed T*); B: from B, like the paper's paths")
+                  "A: the curve's branches leave from A (T* set, then T_aux -> 0 at fixed T*); B: from B, like the paper's paths; "
+                  "melt: from the melt (A = T* = T_aux = t_melt, both starts melted; needs --no-paper-paths)")
       ->capture_default_str();
   sub->add_option("--t-aux-ramp-steps", p.t_aux_ramp_steps, "branches from A: steps of the ramp T_aux_A -> t_aux_end")
       ->capture_default_str();

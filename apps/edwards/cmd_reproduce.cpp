@@ -70,14 +70,22 @@ struct stage_plan {
 // 0.66e-4, large grains), while 6e-4 (chosen for the 140 MPa packing of before) gave twice that,
 // out of linear response.
 stage_plan plan(bool quick) {
-  // Population: R >= 64 in the full run (issue 10), lengths sized for about 12 minutes of 2 cores;
-  // quick: a smoke run of the whole pipeline (8 replicas, every stage a few levels).
-  const std::vector<std::string> population_quick{"--replicas", "8", "--scale", "0.05", "--curve-points", "6",
-                                                  "--no-paper-paths", "--bootstrap", "100"};
-  const std::vector<std::string> population_full{
-      "--replicas", "64", "--melt-steps", "10000", "--melt-to-a-steps", "30000", "--equilibrate-steps", "30000",
-      "--a-to-b-steps", "50000", "--hold-b-steps", "2000", "--path-steps", "10000", "--t-aux-ramp-steps", "20000",
-      "--hold-end-steps", "2000", "--quench-steps", "5000", "--curve-points", "6"};
+  // Population: the curve's branches leave from the melt (T* = T_aux = 1e-3, both starts melted),
+  // T* from T_dyn / 100 to 100 T_dyn, as independent annealing runs (no reweighting): at the
+  // paper's A the structure is frozen and T* selects nothing, and population annealing's weights
+  // degenerate to one family across the freeze-out, which leaves no error bar (docs/tutorial.md
+  // 4b, "From the melt"). The paper's protocol itself runs in stage 4 (anneal). Full: 32
+  // replicas per start, 7 points (2.7e7 replica-steps, about 10 minutes of 2 cores); quick: 8
+  // replicas, every stage at 0.1 of its default length (1.2e6 replica-steps).
+  const std::vector<std::string> population_common{"--curve-from", "melt", "--no-reweight", "--no-paper-paths",
+                                                   "--curve-span", "100"};
+  std::vector<std::string> population_quick{"--replicas", "8", "--scale", "0.1", "--curve-points", "6",
+                                            "--bootstrap", "100"};
+  std::vector<std::string> population_full{"--replicas", "32", "--equilibrate-steps", "20000", "--path-steps", "10000",
+                                           "--t-aux-ramp-steps", "40000", "--hold-end-steps", "2000",
+                                           "--quench-steps", "5000", "--curve-points", "7"};
+  population_quick.insert(population_quick.end(), population_common.begin(), population_common.end());
+  population_full.insert(population_full.end(), population_common.begin(), population_common.end());
   // Rate sweep (paper units 3e-5 to 1e-3 around its 1e-4): the cost of a point is proportional to
   // 1 / rate (windows are in strain), so the slowest rate is 70 % of it; the sweep runs its points
   // one at a time, each point's trajectories on both cores. f = 1e-4 as the frictionless stage's

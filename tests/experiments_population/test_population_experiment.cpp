@@ -155,6 +155,9 @@ TEST_CASE("Scaled-down population run: both starts, every point, the curve, its 
   for (const char* key : {"t_edw", "t_edw_over_t_dyn", "e_blocked_curve", "ergodicity", "population", "units",
                           "parameters", "code_version", "seed"})
     CHECK(j.contains(key));
+  // A T_Edw that was not found is null, not a number a reader could take for one.
+  CHECK(j["t_edw"].is_null() == !j["t_edw_found"].get<bool>());
+  CHECK(j["t_edw_over_t_dyn"].is_null() == !j["t_edw_found"].get<bool>());
   CHECK(j["population"]["replicas"] == 6);
   CHECK(j["e_blocked_curve"].size() == 6);
 }
@@ -194,6 +197,45 @@ TEST_CASE("Population run stopped at a level boundary continues bit for bit from
   }
 }
 
+TEST_CASE("Curve from the melt with independent runs: no B, both starts melted, every family kept") {
+  const auto& f = shared();
+  set_thread_count(2);
+  auto p = f.params("melt.h5");
+  p.curve_from = "melt";
+  p.paper_paths = false;
+  p.reweight = false;
+  const auto s = f.run(p);
+  REQUIRE(s.starts.size() == 2);
+  for (const auto& r : s.starts) {
+    INFO(r.start);
+    CHECK(r.finished);
+    // A_mid, A (the melt), six curve points: no B, no paper paths.
+    REQUIRE(r.points.size() == 8);
+    CHECK(r.points[0].name == "A_mid");
+    CHECK(r.points[1].name == "A");
+    CHECK(r.points[1].t_star == doctest::Approx(p.t_melt));
+    CHECK(r.points[1].t_aux == doctest::Approx(p.t_melt));
+    CHECK(r.points[2].name == "curve1");
+    // The trunk is the hold at the melt alone (400 steps in levels of 50), for both starts.
+    CHECK(r.trunk_levels.size() == 8u);
+    // Without reweighting nothing is resampled: every replica is its own family at every point,
+    // and ln Z is not estimated.
+    for (const auto& pt : r.points) {
+      INFO(pt.name);
+      CHECK(pt.families == p.replicas);
+    }
+    for (const auto& b : r.branches) CHECK(b.ln_z == 0.0);
+    // A curve branch starts at the melt's temperatures.
+    for (const auto& row : r.trace)
+      if (row[0] == 0.0) {
+        CHECK(row[1] == doctest::Approx(p.t_melt));
+        CHECK(row[2] == doctest::Approx(p.t_melt));
+        break;
+      }
+  }
+  CHECK(s.replica_steps == 6 * 2 * (400 + 6 * 700));
+}
+
 TEST_CASE("Population parameters: bad values are named with their accepted range") {
   population_parameters p;
   p.start = "sideways";
@@ -207,4 +249,7 @@ TEST_CASE("Population parameters: bad values are named with their accepted range
   p = {};
   p.curve_from = std::string(1, 'C');  // (not = "C": g++ 12 -O3 warns -Wrestrict on that, a known false positive)
   CHECK_THROWS_WITH_AS(p.validate(), doctest::Contains("curve_from = 'C'"), std::invalid_argument);
+  p = {};
+  p.curve_from = "melt";  // with the paper's paths, which leave from B
+  CHECK_THROWS_WITH_AS(p.validate(), doctest::Contains("paper_paths = true with curve_from = 'melt'"), std::invalid_argument);
 }

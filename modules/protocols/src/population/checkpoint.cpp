@@ -107,6 +107,7 @@ restart_parameters restart_key(const population_parameters& p, double t_dyn) {
   r.push_back({"t_aux_b", "--t-aux-b", p.t_aux_b});
   r.push_back({"t_aux_end", "--t-aux-end", p.t_aux_end});
   r.push_back({"t_aux_reweight", "--t-aux-reweight", p.t_aux_reweight});
+  r.push_back({"reweight", "--no-reweight", static_cast<std::int64_t>(p.reweight)});
   r.push_back({"quench_temperature", "--quench-temperature", p.quench_temperature});
   r.push_back({"t_dyn", "--t-dyn, or the T_dyn of --reference", t_dyn});
   r.push_back({"curve_points", "--curve-points", static_cast<std::int64_t>(p.curve_points)});

@@ -33,6 +33,7 @@ Eigen::MatrixXd measure_rows(const std::vector<sampler>& states, const std::vect
     // The configuration's pressure: the contact virial alone (the sampler's velocities are at its
     // own temperature theta, not a granular temperature).
     rows(i, col_pressure) = d.totals().virial.trace() / (3.0 * d.box().volume());
+    rows(i, col_shear_stress) = 0.5 * (d.totals().virial(1, 2) + d.totals().virial(2, 1)) / d.box().volume();
     rows(i, col_coordination) = rep.mean_coordination;
     rows(i, col_blocked) = rep.contacts > 0 && rep.max_force_ratio <= blocked_tolerance ? 1.0 : 0.0;
     rows(i, col_family) = static_cast<double>(families[r]);
@@ -123,6 +124,7 @@ population_point make_point(std::string name, double t_star, double t_aux, Eigen
   pt.e_block = moments_over_blocks(column(col_e_block), family, p.bootstrap_resamples, p.seed + 12);
   pt.pressure = moments_over_blocks(column(col_pressure), family, p.bootstrap_resamples, p.seed + 13);
   pt.coordination = moments_over_blocks(column(col_coordination), family, p.bootstrap_resamples, p.seed + 14);
+  pt.shear_stress = moments_over_blocks(column(col_shear_stress), family, p.bootstrap_resamples, p.seed + 15);
   pt.blocked_fraction = samples.col(col_blocked).mean();
   pt.jammed_fraction = samples.col(col_jammed).mean();
   const Eigen::VectorXd counts = samples.middleCols(col_force_histogram, force_bins).colwise().sum().transpose();

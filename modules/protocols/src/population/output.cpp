@@ -17,6 +17,8 @@ using json = nlohmann::ordered_json;
 
 json number(double v) { return summary_number(v); }
 json value_error(const estimate& e) { return summary_value_error(e.value, e.error); }
+// A temperature that was not found is null, not a {0, 0} a reader could take for a value.
+json value_error_if(bool found, const estimate& e) { return found ? value_error(e) : json(nullptr); }
 
 Eigen::MatrixXd levels_table(const std::vector<population_level>& levels) {
   Eigen::MatrixXd m(static_cast<Eigen::Index>(levels.size()), 6);
@@ -63,7 +65,7 @@ void write_results(io::trajectory_writer& out, const population_summary& s) {
   out.set_attribute("/results", "replica_steps", static_cast<std::int64_t>(s.replica_steps));
   out.set_attribute("/results", "columns",
                     std::string("E,E_block,pressure,coordination,blocked,family,E_before_quench,"
-                                "ln_det_H,nonzero_modes,negative_modes,jammed,rattlers," +
+                                "ln_det_H,nonzero_modes,negative_modes,jammed,rattlers,shear_stress," +
                                 [] {
                                   std::string c;
                                   for (int b = 0; b < force_bins; ++b) c += fmt::format("{}f_bin{}", b ? "," : "", b);
@@ -132,9 +134,9 @@ void write_summary_json(const std::string& path, const population_summary& s, co
   j["t_dyn"] = value_error(s.t_dyn);
   j["energy_shear"] = value_error(s.reference.energy_mean);
   j["energy_shear_paper_units"] = value_error({pu.energy(s.reference.energy_mean.value), pu.energy(s.reference.energy_mean.error)});
-  j["t_edw"] = value_error(s.t_edw);
-  j["t_edw_paper_units"] = value_error({pu.energy(s.t_edw.value), pu.energy(s.t_edw.error)});
-  j["t_edw_over_t_dyn"] = value_error(s.t_edw_over_t_dyn);
+  j["t_edw"] = value_error_if(s.t_edw_found, s.t_edw);
+  j["t_edw_paper_units"] = value_error_if(s.t_edw_found, {pu.energy(s.t_edw.value), pu.energy(s.t_edw.error)});
+  j["t_edw_over_t_dyn"] = value_error_if(s.t_edw_found, s.t_edw_over_t_dyn);
   j["t_edw_found"] = s.t_edw_found;
   j["t_edw_note"] = s.t_edw_note;
   double ess_min = 1e300;
@@ -178,6 +180,7 @@ void write_summary_json(const std::string& path, const population_summary& s, co
                         {"e_block", value_error(pt.e_block.mean)},
                         {"pressure", value_error(pt.pressure.mean)},
                         {"coordination", value_error(pt.coordination.mean)},
+                        {"shear_stress", value_error(pt.shear_stress.mean)},
                         {"blocked_fraction", pt.blocked_fraction},
                         {"jammed_fraction", pt.jammed_fraction},
                         {"families", pt.families}});
@@ -190,10 +193,10 @@ void write_summary_json(const std::string& path, const population_summary& s, co
       families_min = std::min(families_min, b.families_min);
     }
     js["branches"] = branches;
-    js["t_edw"] = value_error(r.t_edw);
+    js["t_edw"] = value_error_if(r.edwards_crossing.found, r.t_edw);
     js["t_edw_found"] = r.edwards_crossing.found;
     js["t_edw_note"] = r.edwards_crossing.note;
-    js["t_edw_flat_measure"] = value_error(r.t_edw_flat);
+    js["t_edw_flat_measure"] = value_error_if(r.flat_crossing.found, r.t_edw_flat);
     js["t_edw_flat_measure_found"] = r.flat_crossing.found;
     js["t_edw_flat_measure_note"] = r.flat_crossing.note;
     starts.push_back(js);
@@ -203,6 +206,7 @@ void write_summary_json(const std::string& path, const population_summary& s, co
     j["e_blocked_curve"] = starts.front()["e_blocked_curve"];
   }
   j["population"] = {{"replicas", p.replicas},
+                     {"sampler", p.reweight ? "population annealing" : "independent annealing runs (no reweighting)"},
                      {"steps_per_level", p.steps_per_level},
                      {"effective_size_min", ess_min < 1e300 ? json(ess_min) : json(nullptr)},
                      {"families_min", families_min != static_cast<std::size_t>(-1) ? json(families_min) : json(nullptr)}};
@@ -223,6 +227,7 @@ void write_summary_json(const std::string& path, const population_summary& s, co
                                       {"energy", value_error(is.energy.mean)},
                                       {"pressure", value_error(is.pressure.mean)},
                                       {"coordination", value_error(is.coordination.mean)},
+                                      {"shear_stress", value_error(is.shear_stress.mean)},
                                       {"jammed_fraction", is.jammed_fraction},
                                       {"blocked_fraction", is.blocked_fraction},
                                       {"force_distribution", distribution(is.force_distribution)}};

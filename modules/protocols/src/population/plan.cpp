@@ -34,7 +34,7 @@ std::vector<endpoint_plan> make_endpoints(const population_parameters& p, double
   for (std::size_t k = 0; k < p.curve_points; ++k) {
     const double u = -1.0 + 2.0 * static_cast<double>(k) / static_cast<double>(p.curve_points - 1);
     e.push_back({fmt::format("curve{}", k + 1), fmt::format("T* -> T_dyn x {:g}^{:+.2f}", p.curve_span, u),
-                 t_dyn * std::pow(p.curve_span, u), true, p.curve_from == "A"});
+                 t_dyn * std::pow(p.curve_span, u), true, p.curve_from != "B"});
   }
   if (p.paper_paths) {
     e.push_back({"path2", fmt::format("T* -> T_dyn / {:g} (paper path 2)", p.path2_factor), t_dyn / p.path2_factor, false, false});
@@ -50,6 +50,10 @@ std::vector<std::string> make_starts(const population_parameters& p) {
 
 trunk_plan make_trunk(const population_parameters& p, const std::string& start) {
   trunk_plan t;
+  if (p.curve_from == "melt") {  // A is the melt itself, for both starts; no B
+    t.stages.push_back(make_stage("hold_A", p.equilibrate_steps, constant_schedule(p.t_melt), constant_schedule(p.t_melt)));
+    return t;
+  }
   if (start == "random") {
     t.stages.push_back(make_stage("melt", p.melt_steps, constant_schedule(p.t_melt), constant_schedule(p.t_melt)));
     t.stages.push_back(make_stage("melt_to_A", p.melt_to_a_steps, ramp(p.t_melt, p.t_star_a, p.melt_to_a_steps),
@@ -64,11 +68,14 @@ trunk_plan make_trunk(const population_parameters& p, const std::string& start) 
 }
 
 std::vector<stage_t> make_branch(const population_parameters& p, const endpoint_plan& e) {
-  if (e.from_a)
-    return {make_stage("A_to_" + e.name, p.path_steps, ramp(p.t_star_a, e.t_star, p.path_steps), constant_schedule(p.t_aux_a)),
+  if (e.from_a) {
+    const double t_star_a = p.curve_from == "melt" ? p.t_melt : p.t_star_a;
+    const double t_aux_a = p.curve_from == "melt" ? p.t_melt : p.t_aux_a;
+    return {make_stage("A_to_" + e.name, p.path_steps, ramp(t_star_a, e.t_star, p.path_steps), constant_schedule(t_aux_a)),
             make_stage("T_aux_to_end_" + e.name, p.t_aux_ramp_steps, constant_schedule(e.t_star),
-                       ramp(p.t_aux_a, p.t_aux_end, p.t_aux_ramp_steps)),
+                       ramp(t_aux_a, p.t_aux_end, p.t_aux_ramp_steps)),
             make_stage("hold_" + e.name, p.hold_end_steps, constant_schedule(e.t_star), constant_schedule(p.t_aux_end))};
+  }
   return {make_stage("B_to_" + e.name, p.path_steps, ramp(p.t_star_b, e.t_star, p.path_steps),
                      ramp(p.t_aux_b, p.t_aux_end, p.path_steps)),
           make_stage("hold_" + e.name, p.hold_end_steps, constant_schedule(e.t_star), constant_schedule(p.t_aux_end))};
@@ -192,6 +199,7 @@ std::vector<sampler> make_replicas(const population_parameters& p, const std::st
 
 log_density_fn make_log_density(const population_parameters& p) {
   const double floor = p.t_aux_reweight;
+  if (!p.reweight) return [](const sampler&, const parameter_point&) { return 0.0; };
   return [floor](const sampler& d, const parameter_point& at) {
     return -d.energy() / at.at("T_star") - d.e_block() / std::max(at.at("T_aux"), floor);
   };

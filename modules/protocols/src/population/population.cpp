@@ -149,7 +149,7 @@ class population_machine {
   void finish_trunk() {
     auto& pop = *run_.current;
     pop.resample_now();
-    result().points.push_back(measure_population(pop, "B", p_));
+    if (p_.curve_from != "melt") result().points.push_back(measure_population(pop, "B", p_));  // melt: no B
     result().trunk_levels = pop.levels();
     result().branches.push_back(diagnose("trunk", pop.levels(), 0));
     out_.append(pop.replicas().front().state(), packing_.box, run_.replica_steps, 0.0);
@@ -284,8 +284,12 @@ void population_parameters::validate() const {
   require(positive(t_aux_reweight), "t_aux_reweight", t_aux_reweight, "finite, > 0");
   require(positive(quench_temperature), "quench_temperature", quench_temperature, "finite, > 0");
   require(t_dyn >= 0.0 && std::isfinite(t_dyn), "t_dyn", t_dyn, "finite, >= 0 (0: from the shear reference)");
-  if (curve_from != "A" && curve_from != "B")
-    throw std::invalid_argument("population: curve_from = '" + curve_from + "' is unknown; accepted: A, B");
+  if (curve_from != "A" && curve_from != "B" && curve_from != "melt")
+    throw std::invalid_argument("population: curve_from = '" + curve_from + "' is unknown; accepted: A, B, melt");
+  if (curve_from == "melt" && paper_paths)
+    throw std::invalid_argument(
+        "population: paper_paths = true with curve_from = 'melt': the paper's paths leave from B, which a trunk "
+        "that ends in the melt does not reach; accepted: paper_paths = false (--no-paper-paths) or curve_from A or B");
   require(curve_points >= 2, "curve_points", static_cast<double>(curve_points), ">= 2");
   require(positive(curve_span) && curve_span > 1.0, "curve_span", curve_span, "finite, > 1");
   require(positive(path2_factor), "path2_factor", path2_factor, "finite, > 0");

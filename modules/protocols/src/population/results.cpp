@@ -165,7 +165,7 @@ void compare_inherent(population_summary& s) {
     const auto& pt = r.points[best];
     const std::pair<const char*, std::pair<const block_moments*, const block_moments*>> q[] = {
         {"E", {&pt.energy, &is.energy}}, {"pressure", {&pt.pressure, &is.pressure}},
-        {"coordination", {&pt.coordination, &is.coordination}}};
+        {"coordination", {&pt.coordination, &is.coordination}}, {"shear_stress", {&pt.shear_stress, &is.shear_stress}}};
     for (const auto& [name, ab] : q)
       s.inherent_comparison.push_back({r.start + ":" + pt.name, name, ab.first->mean, ab.second->mean,
                                        compare(ab.first->mean, ab.second->mean)});

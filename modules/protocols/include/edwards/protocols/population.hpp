@@ -78,11 +78,24 @@ struct population_parameters {
   double t_aux_end = 3e-11;                   // end of every branch's T_aux ramp
   // Below this T_aux the reweighting leaves E_block out (treats T_aux as this value): see above.
   double t_aux_reweight = 1e-9;
+  // false: no reweighting and no resampling at all: the R replicas are R independent runs of
+  // the schedule (the paper's single-trajectory protocol, R times), families stay R, and every
+  // error is over independent replicas. The distribution is then the protocol's, not the
+  // measure's; population annealing proper (true) corrects for the lag by its weights, but
+  // across a freeze-out they degenerate to one family, which leaves no error bar
+  // (docs/tutorial.md 4b). ln Z is not estimated (0) without the weights.
+  bool reweight = true;
   double quench_temperature = 1e-14;
   double t_dyn = 0.0;                         // centre of the curve; 0: from the shear reference
   std::size_t curve_points = 7;
   double curve_span = 30.0;
-  std::string curve_from = "A";               // A or B: where the curve's branches leave the trunk
+  // A, B or melt: where the curve's branches leave the trunk. melt: A is the melt itself (T* =
+  // T_aux = t_melt, equilibrate_steps, both starts, the sheared one melted too: the ergodicity
+  // test is then whether the melt forgets its start), no B, no paper paths. Why: at the paper's A
+  // (T_aux = 3e-8) the structure is already frozen (held 1e6 steps at A, E does not depend on T*,
+  // docs/tutorial.md 4b), so T* can only select blocked states in branches that leave from a
+  // population that still moves.
+  std::string curve_from = "A";
   bool paper_paths = true;
   double path2_factor = 8.2;
 
@@ -122,12 +135,13 @@ struct population_parameters {
 // After a quench, with `hessian`: ln |det' H| of the Hessian of E, its non-zero and negative modes
 // (0 elsewhere). jammed: a rigid backbone (blocked_state_report::jammed, rattlers peeled off).
 // Then the replica's contact forces f / <f> counted in force_bins bins of force_bin_width from
-// 0, the last bin open-ended: P(f), pooled over replicas per point.
+// 0, the last bin open-ended: P(f), pooled over replicas per point. shear_stress: the contacts'
+// symmetric yz virial over the volume, the shear stress the cell's Lees-Edwards flow acts on.
 inline constexpr int force_bins = 20;
 inline constexpr double force_bin_width = 0.2;
 enum population_column : int { col_energy = 0, col_e_block, col_pressure, col_coordination, col_blocked, col_family,
                                col_energy_before_quench, col_log_det, col_nonzero_modes, col_negative_modes,
-                               col_jammed, col_rattlers, col_force_histogram,
+                               col_jammed, col_rattlers, col_shear_stress, col_force_histogram,
                                population_columns = col_force_histogram + force_bins };
 
 // One measured point of one start.
@@ -136,6 +150,9 @@ struct population_point {
   double t_star = 0.0, t_aux = 0.0;
   Eigen::MatrixXd samples;   // replicas x population_columns
   block_moments energy, e_block, pressure, coordination;
+  // sigma_yz of the contacts (y the flow, z the gradient direction): a sheared state's blocked
+  // states keep the sign of the stress the shear built; states quenched from the melt have none.
+  block_moments shear_stress;
   double blocked_fraction = 0.0;
   double jammed_fraction = 0.0;
   std::size_t families = 0;
