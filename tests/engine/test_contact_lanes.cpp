@@ -146,8 +146,10 @@ TEST_CASE("The block loop gives the bits of the branching law, one pair at a tim
   REQUIRE(pair_block_count(start.n()) == 1);
   const double dt = 0.02;
   dem_dynamics<field_t> md(start, box, field_t(decks_law(), 0.1 * start.max_radius()), dt);
-  for (int k = 0; k < 60; ++k) md.step();  // springs loaded, some sliding, a list rebuild or more
-  REQUIRE(md.field().list().build_count() > 1);
+  for (int k = 0; k < 60; ++k) md.step();  // springs loaded, some of them sliding
+  std::size_t loaded = 0;
+  for (const auto& h : md.field().histories()) loaded += h.xi.squaredNorm() > 0.0 ? 1 : 0;
+  REQUIRE(loaded > 3000);
 
   for (const bool wide : {false, true}) {
     CAPTURE(wide);
