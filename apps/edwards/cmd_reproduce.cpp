@@ -76,10 +76,10 @@ stage_plan plan(bool quick) {
   // degenerate to one family across the freeze-out, which leaves no error bar (docs/tutorial.md
   // 4b, "From the melt"). The paper's protocol itself runs in stage 4 (anneal). Full: 32
   // replicas per start, 7 points (2.7e7 replica-steps, about 10 minutes of 2 cores); quick: 8
-  // replicas, every stage at 0.1 of its default length (1.2e6 replica-steps).
+  // replicas, every stage at 0.05 of its default length (4.9e5 replica-steps: a smoke run).
   const std::vector<std::string> population_common{"--curve-from", "melt", "--no-reweight", "--no-paper-paths",
                                                    "--curve-span", "100"};
-  std::vector<std::string> population_quick{"--replicas", "8", "--scale", "0.1", "--curve-points", "6",
+  std::vector<std::string> population_quick{"--replicas", "8", "--scale", "0.05", "--curve-points", "6",
                                             "--bootstrap", "100"};
   std::vector<std::string> population_full{"--replicas", "32", "--equilibrate-steps", "20000", "--path-steps", "10000",
                                            "--t-aux-ramp-steps", "40000", "--hold-end-steps", "2000",
