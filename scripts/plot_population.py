@@ -66,6 +66,12 @@ def main(path):
             if n.startswith("path"):
                 ax.errorbar([t], [e], yerr=[np.nan_to_num(err)], fmt="s", label=n)
         ax.axhline(e_shear, color="r", ls="--", lw=1, label="<E> during shear")
+        if "shear_inherent" in res:  # the blocked states the shear visits: the band to compare with
+            inh = res["shear_inherent"]
+            e_is, e_is_err = float(attr(inh, "E", np.nan)), float(attr(inh, "E_error", 0.0))
+            if np.isfinite(e_is):
+                ax.axhspan(e_is - np.nan_to_num(e_is_err), e_is + np.nan_to_num(e_is_err), color="r", alpha=0.15,
+                           label="shear's inherent structures")
         if np.isfinite(t_dyn):
             ax.axvline(t_dyn, color="g", ls=":", label="T_dyn")
         if np.isfinite(t_edw):
