@@ -74,14 +74,14 @@ stage_plan plan(bool quick) {
   // T* from T_dyn / 100 to 100 T_dyn, as independent annealing runs (no reweighting): at the
   // paper's A the structure is frozen and T* selects nothing, and population annealing's weights
   // degenerate to one family across the freeze-out, which leaves no error bar (docs/tutorial.md
-  // 4b, "From the melt"). The paper's protocol itself runs in stage 4 (anneal). Full: 32
-  // replicas per start, 7 points (2.7e7 replica-steps, about 10 minutes of 2 cores); quick: 8
+  // 4b, "From the melt"). The paper's protocol itself runs in stage 4 (anneal). Full: 24
+  // replicas per start, 7 points (1.8e7 replica-steps; 32 replicas took 26.5 min at load 5-6); quick: 8
   // replicas, every stage at 0.05 of its default length (4.9e5 replica-steps: a smoke run).
   const std::vector<std::string> population_common{"--curve-from", "melt", "--no-reweight", "--no-paper-paths",
                                                    "--curve-span", "100"};
   std::vector<std::string> population_quick{"--replicas", "8", "--scale", "0.05", "--curve-points", "6",
                                             "--bootstrap", "100"};
-  std::vector<std::string> population_full{"--replicas", "32", "--equilibrate-steps", "20000", "--path-steps", "10000",
+  std::vector<std::string> population_full{"--replicas", "24", "--equilibrate-steps", "20000", "--path-steps", "10000",
                                            "--t-aux-ramp-steps", "40000", "--hold-end-steps", "2000",
                                            "--quench-steps", "5000", "--curve-points", "7"};
   population_quick.insert(population_quick.end(), population_common.begin(), population_common.end());
