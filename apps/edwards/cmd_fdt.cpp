@@ -6,6 +6,7 @@
 #include "edwards/core/units.hpp"
 #include "edwards/io/snapshot.hpp"
 #include "edwards/protocols/fdt.hpp"
+#include "fdt_lammps.hpp"
 #include "figures.hpp"
 #include "registry.hpp"
 #include "run_options.hpp"
@@ -19,6 +20,7 @@ struct fdt_options_cli {
   double t_min = 0.0;
   std::string restart;
   std::string units = "reduced";
+  std::string backend = "native";
 };
 
 // --units paper: the rate, forces, dt and t_min were given in the paper's units (R_u = R1 + R2);
@@ -69,18 +71,26 @@ const edwards::cli::registrar fdt{{"fdt", 30, [](CLI::App& app) -> std::function
       ->capture_default_str();
   sub->add_option("--t-min", opt->t_min, "start of the fit window in lag time (0: automatic rule)")
       ->capture_default_str();
+  sub->add_option("--backend", opt->backend,
+                  "dynamics: native, or lammps (LAMMPS through its library, frictionless; under mpirun -np K its "
+                  "domain decomposition; no checkpoints; docs/lammps.md)")
+      ->capture_default_str()->check(CLI::IsMember({"native", "lammps"}));
   edwards::cli::add_run_options(sub, opt->p.checkpoint, opt->restart, opt->p.control, opt->p.health);
   sub->add_flag("!--no-figures", opt->figures, "do not draw the PNG figures");
   edwards::cli::add_contact_options(sub, opt->p.contact);
-  return [opt] {
+  return [opt, sub] {
     to_reduced_units(*opt);
     if (opt->t_min > 0.0) opt->p.analysis.window.t_min = opt->t_min;
     auto meta = edwards::io::run_metadata::from_command_line(edwards::cli::command_line().argc,
                                                             edwards::cli::command_line().argv, "fdt");
     meta.set("input", opt->input);
     meta.set("input_units", opt->units);
-    const auto summary = opt->restart.empty() ? edwards::run_fdt(edwards::io::read_packing(opt->input), opt->p, meta)
-                                              : edwards::resume_fdt(opt->restart, opt->p, meta);
+    const bool lammps = opt->backend == "lammps";
+    const edwards::cli::fdt_lammps_request request{
+        opt->restart, sub->count("--checkpoint") + sub->count("--checkpoint-every") + sub->count("--checkpoint-seconds") > 0};
+    const auto summary = lammps                 ? edwards::cli::fdt_with_lammps(opt->input, opt->p, request, meta)
+                         : opt->restart.empty() ? edwards::run_fdt(edwards::io::read_packing(opt->input), opt->p, meta)
+                                                : edwards::resume_fdt(opt->restart, opt->p, meta);
     // Under mpirun rank 0 holds the results, wrote the files and gives the exit code; the others
     // only took part. They return 0 even for a stopped run: a non-zero exit makes mpirun kill the
     // job, rank 0 included, which may still be writing its summary.
@@ -88,7 +98,9 @@ const edwards::cli::registrar fdt{{"fdt", 30, [](CLI::App& app) -> std::function
     fmt::print("{}", edwards::format_summary(summary));
     for (const auto& pf : summary.per_force) fmt::print("\n{}", pf.fdt.summary_table());
     fmt::print("  output          {}\n", opt->p.output);
-    if (edwards::ranks().size() > 1)
+    if (lammps)
+      fmt::print("  backend         LAMMPS on {} MPI rank{}\n", edwards::ranks().size(), edwards::ranks().size() == 1 ? "" : "s");
+    else if (edwards::ranks().size() > 1)
       fmt::print("  ranks           {} MPI ranks ({})\n", edwards::ranks().size(), edwards::ranks().implementation());
     if (opt->figures && !summary.interrupted) edwards::cli::draw_figures("fdt", opt->p.output);
     return summary.interrupted ? edwards::run_control::interrupted_exit_code() : 0;

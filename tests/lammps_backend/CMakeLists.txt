@@ -10,6 +10,13 @@ edwards_test(test_lammps_backend test_lammps_backend.cpp
   LIBS edwards::lammps edwards::analysis edwards::observables edwards::io fmt::fmt TIMEOUT 300)
 set_tests_properties(test_lammps_backend PROPERTIES LABELS "oracle;integration")
 target_compile_definitions(test_lammps_backend PRIVATE ORACLE_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/oracle/data")
+# run_fdt through the LAMMPS engine against the native engine (`edwards fdt --backend lammps`; the
+# engine adapter is the program's own header, apps/edwards/fdt_lammps_engine.hpp).
+edwards_test(test_lammps_fdt test_lammps_fdt.cpp
+  LIBS edwards::lammps edwards::protocols edwards::analysis edwards::observables edwards::io fmt::fmt TIMEOUT 300)
+set_tests_properties(test_lammps_fdt PROPERTIES LABELS "oracle;integration")
+target_compile_definitions(test_lammps_fdt PRIVATE ORACLE_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/oracle/data")
+target_include_directories(test_lammps_fdt PRIVATE ${CMAKE_SOURCE_DIR}/apps/edwards)
 # The program through the backend: `edwards shear --backend lammps` on the oracle's packing, on one
 # rank and under mpirun on two (rank 0 alone prints the summary, once).
 set(shear_args shear -i ${CMAKE_SOURCE_DIR}/tests/oracle/data/packing-200.data --rate 1e-3 --steps 400
@@ -22,6 +29,20 @@ add_test(NAME test_lammps_backend_cli_restart COMMAND edwards ${shear_args} -o $
   --restart ${CMAKE_SOURCE_DIR}/tests/oracle/data/packing-200.data)
 set_tests_properties(test_lammps_backend_cli_restart PROPERTIES LABELS "oracle;integration" TIMEOUT 120
   PASS_REGULAR_EXPRESSION "--restart = .* with --backend lammps \\(accepted: no restart")
+
+# `edwards fdt --backend lammps` on a few origins (rank 0 alone prints), and what it refuses.
+set(fdt_args fdt -i ${CMAKE_SOURCE_DIR}/tests/oracle/data/packing-200.data --rate 1e-3 --dt 0.02
+  --transient-strain 0.01 --origins 3 --window-strain 0.02 --lags 8 -f 2e-4 --twin --no-figures --backend lammps)
+add_test(NAME test_lammps_backend_fdt_cli COMMAND edwards ${fdt_args} -o ${CMAKE_CURRENT_BINARY_DIR}/fdt-1.h5)
+set_tests_properties(test_lammps_backend_fdt_cli PROPERTIES LABELS "oracle;integration" TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "backend +LAMMPS on 1 MPI rank")
+add_test(NAME test_lammps_backend_fdt_cli_friction COMMAND edwards ${fdt_args} --mu 0.3 -o ${CMAKE_CURRENT_BINARY_DIR}/fdt-f.h5)
+set_tests_properties(test_lammps_backend_fdt_cli_friction PROPERTIES LABELS "oracle;integration" TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "friction = 0.3 with --backend lammps \\(accepted: 0")
+add_test(NAME test_lammps_backend_fdt_cli_checkpoint COMMAND edwards ${fdt_args} --checkpoint-every 100
+  -o ${CMAKE_CURRENT_BINARY_DIR}/fdt-c.h5)
+set_tests_properties(test_lammps_backend_fdt_cli_checkpoint PROPERTIES LABELS "oracle;integration" TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "with --backend lammps \\(accepted: none of them")
 
 # The same cross-checks with LAMMPS' domain decomposition over two MPI ranks (every rank runs the
 # test program; LAMMPS splits the box between them). OpenMPI refuses root without the two
@@ -36,6 +57,11 @@ if(EDWARDS_MPIEXEC)
   add_test(NAME test_lammps_backend_cli_mpi2 COMMAND ${EDWARDS_MPIEXEC} -np 2 --oversubscribe $<TARGET_FILE:edwards>
     ${shear_args} -o ${CMAKE_CURRENT_BINARY_DIR}/cli-2.h5)
   set_tests_properties(test_lammps_backend_cli_mpi2 PROPERTIES LABELS "oracle;integration;mpi" TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "backend +LAMMPS on 2 MPI ranks"
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  add_test(NAME test_lammps_backend_fdt_cli_mpi2 COMMAND ${EDWARDS_MPIEXEC} -np 2 --oversubscribe $<TARGET_FILE:edwards>
+    ${fdt_args} -o ${CMAKE_CURRENT_BINARY_DIR}/fdt-2.h5)
+  set_tests_properties(test_lammps_backend_fdt_cli_mpi2 PROPERTIES LABELS "oracle;integration;mpi" TIMEOUT 180
     PASS_REGULAR_EXPRESSION "backend +LAMMPS on 2 MPI ranks"
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endif()

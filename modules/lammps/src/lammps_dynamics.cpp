@@ -110,6 +110,10 @@ lammps_dynamics::lammps_dynamics(const particle_state& s, const lees_edwards_box
   if (!(box.length() > 0.0 && std::isfinite(box.length()))) fail("box.length", box.length(), "> 0, finite");
   if (!std::isfinite(box.shear_rate())) fail("box.shear_rate", box.shear_rate(), "finite");
   if (options_.skin == 0.0) options_.skin = 0.1 * s.max_radius();
+  start(s, box_);
+}
+
+void lammps_dynamics::start(const particle_state& s, const lees_edwards_box& cell) {
   engine_ = std::make_unique<lammps_detail::engine>(options_.skin);
   auto& e = *engine_;
 
@@ -121,7 +125,7 @@ lammps_dynamics::lammps_dynamics(const particle_state& s, const lees_edwards_box
   particle_state numbered = s;  // LAMMPS ids 1..N: gather_atoms returns atoms in id order
   for (std::size_t i = 0; i < numbered.size(); ++i) numbered.id[i] = static_cast<std::int64_t>(i) + 1;
   const auto data = (e.dir / "start.data").string();
-  io::write_lammps_data(data, numbered, box_, "edwards lammps backend start");
+  io::write_lammps_data(data, numbered, cell, "edwards lammps backend start");
 
   const std::string log = options_.log == "none" ? (e.dir / "log.lammps").string() : options_.log;
   std::vector<std::string> args{"edwards", "-nocite", "-log", log};
@@ -151,8 +155,8 @@ lammps_dynamics::lammps_dynamics(const particle_state& s, const lees_edwards_box
   e.command(fmt::format("neigh_modify every 1 delay 0 check {}", options_.reneighbor_every_step ? "no" : "yes"));
   e.command(fmt::format("timestep {:.17g}", options_.dt));
   e.command("fix integrate all nve/sphere");
-  if (box_.shear_rate() != 0.0) {
-    e.command(fmt::format("fix shear all deform 1 yz erate {:.17g} remap v flip yes", box_.shear_rate()));
+  if (cell.shear_rate() != 0.0) {
+    e.command(fmt::format("fix shear all deform 1 yz erate {:.17g} remap v flip yes", cell.shear_rate()));
     e.shearing = true;
   }
   e.command("fix perturb all external pf/callback 1 1");
@@ -165,6 +169,34 @@ lammps_dynamics::lammps_dynamics(const particle_state& s, const lees_edwards_box
   e.command("thermo_modify norm no");
   // LAMMPS' setup evaluates the forces of the start, as dem_dynamics' constructor does.
   flush();
+}
+
+lammps_dynamics::lammps_dynamics(const lammps_dynamics& parent, fork_tag)
+    : options_(parent.options_), box_(parent.box_), state_(parent.state()), forked_(true) {
+  const auto& totals = parent.totals();
+  lees_edwards_box cell = box_;
+  cell.advance(options_.dt);  // one step ahead: fix deform sets the tilt at the end of a step
+  start(state_, cell);
+  tilt_lead_ = box_.shear_rate() * options_.dt * box_.length();
+  set_clock(parent.step_, parent.time_);
+  // The parent's forces of this step replace those of the setup (run ... pre no: no setup
+  // before the next step, so the first half-kick uses them).
+  auto& e = *engine_;
+  coords f = state_.f, torque = state_.torque;
+  lammps_scatter_atoms(e.lmp, const_cast<char*>("f"), 1, 3, f.data());
+  lammps_scatter_atoms(e.lmp, const_cast<char*>("torque"), 1, 3, torque.data());
+  // The state and the totals are the parent's at this step (LAMMPS' setup virial is not: it
+  // saw the cell one step ahead).
+  gathered_step_ = measured_step_ = step_;
+  totals_ = totals;
+  contact_numbers_ = parent.contact_numbers();
+}
+
+lammps_dynamics lammps_dynamics::fork() const {
+  if (options_.contact.friction != 0.0)
+    fail("contact.friction", options_.contact.friction,
+         "0 for a fork (the branches of fdt): LAMMPS' tangential springs are not carried to a new instance");
+  return lammps_dynamics(*this, fork_tag{});
 }
 
 lammps_dynamics::~lammps_dynamics() = default;
@@ -207,6 +239,7 @@ void lammps_dynamics::gather() const {
   lammps_extract_box(e.lmp, lo, hi, &xy, &yz, &xz, periodic, &change);
   const double length = box_.length();
   const double jump = box_.velocity_jump();
+  yz -= tilt_lead_;  // a fork's cell leads the positions' box by one step
   // LAMMPS' cell is tilted by yz and grains may stand outside it between reneighbourings; the
   // cube's z images are displaced by the same lattice vector (0, yz, L), so a z crossing moves y
   // by -+yz and v_y by -+ rate L, and y is then folded by whole periods (the same lattice point).
@@ -276,6 +309,10 @@ const std::vector<int>& lammps_dynamics::contact_numbers() const {
 
 void lammps_dynamics::set_parameter(std::string_view name, double value) {
   auto& e = *engine_;
+  if (forked())
+    throw std::invalid_argument("lammps backend: set_parameter('" + std::string(name) +
+                                "') on a fork (accepted: on a backend made by the constructor; a fork's cell leads "
+                                "its box by the step of the rate and dt it started with)");
   if (name == "shear_rate") {
     if (!std::isfinite(value)) fail("shear_rate", value, "finite");
     flush();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <stdexcept>
 #include <vector>
 
 #include <fmt/core.h>
@@ -23,6 +24,7 @@
 #include "edwards/protocols/summary.hpp"
 #include "edwards/protocols/sheared_checkpoint.hpp"
 #include "edwards/protocols/sheared_system.hpp"
+#include "fdt_dynamics.hpp"
 #include "fdt_ranks.hpp"
 #include "fdt_trajectory.hpp"
 
@@ -132,16 +134,20 @@ constexpr std::uint64_t round_steps = 2048;
 // A round ends exactly at the next checkpoint by steps or at stop_after_steps for one
 // trajectory; with several, each takes an equal share of the steps to that event, so the event
 // falls at the first round boundary at or after it.
-template <contact_law Law>
-fdt_summary fdt_loop(std::vector<fdt_trajectory<Law>>& traj, run_output* out, const fdt_parameters& p,
+// With an engine (not checkpointable) every rank runs every trajectory, one after the other
+// (an engine decomposes its own work and its calls are collective), the engine's rank 0 is the
+// one with `out`, and no checkpoint is written.
+template <dynamics Dyn>
+fdt_summary fdt_loop(std::vector<fdt_trajectory<Dyn>>& traj, run_output* out, const fdt_parameters& p,
                      const fdt_plan& plan, const io::run_metadata& meta) {
-  const fdt_detail::fdt_team team(traj.size());
+  constexpr bool native = fdt_detail::checkpointable<Dyn>;
+  const fdt_detail::fdt_team team(traj.size(), !native);
   const std::string ckpt_path = p.checkpoint.empty() ? default_checkpoint_path(p.output) : p.checkpoint;
   health_monitor health(p.health, plan.energy_scale, "fdt");
   run_control::install_signal_handlers();
   run_control::options copt = p.control;
   copt.label = "fdt";
-  if (!team.root()) copt.progress_seconds = 0.0;
+  if (!out) copt.progress_seconds = 0.0;
   std::uint64_t done = team.steps_done(traj);
   run_control control(copt, done, plan.total);
 
@@ -161,6 +167,10 @@ fdt_summary fdt_loop(std::vector<fdt_trajectory<Law>>& traj, run_output* out, co
   };
   auto checkpoint_now = [&] {
     for (const auto k : team.mine()) traj[k].full_check(health);
+    if (!fdt_detail::checkpointable<Dyn>) {
+      control.checkpoint_written(done);
+      return;
+    }
     team.gather(traj);
     if (!out) {
       control.checkpoint_written(done);
@@ -190,7 +200,11 @@ fdt_summary fdt_loop(std::vector<fdt_trajectory<Law>>& traj, run_output* out, co
     const std::uint64_t share =
         std::max<std::uint64_t>(1, control.steps_to_next_event(done, round_steps * active) / active);
     const auto& mine = team.mine();
-    parallel_for(mine.size(), [&](std::size_t i) { traj[mine[i]].run(share, health); });
+    if constexpr (native) {
+      parallel_for(mine.size(), [&](std::size_t i) { traj[mine[i]].run(share, health); });
+    } else {
+      for (const auto k : mine) traj[k].run(share, health);
+    }
     done = team.steps_done(traj);
     flush_frames();
     control.report_now(done, traj.front().dynamics().box().strain());
@@ -201,7 +215,12 @@ fdt_summary fdt_loop(std::vector<fdt_trajectory<Law>>& traj, run_output* out, co
     if (team.root_says(control.checkpoint_due_now(done))) checkpoint_now();
   }
   checkpoint_now();
-  if (sum.interrupted && out)
+  if (sum.interrupted && out && !native)
+    spdlog::warn("fdt: {} after {} steps: the {} completed origins are analysed in {} (an engine writes no checkpoint)",
+                 run_control::stop_signal() ? fmt::format("signal {} received", run_control::stop_signal())
+                                            : std::string("stop requested"),
+                 done, traj.front().position().completed, p.output);
+  else if (sum.interrupted && out)
     spdlog::warn("fdt: {} after {} steps: checkpoint {} and output {} written; continue with --restart {}",
                  run_control::stop_signal() ? fmt::format("signal {} received", run_control::stop_signal())
                                             : std::string("stop requested"),
@@ -266,11 +285,8 @@ void record_ranks(io::run_metadata& meta, const char* key, const fdt_parameters&
                  g.size() - p.trajectories == 1 ? "s" : "", g.size());
 }
 
-}  // namespace
-
-fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io::run_metadata meta) {
-  p.validate();
-  io::validate_packing(start.state, start.box, "the starting packing");
+// The step counts of a run of p on `start`.
+fdt_plan plan_of(const io::loaded_packing& start, const fdt_parameters& p) {
   fdt_plan plan;
   plan.dt = choose_time_step(p.dt, start.state, start.box, p.contact);
   const auto steps_for = [&](const char* field, double strain) {
@@ -289,7 +305,10 @@ fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io
   require_range("origins", static_cast<double>(p.origins), total <= max_run_steps,
                 fmt::format("a run of at most {:g} steps in all (this one: {:g})", max_run_steps, total));
   plan.total = p.trajectories * plan.per_trajectory(p.origins, p.forces.size());
+  return plan;
+}
 
+void record_run(io::run_metadata& meta, const fdt_parameters& p, const fdt_plan& plan) {
   meta.subcommand = "fdt";
   meta.seed = p.seed;
   record_contact(meta, p.contact);
@@ -301,11 +320,20 @@ fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io
   meta.set("trajectories", static_cast<std::int64_t>(p.trajectories)).set("trajectory_kick", p.trajectory_kick);
   meta.set("fixed_window_fraction", p.analysis.window.min_fraction);
   for (std::size_t j = 0; j < p.forces.size(); ++j) meta.set(fmt::format("force_{}", j), p.forces[j]);
+}
+
+}  // namespace
+
+fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io::run_metadata meta) {
+  p.validate();
+  io::validate_packing(start.state, start.box, "the starting packing");
+  fdt_plan plan = plan_of(start, p);
+  record_run(meta, p, plan);
   record_ranks(meta, "mpi_ranks", p);
 
   return with_contact_law(p.contact, [&](auto law) {
     using law_t = decltype(law);
-    std::vector<fdt_trajectory<law_t>> traj;
+    std::vector<fdt_trajectory<sheared_dynamics<law_t>>> traj;
     traj.reserve(p.trajectories);
     for (std::size_t k = 0; k < p.trajectories; ++k) {
       traj.emplace_back(k, start_trajectory(start, p, plan, law, k), p, plan);
@@ -320,6 +348,37 @@ fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io
   });
 }
 
+fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io::run_metadata meta,
+                    const fdt_engine_factory& engine) {
+  p.validate();
+  if (!engine.start) throw std::logic_error("fdt: the engine '" + engine.name + "' has no start function");
+  require_range("stop_after_steps", static_cast<double>(p.control.stop_after_steps), p.control.stop_after_steps == 0,
+                fmt::format("0 with the {} backend (it writes no checkpoint to continue from)", engine.name));
+  io::validate_packing(start.state, start.box, "the starting packing");
+  fdt_plan plan = plan_of(start, p);
+  record_run(meta, p, plan);
+  meta.set("backend", engine.name);
+
+  using fdt_detail::engine_dynamics;
+  std::vector<fdt_trajectory<engine_dynamics>> traj;
+  traj.reserve(p.trajectories);
+  for (std::size_t k = 0; k < p.trajectories; ++k) {
+    // The native start (profile, kick) handed over: the engine computes its own forces.
+    auto e = with_contact_law(p.contact, [&](auto law) {
+      const auto md = start_trajectory(start, p, plan, law, k);
+      return engine.start(md.state(), md.box(), p.contact, plan.dt, md.step_count(), md.time());
+    });
+    traj.emplace_back(k, engine_dynamics(std::move(e)), p, plan);
+    if (k == 0) plan.energy_scale = traj.front().dynamics().totals().energy;
+  }
+  const auto& first = traj.front().dynamics();
+  meta.set("mpi_ranks", static_cast<std::int64_t>(first.engine().ranks()));
+  std::optional<run_output> out;  // the engine's rank 0 only
+  if (first.engine().rank() == 0)
+    out.emplace(p.output, meta).append(first.state(), first.box(), first.step_count(), first.time());
+  return fdt_loop(traj, out ? &*out : nullptr, p, plan, meta);
+}
+
 fdt_summary resume_fdt(const std::string& checkpoint, const fdt_parameters& p, io::run_metadata meta) {
   p.validate();
   const auto c = io::read_checkpoint(checkpoint);
@@ -331,7 +390,7 @@ fdt_summary resume_fdt(const std::string& checkpoint, const fdt_parameters& p, i
   return with_contact_law(p.contact, [&](auto law) {
     using law_t = decltype(law);
     const auto md = restore_dynamics(c, law);
-    std::vector<fdt_trajectory<law_t>> traj;
+    std::vector<fdt_trajectory<sheared_dynamics<law_t>>> traj;
     traj.reserve(p.trajectories);
     for (std::size_t k = 0; k < p.trajectories; ++k) {
       traj.emplace_back(k, md, p, plan);

@@ -10,6 +10,10 @@
 // The loop's decisions are collective, so every rank takes the same rounds as a one-process run:
 // step counts and unfinished trajectories are summed over the ranks, a stop requested on any
 // rank (a signal) stops all, and a checkpoint by wall time is rank 0's clock's call.
+//
+// Replicated (an fdt_engine, which decomposes each trajectory over the ranks itself): every rank
+// advances every trajectory, so counts are not summed and nothing is gathered; the decisions
+// (a stop, a checkpoint by wall time) are still collective.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -26,8 +30,10 @@ namespace edwards::fdt_detail {
 
 class fdt_team {
  public:
-  explicit fdt_team(std::size_t trajectories)
-      : g_(&ranks()), mine_(items_of_rank(trajectories, g_->rank(), g_->size())) {}
+  explicit fdt_team(std::size_t trajectories, bool replicated = false)
+      : g_(&ranks()),
+        mine_(items_of_rank(trajectories, replicated ? 0 : g_->rank(), replicated ? 1 : g_->size())),
+        replicated_(replicated) {}
 
   [[nodiscard]] bool root() const { return g_->root(); }
   [[nodiscard]] std::size_t size() const { return g_->size(); }
@@ -38,14 +44,14 @@ class fdt_team {
   [[nodiscard]] std::uint64_t steps_done(const Trajectories& traj) const {
     std::vector<std::uint64_t> v{0};
     for (const auto k : mine_) v[0] += traj[k].position().done;
-    g_->sum(v);
+    if (!replicated_) g_->sum(v);
     return v[0];
   }
   template <class Trajectories>
   [[nodiscard]] std::size_t active(const Trajectories& traj) const {
     std::vector<std::uint64_t> v{0};
     for (const auto k : mine_) v[0] += traj[k].finished() ? 0 : 1;
-    g_->sum(v);
+    if (!replicated_) g_->sum(v);
     return static_cast<std::size_t>(v[0]);
   }
   // True on every rank when true on any.
@@ -64,7 +70,7 @@ class fdt_team {
   // Rank 0's copies of every other rank's trajectories brought to where those are.
   template <class Trajectories>
   void gather(Trajectories& traj) const {
-    if (g_->size() == 1) return;
+    if (g_->size() == 1 || replicated_) return;
     std::string bytes;
     if (!root()) {
       archive a;
@@ -82,6 +88,7 @@ class fdt_team {
  private:
   const rank_group* g_;
   std::vector<std::size_t> mine_;
+  bool replicated_ = false;
 };
 
 }  // namespace edwards::fdt_detail

@@ -26,6 +26,7 @@
 #include "edwards/protocols/run_control.hpp"
 #include "edwards/protocols/sheared_checkpoint.hpp"
 #include "edwards/protocols/sheared_system.hpp"
+#include "fdt_dynamics.hpp"
 
 namespace edwards::fdt_detail {
 
@@ -152,16 +153,18 @@ struct pending_frame {
   double time;
 };
 
-template <contact_law Law>
+// Dyn: sheared_dynamics<Law> (the native engine) or engine_dynamics (fdt_engine); what differs
+// between them is in fdt_dynamics.hpp.
+template <dynamics Dyn>
 class fdt_trajectory {
  public:
-  fdt_trajectory(std::size_t index, sheared_dynamics<Law> md, const fdt_parameters& p, const fdt_plan& plan)
+  fdt_trajectory(std::size_t index, Dyn md, const fdt_parameters& p, const fdt_plan& plan)
       : index_(index), p_(&p), plan_(&plan), md_(std::move(md)), ob_(p, plan, trajectory_seed(p.seed, index)) {
     // The trajectories of this rank already share its threads (fdt_loop): each contact loop takes
     // its share. The numbers do not depend on it (pair_block_count).
     const auto here = items_of_rank(p.trajectories, ranks().rank(), ranks().size()).size();
     const auto share = thread_count() / static_cast<unsigned>(std::max<std::size_t>(1, here));
-    contacts_of(md_).set_threads(std::max(1u, share));
+    share_threads(md_, std::max(1u, share));
   }
 
   [[nodiscard]] fdt_step next() const {
@@ -170,9 +173,14 @@ class fdt_trajectory {
   [[nodiscard]] bool finished() const { return next() == fdt_step::finished; }
 
   // Advances by up to `steps` time steps (bookkeeping steps are free); returns early when
-  // finished or when a stop was requested (signal), between two steps.
+  // finished or, natively, when a stop was requested (signal), between two steps. An engine
+  // runs its whole share: its ranks must take the same steps, so they agree on a stop between
+  // rounds (fdt_loop).
   void run(std::uint64_t steps, const health_monitor& health) {
-    for (std::uint64_t n = 0; n < steps && !finished() && !run_control::stop_requested(); ++n) tick(health);
+    for (std::uint64_t n = 0; n < steps && !finished(); ++n) {
+      if (checkpointable<Dyn> && run_control::stop_requested()) return;
+      tick(health);
+    }
   }
 
   // One time step, with the bookkeeping due before it and after it (so that between ticks the
@@ -198,6 +206,36 @@ class fdt_trajectory {
   }
 
   void save(io::checkpoint& c, archive& a) const {
+    if constexpr (!checkpointable<Dyn>) {
+      (void)c;
+      (void)a;
+      throw std::logic_error("fdt: an engine's trajectory has no checkpoint");
+    } else {
+      save_native(c, a);
+    }
+  }
+  void restore(const archive& a) {
+    if constexpr (!checkpointable<Dyn>) {
+      (void)a;
+      throw std::logic_error("fdt: an engine's trajectory has no checkpoint");
+    } else {
+      restore_native(a);
+    }
+  }
+
+  void full_check(const health_monitor& health) const {
+    if (branch_) health.full_check(branch_->state(), branch_->box(), branch_->totals(), branch_->step_count());
+    health.full_check(md_.state(), md_.box(), md_.totals(), md_.step_count());
+  }
+
+  [[nodiscard]] std::size_t index() const { return index_; }
+  [[nodiscard]] const Dyn& dynamics() const { return md_; }
+  [[nodiscard]] const fdt_observables& observables() const { return ob_; }
+  [[nodiscard]] const fdt_position& position() const { return pos_; }
+  [[nodiscard]] std::vector<pending_frame> take_frames() { return std::exchange(frames_, {}); }
+
+ private:
+  void save_native(io::checkpoint& c, archive& a) const {
     if (index_ == 0) save_dynamics(md_, c);
     else save_dynamics(md_, a, trajectory_key(index_, "md"));
     if (branch_) save_dynamics(*branch_, a, trajectory_key(index_, "branch"));
@@ -205,7 +243,7 @@ class fdt_trajectory {
     save_position(pos_, a, index_);
   }
   // Trajectory k >= 1 from a copy of trajectory 0's dynamics; every trajectory's branch and observables.
-  void restore(const archive& a) {
+  void restore_native(const archive& a) {
     pos_ = load_position(a, index_, *plan_, *p_);
     if (index_ > 0) restore_dynamics(md_, a, trajectory_key(index_, "md"));
     branch_.reset();
@@ -216,26 +254,15 @@ class fdt_trajectory {
     ob_.restore(a, index_);
   }
 
-  void full_check(const health_monitor& health) const {
-    if (branch_) health.full_check(branch_->state(), branch_->box(), branch_->totals(), branch_->step_count());
-    health.full_check(md_.state(), md_.box(), md_.totals(), md_.step_count());
-  }
-
-  [[nodiscard]] std::size_t index() const { return index_; }
-  [[nodiscard]] const sheared_dynamics<Law>& dynamics() const { return md_; }
-  [[nodiscard]] const fdt_observables& observables() const { return ob_; }
-  [[nodiscard]] const fdt_position& position() const { return pos_; }
-  [[nodiscard]] std::vector<pending_frame> take_frames() { return std::exchange(frames_, {}); }
-
- private:
-  void advance(sheared_dynamics<Law>& dyn, const health_monitor& health) {
+  void advance(Dyn& dyn, const health_monitor& health) {
     dyn.step();
     ++pos_.done;
-    health.after_step(dyn.state(), dyn.box(), dyn.totals(), dyn.step_count());
+    check_after_step(health, dyn);
   }
 
   // t_w: the unperturbed state becomes origin k of every observable.
   void take_origin() {
+    renew_at_origin(md_);
     const auto o = observe(md_);
     if (p_->twin) ob_.twin_msd.add_origin(o);
     for (auto& c : ob_.channels) {
@@ -248,15 +275,11 @@ class fdt_trajectory {
     pos_.window_step = 0;
   }
 
-  // The force acts from t_w: it is added to the forces of step t_w, which the first half kick
-  // uses, and is in every later evaluation. No re-evaluation of step t_w: the branch shares the
-  // unperturbed run's forces there, springs and damping included.
+  // The force acts from t_w on a branch of the unperturbed state (fdt_dynamics.hpp: perturb).
   void start_branch() {
     auto& c = ob_.channels[pos_.phase];
-    branch_.emplace(md_);
-    auto& f = perturbation_of(*branch_);
-    f.set(c.force, 0, c.perturbed.signs(pos_.origin), branch_->step_count());
-    f.accumulate(branch_->state(), branch_->box(), branch_->dt(), branch_->step_count());
+    branch_.emplace(branch_of(md_));
+    perturb(*branch_, c.force, c.perturbed.signs(pos_.origin));
   }
 
   void branch_step(const health_monitor& health) {
@@ -300,8 +323,8 @@ class fdt_trajectory {
   std::size_t index_;
   const fdt_parameters* p_;
   const fdt_plan* plan_;
-  sheared_dynamics<Law> md_;
-  std::optional<sheared_dynamics<Law>> branch_;
+  Dyn md_;
+  std::optional<Dyn> branch_;
   fdt_observables ob_;
   fdt_position pos_;
   std::vector<pending_frame> frames_;

@@ -92,6 +92,20 @@ class lammps_dynamics {
   // Restart support, as dem_dynamics::set_clock (LAMMPS' timestep follows).
   void set_clock(std::uint64_t step, double time);
 
+  // A new LAMMPS instance that continues this one from the current step, as a copy of
+  // dem_dynamics does (the branches of `edwards fdt`): started from the gathered state
+  // (positions, velocities, spins, images), the box and the clock, with this step's forces and
+  // torques put back into LAMMPS after its setup, so that its first half-kick is the one this
+  // instance would take (the setup's own evaluation, at full-step velocities and without the
+  // history update, is discarded). Its cell starts one step ahead of the box, which removes fix
+  // deform's tilt lag: from then on the force of step n sees the strain of step n, as in
+  // dem_dynamics. Two forks of one instance are the same LAMMPS run to the bit.
+  // Not carried: the tangential springs (refused when contact.friction > 0: they would restart
+  // from zero) and the perturbation (set it again). A fork refuses set_parameter: its one-step
+  // lead is tied to the rate and time step it started with. Collective under MPI.
+  [[nodiscard]] lammps_dynamics fork() const;
+  [[nodiscard]] bool forked() const { return tilt_lead_ != 0.0 || forked_; }
+
   // MPI_COMM_WORLD as LAMMPS sees it (0 and 1 without mpirun).
   [[nodiscard]] int rank() const;
   [[nodiscard]] int ranks() const;
@@ -103,6 +117,10 @@ class lammps_dynamics {
   void command(const std::string& line);
 
  private:
+  struct fork_tag {};
+  lammps_dynamics(const lammps_dynamics& parent, fork_tag);
+  // LAMMPS from `s` in the cell `cell` (box_ itself, or one step ahead for a fork), up to its setup.
+  void start(const particle_state& s, const lees_edwards_box& cell);
   void flush() const;   // runs the pending steps
   void gather() const;  // state_ <- LAMMPS, if stale
   void measure() const; // totals_ and contact numbers, if stale
@@ -119,6 +137,10 @@ class lammps_dynamics {
   mutable force_totals totals_;
   mutable std::vector<int> contact_numbers_;
   mutable std::uint64_t gathers_ = 0;
+  // A fork's LAMMPS tilt leads the box by rate dt L; the gathered positions are folded with the
+  // box's offset (LAMMPS' tilt minus the lead).
+  double tilt_lead_ = 0.0;
+  bool forked_ = false;
 };
 
 static_assert(dynamics<lammps_dynamics>);

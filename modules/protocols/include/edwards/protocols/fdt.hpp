@@ -1,10 +1,15 @@
 #pragma once
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "edwards/analysis/fdt_analyzer.hpp"
 #include "edwards/contact/contact_parameters.hpp"
+#include "edwards/core/state.hpp"
+#include "edwards/forces/force_field.hpp"
+#include "edwards/geometry/lees_edwards_box.hpp"
 #include "edwards/io/run_metadata.hpp"
 #include "edwards/io/snapshot.hpp"
 #include "edwards/protocols/numerical_health.hpp"
@@ -112,6 +117,53 @@ fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io
 // (contact law, rate, dt, transient, origins, window, lags, forces, twin, seed) must equal the
 // original's. The analysis options may differ (they act on the finished series only).
 fdt_summary resume_fdt(const std::string& checkpoint, const fdt_parameters& p, io::run_metadata meta);
+
+// Another dynamics engine for the same experiment (the LAMMPS backend: `edwards fdt --backend
+// lammps`, apps/edwards/cmd_fdt_lammps.cpp). The protocol, the observables, the analysis and the
+// outputs are run_fdt's; the engine does the time steps. Where the native run copies its
+// dynamics (a branch at a time origin), it forks the engine; at every origin the unperturbed
+// trajectory itself continues in a fork too, so that with `twin` the unperturbed window and every
+// branch start from identical engine states. Engines are not copied between ranks: under mpirun
+// every rank runs every trajectory (the engine decomposes the work itself, as LAMMPS' domains),
+// the ranks agree between rounds (stops), and the engine's rank 0 writes the output.
+class fdt_engine {
+ public:
+  virtual ~fdt_engine() = default;
+  // Steps may be taken lazily (state() makes the engine current).
+  virtual void advance(std::uint64_t steps) = 0;
+  [[nodiscard]] virtual const particle_state& state() const = 0;  // forces of the current step included
+  [[nodiscard]] virtual const lees_edwards_box& box() const = 0;
+  [[nodiscard]] virtual double time() const = 0;
+  [[nodiscard]] virtual std::uint64_t step_count() const = 0;
+  [[nodiscard]] virtual double dt() const = 0;
+  [[nodiscard]] virtual const force_totals& totals() const = 0;               // energy, virial, contacts
+  [[nodiscard]] virtual const std::vector<int>& contact_numbers() const = 0;  // per grain, state() order
+  // A new engine that continues this one from its current step as a copy would.
+  [[nodiscard]] virtual std::unique_ptr<fdt_engine> fork() const = 0;
+  // The response force f eps_i along `axis` from the current step on, included in this step's
+  // forces (as perturbation_force in the native branches).
+  virtual void perturb(double f, int axis, std::vector<double> eps) = 0;
+  [[nodiscard]] virtual int rank() const = 0;   // of this process among the engine's (0: writes)
+  [[nodiscard]] virtual int ranks() const = 0;
+};
+
+struct fdt_engine_factory {
+  std::string name;  // "lammps": the metadata's `backend`
+  // An engine started from `s` (velocities included; it computes the forces) in `box` with the
+  // run's contact law and time step, its clock set to (step, time).
+  std::function<std::unique_ptr<fdt_engine>(const particle_state& s, const lees_edwards_box& box,
+                                            const contact_parameters& contact, double dt, std::uint64_t step,
+                                            double time)>
+      start;
+};
+
+// run_fdt with `engine` doing the dynamics: the same start (the profile, the kicks of
+// trajectories k >= 1), plan, observables, file, summary.json and numbers as the native run
+// within the engines' agreement. Trajectories run one after the other on every rank. No
+// checkpoints (p.control's checkpoint cadence is ignored; stop_after_steps refused): a stop
+// (signal) ends the run between rounds with the completed origins analysed and written.
+fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io::run_metadata meta,
+                    const fdt_engine_factory& engine);
 
 // The summary in reduced units (R_u = R1) and in the paper's units (R_u = R1 + R2, docs/units.md).
 std::string format_summary(const fdt_summary& s);

@@ -1,0 +1,57 @@
+// `edwards fdt --backend lammps` (fdt_lammps.hpp): the checks of what the backend cannot honour,
+// then run_fdt with the LAMMPS engine (fdt_lammps_engine.hpp). Registers no subcommand of its
+// own: cmd_fdt.cpp calls it.
+#include "fdt_lammps.hpp"
+
+#include <stdexcept>
+
+#include <fmt/core.h>
+
+#include "edwards/io/snapshot.hpp"
+#ifdef EDWARDS_HAVE_LAMMPS
+#include "fdt_lammps_engine.hpp"
+#endif
+
+namespace edwards::cli {
+
+#ifndef EDWARDS_HAVE_LAMMPS
+
+fdt_summary fdt_with_lammps(const std::string&, const fdt_parameters&, const fdt_lammps_request&, io::run_metadata) {
+  throw std::invalid_argument(
+      "--backend = lammps, but this edwards was built without the LAMMPS backend (accepted: native; install "
+      "liblammps-dev and libopenmpi-dev, scripts/setup.sh, and rebuild)");
+}
+
+#else
+
+fdt_summary fdt_with_lammps(const std::string& input, const fdt_parameters& p, const fdt_lammps_request& r,
+                            io::run_metadata meta) {
+  p.validate();
+  if (!r.restart.empty())
+    throw std::invalid_argument("--restart = " + r.restart +
+                                " with --backend lammps (accepted: no restart; the LAMMPS backend writes no checkpoints)");
+  if (r.checkpoint_options)
+    throw std::invalid_argument(
+        "--checkpoint, --checkpoint-every or --checkpoint-seconds with --backend lammps (accepted: none of them; the "
+        "LAMMPS backend writes no checkpoints)");
+  if (p.control.stop_after_steps > 0)
+    throw std::invalid_argument(fmt::format(
+        "--stop-after = {} with --backend lammps (accepted: 0; a stopped run could not be continued: no checkpoints)",
+        p.control.stop_after_steps));
+  // A branch is a new LAMMPS instance from the gathered state: tangential springs would restart
+  // from zero at every origin, so frictional runs are refused rather than silently changed.
+  if (p.contact.friction != 0.0)
+    throw std::invalid_argument(fmt::format(
+        "friction = {:g} with --backend lammps (accepted: 0; fdt's branches start new LAMMPS instances, which "
+        "would lose the tangential springs; use the native backend for frictional runs)",
+        p.contact.friction));
+  lammps_options o;
+  o.contact = p.contact;
+  o.dt = 1.0;  // a placeholder for the check: the run's dt is chosen from the packing
+  o.validate();
+  return run_fdt(io::read_packing(input), p, std::move(meta), lammps_engine_factory());
+}
+
+#endif
+
+}  // namespace edwards::cli

@@ -1,0 +1,209 @@
+// `edwards fdt --backend lammps` against the native engine: lammps_dynamics::fork (what a branch
+// is), then run_fdt itself through the LAMMPS engine (fdt_lammps_engine.hpp, the factory the
+// program uses) and natively on the same packing: the same MSD and response series at short lags
+// (the dynamics agree to round-off before chaos amplifies it) and the same T_dyn within the
+// combined error. A backend that applied the wrong force amplitude fails the same comparison.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+
+#include <unistd.h>
+
+#include "backend_support.hpp"
+#include "edwards/lammps/lammps_dynamics.hpp"
+#include "edwards/protocols/fdt.hpp"
+#include "fdt_lammps_engine.hpp"
+
+using namespace edwards;
+using namespace edwards::backend_test;
+
+namespace {
+
+constexpr double rate = 1e-3;
+
+lammps_options options_for(double mu, bool damped) {
+  lammps_options o;
+  o.contact = law(mu, damped);
+  o.dt = dt;
+  o.skin = 0.2;
+  return o;
+}
+
+std::filesystem::path scratch(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("edwards_test_lammps_fdt_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir / name;
+}
+
+// The experiment of the comparison: frictionless, viscoelastic, rate 1e-3 on the oracle's packing
+// sheared to 0.3; windows of strain 0.05 (2500 steps), 10 lags, twin runs, one force.
+fdt_parameters small_run(const std::string& output) {
+  fdt_parameters p;
+  p.contact = law(0.0, true);
+  p.shear_rate = rate;
+  p.dt = dt;
+  p.transient_strain = 0.02;
+  p.origins = 8;
+  p.window_strain = 0.05;
+  p.lags = 10;
+  p.forces = {2e-4};
+  p.twin = true;
+  p.output = scratch(output).string();
+  p.control.progress_seconds = 0.0;
+  p.control.checkpoint_seconds = 0.0;
+  return p;
+}
+
+// A backend that gets the force amplitude wrong by a factor: what the comparison must catch.
+class scaled_force_engine final : public fdt_engine {
+ public:
+  scaled_force_engine(std::unique_ptr<fdt_engine> e, double factor) : e_(std::move(e)), factor_(factor) {}
+  void advance(std::uint64_t steps) override { e_->advance(steps); }
+  [[nodiscard]] const particle_state& state() const override { return e_->state(); }
+  [[nodiscard]] const lees_edwards_box& box() const override { return e_->box(); }
+  [[nodiscard]] double time() const override { return e_->time(); }
+  [[nodiscard]] std::uint64_t step_count() const override { return e_->step_count(); }
+  [[nodiscard]] double dt() const override { return e_->dt(); }
+  [[nodiscard]] const force_totals& totals() const override { return e_->totals(); }
+  [[nodiscard]] const std::vector<int>& contact_numbers() const override { return e_->contact_numbers(); }
+  [[nodiscard]] std::unique_ptr<fdt_engine> fork() const override {
+    return std::make_unique<scaled_force_engine>(e_->fork(), factor_);
+  }
+  void perturb(double f, int axis, std::vector<double> eps) override { e_->perturb(factor_ * f, axis, std::move(eps)); }
+  [[nodiscard]] int rank() const override { return e_->rank(); }
+  [[nodiscard]] int ranks() const override { return e_->ranks(); }
+
+ private:
+  std::unique_ptr<fdt_engine> e_;
+  double factor_;
+};
+
+// How closely two runs agree: the largest relative difference of the mean MSD and of the mean
+// response over the first `lags` lags with t > 0 (all species), and whether every species' T_dyn
+// agrees within two combined errors.
+struct agreement {
+  double msd = 0.0, chi = 0.0;
+  bool temperatures = true;
+};
+agreement compare(const fdt_summary& a, const fdt_summary& b, std::size_t lags) {
+  agreement g;
+  REQUIRE(a.per_force.size() == b.per_force.size());
+  for (std::size_t j = 0; j < a.per_force.size(); ++j) {
+    const auto& x = a.per_force[j].fdt;
+    const auto& y = b.per_force[j].fdt;
+    REQUIRE(x.components.size() == y.components.size());
+    REQUIRE(x.lag == y.lag);
+    for (std::size_t c = 0; c < x.components.size(); ++c) {
+      const auto& p = x.components[c];
+      const auto& q = y.components[c];
+      for (std::size_t k = 1; k <= lags && k < p.msd_mean.size(); ++k) {
+        g.msd = std::max(g.msd, std::abs(p.msd_mean[k] - q.msd_mean[k]) / std::abs(p.msd_mean[k]));
+        g.chi = std::max(g.chi, std::abs(p.chi_mean[k] - q.chi_mean[k]) / std::abs(p.chi_mean[k]));
+      }
+      const auto& s = p.temperature;
+      const auto& t = q.temperature;
+      MESSAGE(fmt::format("{}: T_dyn native {:.5g} +- {:.2g}, other {:.5g} +- {:.2g}", p.name, s.value, s.error, t.value,
+                          t.error));
+      if (!(std::abs(s.value - t.value) <= 2.0 * std::hypot(s.error, t.error))) g.temperatures = false;
+    }
+  }
+  return g;
+}
+
+}  // namespace
+
+TEST_CASE("a fork continues its parent: no setup force, tilt lag removed, two forks identical") {
+  const auto start = sheared_start(0.3, rate);
+  const long steps = 1000;
+  // Natively, without the strain shift the plain backend needs (docs/lammps.md, tilt lag).
+  particle_state native;
+  lees_edwards_box native_box;
+  with_contact_law(law(0.0, true), [&](auto l) {
+    using field_t = pair_force_field<decltype(l)>;
+    dem_dynamics<field_t> md(start.state, start.box, field_t(l, 0.2), dt);
+    for (long k = 0; k < steps; ++k) md.step();
+    native = md.state();
+    native_box = md.box();
+    return 0;
+  });
+  const lammps_dynamics plain(start.state, start.box, options_for(0.0, true));
+  auto a = plain.fork();
+  auto b = plain.fork();
+  CHECK(a.forked());
+  CHECK(!plain.forked());
+  CHECK(a.step_count() == plain.step_count());
+  CHECK((a.state().f.array() == plain.state().f.array()).all());  // the parent's forces, not a new setup's
+  a.advance(static_cast<std::uint64_t>(steps));
+  b.advance(static_cast<std::uint64_t>(steps / 2));
+  (void)b.state();
+  b.advance(static_cast<std::uint64_t>(steps / 2));
+  const auto g = gap(native, a.state(), native_box);
+  MESSAGE(fmt::format("fork vs native after {} viscoelastic steps at rate {}: max |dx| = {:.2e}, max |dv| = {:.2e}",
+                      steps, rate, g.x, g.v));
+  CHECK(g.x < 1e-9);
+  CHECK(g.v < 1e-9 * native_box.velocity_jump());
+  CHECK(a.box().strain() == doctest::Approx(native_box.strain()).epsilon(1e-12));
+  CHECK((a.state().x.array() == b.state().x.array()).all());
+  CHECK((a.state().v.array() == b.state().v.array()).all());
+  // A fork of a fork, mid-run, continues it to round-off (a new instance orders its pairs anew).
+  auto c = a.fork();
+  a.advance(200);
+  c.advance(200);
+  const auto h = gap(a.state(), c.state(), a.box());
+  MESSAGE(fmt::format("fork of a fork after 200 more steps: max |dx| = {:.2e}", h.x));
+  CHECK(h.x < 1e-11);
+  CHECK_THROWS_WITH_AS(a.set_parameter("shear_rate", 2e-3), doctest::Contains("on a fork"), std::invalid_argument);
+  const lammps_dynamics frictional(start.state, start.box, options_for(0.3, true));
+  CHECK_THROWS_WITH_AS((void)frictional.fork(), doctest::Contains("contact.friction = 0.3 (accepted: 0"),
+                       std::invalid_argument);
+}
+
+TEST_CASE("run_fdt through the LAMMPS backend gives the native MSD and response, and T_dyn within errors") {
+  const auto start = sheared_start(0.3, 0.0);
+  const auto native = run_fdt(start, small_run("native.h5"), {});
+  const auto factory = cli::lammps_engine_factory(options_for(0.0, true));
+  const auto lammps = run_fdt(start, small_run("lammps.h5"), {}, factory);
+  REQUIRE(!native.interrupted);
+  REQUIRE(!lammps.interrupted);
+  CHECK(lammps.steps_total == native.steps_total);
+  CHECK(lammps.species == native.species);
+  const auto g = compare(native, lammps, 3);
+  MESSAGE(fmt::format("first 3 lags: max relative difference of mean MSD {:.2e}, of mean response {:.2e}", g.msd, g.chi));
+  CHECK(g.msd < 1e-6);
+  CHECK(g.chi < 1e-6);
+  CHECK(g.temperatures);
+  const auto late = compare(native, lammps, 10);
+  MESSAGE(fmt::format("all 10 lags: max relative difference of mean MSD {:.2e}, of mean response {:.2e}", late.msd,
+                      late.chi));
+  // The background observables of the unperturbed windows agree as well.
+  REQUIRE(native.kinetic_temperature_x.size() == lammps.kinetic_temperature_x.size());
+  for (std::size_t c = 0; c < native.kinetic_temperature_x.size(); ++c)
+    CHECK(lammps.kinetic_temperature_x[c] == doctest::Approx(native.kinetic_temperature_x[c]).epsilon(1e-3));
+  CHECK(lammps.pressure == doctest::Approx(native.pressure).epsilon(1e-3));
+  CHECK(std::filesystem::exists(small_run("lammps.h5").output));
+
+  // The comparison catches a backend that applies the wrong force (10 % too strong).
+  const fdt_engine_factory wrong{
+      "lammps", [&](const particle_state& s, const lees_edwards_box& box, const contact_parameters& contact,
+                    double step_dt, std::uint64_t step, double time) -> std::unique_ptr<fdt_engine> {
+        return std::make_unique<scaled_force_engine>(factory.start(s, box, contact, step_dt, step, time), 1.1);
+      }};
+  const auto off = run_fdt(start, small_run("wrong.h5"), {}, wrong);
+  const auto w = compare(native, off, 3);
+  MESSAGE(fmt::format("force x 1.1: max relative difference of mean response {:.2e}", w.chi));
+  CHECK(w.chi > 1e-2);
+}
+
+TEST_CASE("run_fdt with an engine refuses what it cannot honour") {
+  const auto start = sheared_start(0.3, 0.0);
+  auto p = small_run("refused.h5");
+  p.control.stop_after_steps = 100;
+  CHECK_THROWS_WITH_AS(run_fdt(start, p, {}, cli::lammps_engine_factory()), doctest::Contains("stop_after_steps = 100"),
+                       std::invalid_argument);
+  p.control.stop_after_steps = 0;
+  p.contact.friction = 0.3;
+  CHECK_THROWS_WITH_AS(run_fdt(start, p, {}, cli::lammps_engine_factory()), doctest::Contains("contact.friction = 0.3"),
+                       std::invalid_argument);
+}
