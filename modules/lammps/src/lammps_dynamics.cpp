@@ -161,6 +161,11 @@ void lammps_dynamics::start(const particle_state& s, const lees_edwards_box& cel
   }
   e.command("fix perturb all external pf/callback 1 1");
   lammps_set_fix_external_callback(e.lmp, "perturb", &lammps_detail::perturbation_callback, &e);
+  // fix external adds its caller-set virial to compute pressure's; LAMMPS leaves it uninitialised
+  // until set (a NaN in one component was seen), and the perturbing force has none of its own.
+  double no_virial[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  lammps_fix_external_set_virial_global(e.lmp, "perturb", no_virial);
+  lammps_fix_external_set_energy_global(e.lmp, "perturb", 0.0);
   // The virial of LAMMPS' own forces, for the pressure observable; on the thermo line so that it
   // is tallied on the last step of every run (thermo 0: first and last step only).
   e.command("compute edwards_virial all pressure NULL virial");
