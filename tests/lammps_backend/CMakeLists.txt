@@ -60,11 +60,11 @@ if(EDWARDS_MPIEXEC)
     PASS_REGULAR_EXPRESSION "backend +LAMMPS on 2 MPI ranks"
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   add_test(NAME test_lammps_fdt_mpi2 COMMAND ${EDWARDS_MPIEXEC} -np 2 --oversubscribe $<TARGET_FILE:test_lammps_fdt>)
-  set_tests_properties(test_lammps_fdt_mpi2 PROPERTIES LABELS "oracle;integration;mpi" TIMEOUT 300
+  set_tests_properties(test_lammps_fdt_mpi2 PROPERTIES LABELS "oracle;integration;mpi" TIMEOUT 300 PROCESSORS 2
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
   add_test(NAME test_lammps_backend_fdt_cli_mpi2 COMMAND ${EDWARDS_MPIEXEC} -np 2 --oversubscribe $<TARGET_FILE:edwards>
     ${fdt_args} -o ${CMAKE_CURRENT_BINARY_DIR}/fdt-2.h5)
-  set_tests_properties(test_lammps_backend_fdt_cli_mpi2 PROPERTIES LABELS "oracle;integration;mpi" TIMEOUT 180
+  set_tests_properties(test_lammps_backend_fdt_cli_mpi2 PROPERTIES LABELS "oracle;integration;mpi" TIMEOUT 180 PROCESSORS 2
     PASS_REGULAR_EXPRESSION "backend +LAMMPS on 2 MPI ranks"
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endif()

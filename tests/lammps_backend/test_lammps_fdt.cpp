@@ -6,6 +6,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 
@@ -165,9 +166,23 @@ TEST_CASE("run_fdt through the LAMMPS backend gives the native MSD and response,
   const auto native = run_fdt(start, small_run("native.h5"), {});
   const auto factory = cli::lammps_engine_factory(options_for(0.0, true));
   const auto lammps = run_fdt(start, small_run("lammps.h5"), {}, factory);
+  // A backend that applies the wrong force (10 % too strong): the comparison must catch it.
+  const fdt_engine_factory wrong{
+      "lammps", [&](const particle_state& s, const lees_edwards_box& box, const contact_parameters& contact,
+                    double step_dt, std::uint64_t step, double time) -> std::unique_ptr<fdt_engine> {
+        return std::make_unique<scaled_force_engine>(factory.start(s, box, contact, step_dt, step, time), 1.1);
+      }};
+  const auto off = run_fdt(start, small_run("wrong.h5"), {}, wrong);
   REQUIRE(!native.interrupted);
   REQUIRE(!lammps.interrupted);
   CHECK(lammps.steps_total == native.steps_total);
+  // Under mpirun (test_lammps_fdt_mpi2) LAMMPS' rank 0 alone holds the results; the others took
+  // part in every step and return the counts only.
+  const char* rank = std::getenv("OMPI_COMM_WORLD_RANK");
+  if (rank && std::atoi(rank) != 0) {
+    CHECK(lammps.per_force.empty());
+    return;
+  }
   CHECK(lammps.species == native.species);
   const auto g = compare(native, lammps, 3);
   MESSAGE(fmt::format("first 3 lags: max relative difference of mean MSD {:.2e}, of mean response {:.2e}", g.msd, g.chi));
@@ -180,17 +195,12 @@ TEST_CASE("run_fdt through the LAMMPS backend gives the native MSD and response,
   // The background observables of the unperturbed windows agree as well.
   REQUIRE(native.kinetic_temperature_x.size() == lammps.kinetic_temperature_x.size());
   for (std::size_t c = 0; c < native.kinetic_temperature_x.size(); ++c)
-    CHECK(lammps.kinetic_temperature_x[c] == doctest::Approx(native.kinetic_temperature_x[c]).epsilon(1e-3));
-  CHECK(lammps.pressure == doctest::Approx(native.pressure).epsilon(1e-3));
+    CHECK(lammps.kinetic_temperature_x[c] == doctest::Approx(native.kinetic_temperature_x[c]).epsilon(1e-6));
+  MESSAGE(fmt::format("pressure native {:.8g}, LAMMPS {:.8g}; T_kin,x of {} native {:.8g}, LAMMPS {:.8g}", native.pressure,
+                      lammps.pressure, native.species.front(), native.kinetic_temperature_x.front(),
+                      lammps.kinetic_temperature_x.front()));
+  CHECK(lammps.pressure == doctest::Approx(native.pressure).epsilon(1e-6));
   CHECK(std::filesystem::exists(small_run("lammps.h5").output));
-
-  // The comparison catches a backend that applies the wrong force (10 % too strong).
-  const fdt_engine_factory wrong{
-      "lammps", [&](const particle_state& s, const lees_edwards_box& box, const contact_parameters& contact,
-                    double step_dt, std::uint64_t step, double time) -> std::unique_ptr<fdt_engine> {
-        return std::make_unique<scaled_force_engine>(factory.start(s, box, contact, step_dt, step, time), 1.1);
-      }};
-  const auto off = run_fdt(start, small_run("wrong.h5"), {}, wrong);
   const auto w = compare(native, off, 3);
   MESSAGE(fmt::format("force x 1.1: max relative difference of mean response {:.2e}", w.chi));
   CHECK(w.chi > 1e-2);

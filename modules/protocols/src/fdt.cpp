@@ -167,7 +167,11 @@ fdt_summary fdt_loop(std::vector<fdt_trajectory<Dyn>>& traj, run_output* out, co
   };
   auto checkpoint_now = [&] {
     for (const auto k : team.mine()) traj[k].full_check(health);
-    if (!fdt_detail::checkpointable<Dyn>) {
+    if (!fdt_detail::checkpointable<Dyn>) {  // the raw series only, as a checkpoint publishes them
+      if (out) {
+        write_raw_series(measurements(), out->writer(), p);
+        out->publish();
+      }
       control.checkpoint_written(done);
       return;
     }
