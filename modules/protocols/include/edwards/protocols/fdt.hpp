@@ -160,8 +160,9 @@ struct fdt_engine_factory {
 // run_fdt with `engine` doing the dynamics: the same start (the profile, the kicks of
 // trajectories k >= 1), plan, observables, file, summary.json and numbers as the native run
 // within the engines' agreement. Trajectories run one after the other on every rank. No
-// checkpoints (p.control's checkpoint cadence is ignored; stop_after_steps refused): a stop
-// (signal) ends the run between rounds with the completed origins analysed and written.
+// checkpoints (p.control's checkpoint cadence only publishes the raw series and runs the full
+// health check; stop_after_steps refused): a stop (signal) ends the run between rounds with the
+// completed origins analysed and written.
 fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io::run_metadata meta,
                     const fdt_engine_factory& engine);
 
