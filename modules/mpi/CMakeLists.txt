@@ -18,3 +18,6 @@ add_library(edwards::mpi ALIAS edwards_mpi)
 target_include_directories(edwards_mpi PUBLIC include)
 # mpi.h stays private: the public header exposes only edwards::rank_group.
 target_link_libraries(edwards_mpi PUBLIC edwards::core PRIVATE MPI::MPI_C edwards_warnings)
+# Only MPI's C interface is used: OpenMPI's mpi.h otherwise pulls in its C++ bindings, whose
+# symbols live in libmpi_cxx, which MPI::MPI_C does not link (LAMMPS brought it in by chance).
+target_compile_definitions(edwards_mpi PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
