@@ -32,13 +32,20 @@ struct endpoint_plan {
 std::vector<endpoint_plan> make_endpoints(const population_parameters& p, double t_dyn);
 std::vector<std::string> make_starts(const population_parameters& p);
 
-// The trunk of a start (random: melt, melt -> A; both: hold A, A -> B, hold B) and the index
+// The trunk of a start (random: melt, melt -> A; both: hold A, A -> B, hold B; with
+// curve_from = "melt" hold A alone, A being the melt) and the index
 // of its hold-A stage.
 struct trunk_plan {
   std::vector<stage_t> stages;
   std::size_t hold_a = 0;
 };
 trunk_plan make_trunk(const population_parameters& p, const std::string& start);
+// A's temperatures (the melt's with curve_from = "melt"), and whether the trunk goes on to B.
+struct point_temperatures {
+  double t_star = 0.0, t_aux = 0.0;
+};
+point_temperatures point_a(const population_parameters& p);
+bool trunk_reaches_b(const population_parameters& p);
 // From A: T*_A -> T*_k at T_aux_A, T_aux_A -> t_aux_end at T*_k; from B: B -> (T*_k, t_aux_end).
 // Then a hold there.
 std::vector<stage_t> make_branch(const population_parameters& p, const endpoint_plan& e);

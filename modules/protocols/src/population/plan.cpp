@@ -34,7 +34,7 @@ std::vector<endpoint_plan> make_endpoints(const population_parameters& p, double
   for (std::size_t k = 0; k < p.curve_points; ++k) {
     const double u = -1.0 + 2.0 * static_cast<double>(k) / static_cast<double>(p.curve_points - 1);
     e.push_back({fmt::format("curve{}", k + 1), fmt::format("T* -> T_dyn x {:g}^{:+.2f}", p.curve_span, u),
-                 t_dyn * std::pow(p.curve_span, u), true, p.curve_from != "B"});
+                 t_dyn * std::pow(p.curve_span, u), true, p.curve_from != "B"});  // from A (or the melt, A there)
   }
   if (p.paper_paths) {
     e.push_back({"path2", fmt::format("T* -> T_dyn / {:g} (paper path 2)", p.path2_factor), t_dyn / p.path2_factor, false, false});
@@ -48,32 +48,37 @@ std::vector<std::string> make_starts(const population_parameters& p) {
   return {p.start};
 }
 
+bool trunk_reaches_b(const population_parameters& p) { return p.curve_from != "melt"; }
+
+point_temperatures point_a(const population_parameters& p) {
+  if (p.curve_from == "melt") return {p.t_melt, p.t_melt};  // A is the melt itself
+  return {p.t_star_a, p.t_aux_a};
+}
+
 trunk_plan make_trunk(const population_parameters& p, const std::string& start) {
   trunk_plan t;
-  if (p.curve_from == "melt") {  // A is the melt itself, for both starts; no B
-    t.stages.push_back(make_stage("hold_A", p.equilibrate_steps, constant_schedule(p.t_melt), constant_schedule(p.t_melt)));
-    return t;
-  }
-  if (start == "random") {
+  const auto a = point_a(p);
+  // The random start melts first, unless A is the melt.
+  if (start == "random" && trunk_reaches_b(p)) {
     t.stages.push_back(make_stage("melt", p.melt_steps, constant_schedule(p.t_melt), constant_schedule(p.t_melt)));
-    t.stages.push_back(make_stage("melt_to_A", p.melt_to_a_steps, ramp(p.t_melt, p.t_star_a, p.melt_to_a_steps),
-                                  ramp(p.t_melt, p.t_aux_a, p.melt_to_a_steps)));
+    t.stages.push_back(make_stage("melt_to_A", p.melt_to_a_steps, ramp(p.t_melt, a.t_star, p.melt_to_a_steps),
+                                  ramp(p.t_melt, a.t_aux, p.melt_to_a_steps)));
   }
   t.hold_a = t.stages.size();
-  t.stages.push_back(make_stage("hold_A", p.equilibrate_steps, constant_schedule(p.t_star_a), constant_schedule(p.t_aux_a)));
-  t.stages.push_back(make_stage("A_to_B", p.a_to_b_steps, ramp(p.t_star_a, p.t_star_b, p.a_to_b_steps),
-                                ramp(p.t_aux_a, p.t_aux_b, p.a_to_b_steps)));
+  t.stages.push_back(make_stage("hold_A", p.equilibrate_steps, constant_schedule(a.t_star), constant_schedule(a.t_aux)));
+  if (!trunk_reaches_b(p)) return t;
+  t.stages.push_back(make_stage("A_to_B", p.a_to_b_steps, ramp(a.t_star, p.t_star_b, p.a_to_b_steps),
+                                ramp(a.t_aux, p.t_aux_b, p.a_to_b_steps)));
   t.stages.push_back(make_stage("hold_B", p.hold_b_steps, constant_schedule(p.t_star_b), constant_schedule(p.t_aux_b)));
   return t;
 }
 
 std::vector<stage_t> make_branch(const population_parameters& p, const endpoint_plan& e) {
   if (e.from_a) {
-    const double t_star_a = p.curve_from == "melt" ? p.t_melt : p.t_star_a;
-    const double t_aux_a = p.curve_from == "melt" ? p.t_melt : p.t_aux_a;
-    return {make_stage("A_to_" + e.name, p.path_steps, ramp(t_star_a, e.t_star, p.path_steps), constant_schedule(t_aux_a)),
+    const auto a = point_a(p);
+    return {make_stage("A_to_" + e.name, p.path_steps, ramp(a.t_star, e.t_star, p.path_steps), constant_schedule(a.t_aux)),
             make_stage("T_aux_to_end_" + e.name, p.t_aux_ramp_steps, constant_schedule(e.t_star),
-                       ramp(t_aux_a, p.t_aux_end, p.t_aux_ramp_steps)),
+                       ramp(a.t_aux, p.t_aux_end, p.t_aux_ramp_steps)),
             make_stage("hold_" + e.name, p.hold_end_steps, constant_schedule(e.t_star), constant_schedule(p.t_aux_end))};
   }
   return {make_stage("B_to_" + e.name, p.path_steps, ramp(p.t_star_b, e.t_star, p.path_steps),

@@ -149,7 +149,7 @@ class population_machine {
   void finish_trunk() {
     auto& pop = *run_.current;
     pop.resample_now();
-    if (p_.curve_from != "melt") result().points.push_back(measure_population(pop, "B", p_));  // melt: no B
+    if (trunk_reaches_b(p_)) result().points.push_back(measure_population(pop, "B", p_));
     result().trunk_levels = pop.levels();
     result().branches.push_back(diagnose("trunk", pop.levels(), 0));
     out_.append(pop.replicas().front().state(), packing_.box, run_.replica_steps, 0.0);
