@@ -69,6 +69,14 @@ const edwards::cli::registrar population{{"population", 45, [](CLI::App& app) ->
       ->capture_default_str();
   sub->add_flag("!--no-reweight", p.reweight,
                 "R independent runs of the schedule: no reweighting, no resampling (errors over independent replicas)");
+  sub->add_option("--exchange-sweeps", p.exchange_sweeps,
+                  "> 0: replica exchange over blocked states instead of the schedule (moves of x0 mapped to blocked "
+                  "states by FIRE, swaps between the curve's T* levels; --replicas ladders per start)")
+      ->capture_default_str();
+  sub->add_option("--exchange-step", p.exchange_step, "replica exchange: Gaussian move of x0 per coordinate, in smaller radii")
+      ->capture_default_str();
+  sub->add_option("--exchange-burn-in", p.exchange_burn_in, "replica exchange: fraction of the sweeps before measuring")
+      ->capture_default_str();
   sub->add_option("--quench-temperature", p.quench_temperature, "T* = T_aux of the final quench")->capture_default_str();
   sub->add_option("--t-dyn", p.t_dyn, "centre of the T* curve (0: T_dyn of the reference file)")->capture_default_str();
   sub->add_option("--curve-points", p.curve_points, "endpoints T_dyn x span^u, u evenly in [-1, 1]")->capture_default_str();

@@ -253,3 +253,110 @@ TEST_CASE("Population parameters: bad values are named with their accepted range
   p.curve_from = "melt";  // with the paper's paths, which leave from B
   CHECK_THROWS_WITH_AS(p.validate(), doctest::Contains("paper_paths = true with curve_from = 'melt'"), std::invalid_argument);
 }
+
+namespace {
+
+population_parameters exchange_protocol(const fixture& f, const std::string& name) {
+  auto p = f.params(name);
+  p.paper_paths = false;
+  p.curve_points = 4;
+  p.replicas = 3;
+  p.exchange_sweeps = 12;
+  p.exchange_burn_in = 0.5;
+  p.exchange_step = 0.01;
+  return p;
+}
+
+void check_same_exchange(const population_summary& a, const population_summary& b) {
+  check_same(a, b);
+  REQUIRE(a.exchange.size() == b.exchange.size());
+  for (std::size_t s = 0; s < a.exchange.size(); ++s) {
+    CHECK(a.exchange[s].trials == b.exchange[s].trials);
+    CHECK(a.exchange[s].fire_steps == b.exchange[s].fire_steps);
+    CHECK(a.exchange[s].traversals == b.exchange[s].traversals);
+    for (std::size_t k = 0; k < a.exchange[s].levels.size(); ++k) {
+      CHECK(same_bits(a.exchange[s].levels[k].move_acceptance, b.exchange[s].levels[k].move_acceptance));
+      CHECK(same_bits(a.exchange[s].levels[k].step, b.exchange[s].levels[k].step));
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("Replica exchange over blocked states: ladders per start, every row blocked, the record of the chain") {
+  const auto& f = shared();
+  set_thread_count(2);
+  const auto p = exchange_protocol(f, "exchange.h5");
+  const auto s = f.run(p);
+  REQUIRE(s.starts.size() == 2);
+  REQUIRE(s.exchange.size() == 2);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const auto& r = s.starts[k];
+    INFO(r.start);
+    CHECK(r.finished);
+    // The ladders' starting blocked states, then the four levels.
+    REQUIRE(r.points.size() == 5);
+    CHECK(r.points[0].name == r.start + "_quench");
+    CHECK(r.points[0].samples.rows() == 3);
+    for (std::size_t q = 1; q < 5; ++q) {
+      const auto& pt = r.points[q];
+      INFO(pt.name);
+      // Measured at the 6 sweeps after the burn-in, one row per ladder; errors over the ladders.
+      CHECK(pt.samples.rows() == 18);
+      CHECK(pt.families == 3);
+      CHECK(pt.blocked_fraction == 1.0);
+      CHECK(pt.energy.mean.value > 0.0);
+    }
+    CHECK(r.checks.size() == 4);
+    const auto& d = s.exchange[k];
+    CHECK(d.sweeps == 12);
+    CHECK(d.trials == 3 + 12 * 12);  // the starting quenches, then one move per member per sweep
+    CHECK(d.fire_steps > d.trials);
+    REQUIRE(d.levels.size() == 4);
+    for (const auto& lv : d.levels) {
+      CHECK(lv.move_acceptance >= 0.0);
+      CHECK(lv.move_acceptance <= 1.0);
+      CHECK(lv.step > 0.0);
+    }
+    CHECK(std::isnan(d.levels.back().swap_acceptance));
+  }
+  // The ergodicity table compares the levels, not the two different starting sets.
+  for (const auto& c : s.ergodicity) CHECK(c.point.rfind("curve", 0) == 0);
+  std::ifstream in(population_summary_path(p.output));
+  const auto j = nlohmann::json::parse(in);
+  CHECK(j["population"]["sampler"].get<std::string>().find("replica exchange") != std::string::npos);
+  CHECK(j["exchange"]["starts"].size() == 2);
+  CHECK(j["e_blocked_curve"].size() == 4);
+}
+
+TEST_CASE("Replica exchange: identical on 1 and 2 threads, and continued bit for bit after a stop") {
+  const auto& f = shared();
+  auto p = exchange_protocol(f, "x1.h5");
+  set_thread_count(1);
+  const auto one = f.run(p);
+  p.output = f.dir.file("x2.h5");
+  set_thread_count(2);
+  const auto two = f.run(p);
+  check_same_exchange(one, two);
+  // Stops in the random start's burn-in, in its measured sweeps, and in the shear start.
+  for (std::uint64_t stop : {4u, 9u, 17u}) {
+    INFO("stop after " << stop << " sweeps");
+    auto q = exchange_protocol(f, "xpart.h5");
+    q.control.stop_after_steps = stop;
+    const auto first = f.run(q);
+    REQUIRE(first.interrupted);
+    run_control::reset_stop();
+    q.control.stop_after_steps = 0;
+    io::run_metadata meta;
+    meta.command_line = "test_population_experiment --restart";
+    const auto resumed = resume_population(f.dir.file("xpart.ckpt.h5"), f.ref, q, meta);
+    REQUIRE_FALSE(resumed.interrupted);
+    check_same_exchange(two, resumed);
+  }
+  auto bad = exchange_protocol(f, "bad.h5");
+  bad.paper_paths = true;
+  CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("paper_paths = true with exchange_sweeps > 0"), std::invalid_argument);
+  bad = exchange_protocol(f, "bad.h5");
+  bad.exchange_step = 0.0;
+  CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("exchange_step = 0"), std::invalid_argument);
+}

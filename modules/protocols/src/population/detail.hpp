@@ -11,6 +11,7 @@
 #include "edwards/io/checkpoint.hpp"
 #include "edwards/io/trajectory_writer.hpp"
 #include "edwards/protocols/population.hpp"
+#include "edwards/protocols/run_output.hpp"
 #include "edwards/protocols/sheared_checkpoint.hpp"
 
 namespace edwards::population_detail {
@@ -130,5 +131,20 @@ void restore_run(population_run& run, const io::checkpoint& c, const population_
 void write_results(io::trajectory_writer& out, const population_summary& s);
 // summary.json beside the output (docs/reference/summary.md), written atomically.
 void write_summary_json(const std::string& path, const population_summary& s, const io::run_metadata& meta);
+
+// population.cpp ----------------------------------------------------------------------------------
+
+// The end of a run of either sampler: analysis of every start, the comparison of the starts, the
+// shear's inherent structures, the output's tables and summary.json.
+population_summary finish_run(population_run& run, run_output& out, const population_parameters& p,
+                              const io::run_metadata& meta, population_summary sum, bool done, double seconds);
+
+// exchange.cpp --------------------------------------------------------------------------------
+
+// The replica-exchange sampler over blocked states (exchange_sweeps > 0), fresh or from a checkpoint.
+population_summary run_exchange(const io::loaded_packing& start, population_summary sum, const population_parameters& p,
+                                const io::run_metadata& meta);
+population_summary resume_exchange(const io::checkpoint& c, const std::string& checkpoint, population_summary sum,
+                                   const population_parameters& p, const io::run_metadata& meta);
 
 }  // namespace edwards::population_detail

@@ -205,8 +205,11 @@ void write_summary_json(const std::string& path, const population_summary& s, co
   if (!s.starts.empty()) {
     j["e_blocked_curve"] = starts.front()["e_blocked_curve"];
   }
+  const char* sampler_name = p.exchange_sweeps > 0
+                            ? "replica exchange over blocked states (x0 moves mapped by FIRE; basin-volume measure)"
+                            : p.reweight ? "population annealing" : "independent annealing runs (no reweighting)";
   j["population"] = {{"replicas", p.replicas},
-                     {"sampler", p.reweight ? "population annealing" : "independent annealing runs (no reweighting)"},
+                     {"sampler", sampler_name},
                      {"steps_per_level", p.steps_per_level},
                      {"effective_size_min", ess_min < 1e300 ? json(ess_min) : json(nullptr)},
                      {"families_min", families_min != static_cast<std::size_t>(-1) ? json(families_min) : json(nullptr)}};
@@ -240,6 +243,26 @@ void write_summary_json(const std::string& path, const population_summary& s, co
   for (std::size_t k = 0; k < s.starts.size(); ++k)
     for (std::size_t q = 0; q < s.starts[k].points.size(); ++q)
       j["starts"][k]["points"][q]["force_distribution"] = distribution(s.starts[k].points[q].force_distribution);
+  if (!s.exchange.empty()) {
+    json ex = json::array();
+    for (const auto& d : s.exchange) {
+      json levels = json::array();
+      for (const auto& lv : d.levels)
+        levels.push_back({{"t_star", lv.t_star},
+                          {"step_smaller_radii", lv.step},
+                          {"move_acceptance", lv.move_acceptance},
+                          {"new_state_fraction", lv.new_state_fraction},
+                          {"swap_acceptance", number(lv.swap_acceptance)},
+                          {"energy_first_half", value_error(lv.first_half)},
+                          {"energy_second_half", value_error(lv.second_half)},
+                          {"stationarity_z", number(lv.stationarity_z)}});
+      ex.push_back({{"start", d.start}, {"sweeps", d.sweeps}, {"trials", d.trials},
+                    {"refused", {{"overlap", d.refused_overlap}, {"fire_unconverged", d.refused_fire},
+                                 {"stress_free", d.refused_unjammed}}},
+                    {"fire_steps", d.fire_steps}, {"traversals", d.traversals}, {"levels", levels}});
+    }
+    j["exchange"] = {{"step_smaller_radii", p.exchange_step}, {"burn_in", p.exchange_burn_in}, {"starts", ex}};
+  }
   j["replica_steps"] = s.replica_steps;
   j["seconds"] = s.seconds;
   j["interrupted"] = s.interrupted;

@@ -236,8 +236,11 @@ class population_machine {
   [[nodiscard]] double elapsed_seconds() const { return control_.elapsed_seconds(); }
 };
 
-population_summary finish(population_run& run, run_output& out, const population_parameters& p,
-                          const io::run_metadata& meta, population_summary sum, bool done, double seconds) {
+}  // namespace
+
+population_summary population_detail::finish_run(population_run& run, run_output& out, const population_parameters& p,
+                                                 const io::run_metadata& meta, population_summary sum, bool done,
+                                                 double seconds) {
   sum.interrupted = !done;
   for (auto& r : run.results) analyse_start(r, run.endpoints, sum.reference.energy_mean.value, sum.t_dyn.value, p);
   sum.starts = run.results;
@@ -257,6 +260,8 @@ population_summary finish(population_run& run, run_output& out, const population
                  run.replica_steps, p.checkpoint.empty() ? default_checkpoint_path(p.output) : p.checkpoint);
   return sum;
 }
+
+namespace {
 
 io::run_metadata describe(const population_parameters& p, const population_summary& s, io::run_metadata meta,
                           const particle_state& grains) {
@@ -312,6 +317,18 @@ void population_parameters::validate() const {
   require(positive(blocked_tolerance) && blocked_tolerance < 1.0, "blocked_tolerance", blocked_tolerance, "(0, 1)");
   require(reference_batches >= 2, "reference_batches", static_cast<double>(reference_batches), ">= 2");
   require(reference_skip >= 0.0 && reference_skip < 1.0, "reference_skip", reference_skip, "[0, 1)");
+  require(static_cast<double>(exchange_sweeps) <= 1e9, "exchange_sweeps", static_cast<double>(exchange_sweeps),
+          "[0, 1e9] (0: the annealing schedule; > 0: replica exchange over blocked states)");
+  require(positive(exchange_step) && exchange_step <= 0.5, "exchange_step", exchange_step,
+          "(0, 0.5] smaller radii per coordinate");
+  require(exchange_burn_in >= 0.0 && exchange_burn_in < 1.0, "exchange_burn_in", exchange_burn_in, "[0, 1)");
+  if (exchange_sweeps > 0 && paper_paths)
+    throw std::invalid_argument(
+        "population: paper_paths = true with exchange_sweeps > 0: the replica exchange samples the curve's levels, "
+        "not paths from B; accepted: paper_paths = false (--no-paper-paths)");
+  if (exchange_sweeps > 0 && minimize_steps == 0)
+    throw std::invalid_argument("population: minimize_steps = 0 with exchange_sweeps > 0: the exchange maps every "
+                                "configuration to its blocked state by FIRE; accepted: minimize_steps >= 1");
   require(bootstrap_resamples >= 20, "bootstrap_resamples", bootstrap_resamples, ">= 20");
   if (output.empty()) throw std::invalid_argument("population: output = '' is empty; accepted: a file path");
   control.validate();
@@ -323,6 +340,7 @@ population_summary run_population(const io::loaded_packing& start, const shear_r
   p.validate();
   auto sum = start_summary(p, reference, start.state.size());
   meta = describe(p, sum, std::move(meta), start.state);
+  if (p.exchange_sweeps > 0) return run_exchange(start, std::move(sum), p, meta);
   population_run run;
   run.starts = make_starts(p);
   run.endpoints = make_endpoints(p, sum.t_dyn.value);
@@ -330,7 +348,7 @@ population_summary run_population(const io::loaded_packing& start, const shear_r
   run_output out(p.output, meta);
   population_machine m(run, out, start, p, meta, sum);
   const bool done = m.run();
-  return finish(run, out, p, meta, std::move(sum), done, m.elapsed_seconds());
+  return finish_run(run, out, p, meta, std::move(sum), done, m.elapsed_seconds());
 }
 
 population_summary resume_population(const std::string& checkpoint, const shear_reference& reference,
@@ -339,6 +357,7 @@ population_summary resume_population(const std::string& checkpoint, const shear_
   const auto c = io::read_checkpoint(checkpoint);
   auto sum = start_summary(p, reference, c.state.size());
   check_parameters(c, checkpoint, "population", restart_key(p, sum.t_dyn.value));
+  if (p.exchange_sweeps > 0) return resume_exchange(c, checkpoint, std::move(sum), p, meta);
   const archive a = archive_of(c);
   const auto restarted = restart_output_of(c, a, checkpoint, p.output, meta.command_line);
   population_run run;
@@ -352,7 +371,7 @@ population_summary resume_population(const std::string& checkpoint, const shear_
   spdlog::info("population: restarting from {} after {} replica-steps", checkpoint, run.replica_steps);
   population_machine m(run, out, grains, p, restarted.meta, sum);
   const bool done = m.run();
-  return finish(run, out, p, restarted.meta, std::move(sum), done, m.elapsed_seconds());
+  return finish_run(run, out, p, restarted.meta, std::move(sum), done, m.elapsed_seconds());
 }
 
 std::string format_summary(const population_summary& s) {
@@ -383,6 +402,17 @@ std::string format_summary(const population_summary& s) {
                        r.points[k].flat_states, r.points[k].flat_effective);
     o += r.flat_crossing.found ? fmt::format("    T_Edw, flat measure {:.4g} +- {:.2g}\n", r.t_edw_flat.value, r.t_edw_flat.error)
                                : fmt::format("    T_Edw, flat measure, not found: {}\n", r.flat_crossing.note);
+  }
+  for (const auto& d : s.exchange) {
+    o += fmt::format("  replica exchange, {} start: {} sweeps, {} trials (refused: {} overlapping, {} FIRE unconverged, {} "
+                     "stress-free), {:.0f} FIRE steps per trial, {} traversals of the ladder\n",
+                     d.start, d.sweeps, d.trials, d.refused_overlap, d.refused_fire, d.refused_unjammed,
+                     d.trials > 0 ? static_cast<double>(d.fire_steps) / static_cast<double>(d.trials) : 0.0, d.traversals);
+    for (const auto& lv : d.levels)
+      o += fmt::format("    T* {:9.3e}: step {:.3g}, moves accepted {:.2f}, new state {:.2f}, swap up {:.2f}; <E> first half "
+                       "{:.5g} +- {:.2g}, second half {:.5g} +- {:.2g} (z = {:.2f})\n",
+                       lv.t_star, lv.step, lv.move_acceptance, lv.new_state_fraction, lv.swap_acceptance, lv.first_half.value,
+                       lv.first_half.error, lv.second_half.value, lv.second_half.error, lv.stationarity_z);
   }
   for (const auto& c : s.ergodicity)
     o += fmt::format("  ergodicity {:6s} {:12s}: random {:.5g} +- {:.2g}, shear {:.5g} +- {:.2g}, z = {:.2f}\n", c.point,

@@ -123,6 +123,22 @@ struct population_parameters {
   double reference_skip = 0.0;
   int bootstrap_resamples = 400;
 
+  // Replica exchange over blocked states (exchange_sweeps > 0; analysis/replica_exchange.hpp):
+  // the second sampler, instead of the schedule above. A chain's state is a configuration x0 of
+  // the cell and its blocked state J(x0), the minimum FIRE reaches from x0 (a pure function of
+  // x0); a move displaces every grain of x0 by a Gaussian of exchange_step smaller radii per
+  // coordinate and is accepted with min(1, exp(-(E(J') - E(J)) / T*)); neighbouring T* levels
+  // (the curve's) swap. Detailed balance holds in x0 space, so every level samples jammed blocked
+  // states J with weight V(J) exp(-E_J / T*) exactly, V(J) the volume of x0 that FIRE takes to J
+  // (its basin; Edwards' flat measure would weight every J alike). A trial whose x0 has a pair
+  // overlapping by more than 0.45 of the smaller radius, or whose FIRE does not reach a jammed
+  // force balance within minimize_steps, is refused. `replicas` independent ladders per start:
+  // random (x0 a random configuration: T* = infinity's distribution) and shear (x0 the shear's
+  // frames). Measured every sweep after the first exchange_burn_in of them; errors over ladders.
+  std::uint64_t exchange_sweeps = 0;
+  double exchange_step = 0.005;
+  double exchange_burn_in = 0.5;
+
   std::string output = "population.h5";
   std::string checkpoint;             // "": <output> with .ckpt.h5
   run_control::options control{};
@@ -197,6 +213,23 @@ struct population_comparison {
   comparison z;
 };
 
+// What tells whether the replica-exchange sampler worked, per start and per level.
+struct exchange_level_diagnostics {
+  double t_star = 0.0;
+  double step = 0.0;                // the move's size after the burn-in, in smaller radii
+  double move_acceptance = 0.0;     // accepted moves / moves
+  double new_state_fraction = 0.0;  // measured sweeps whose state at the level differs from the sweep before
+  double swap_acceptance = std::nan("");  // with the next level up (NaN at the top)
+  estimate first_half, second_half;       // <E> over the two halves of the measured sweeps (errors over ladders)
+  double stationarity_z = std::nan("");   // their difference over its error
+};
+struct exchange_start_diagnostics {
+  std::string start;
+  std::uint64_t sweeps = 0, trials = 0, fire_steps = 0, traversals = 0;
+  std::uint64_t refused_overlap = 0, refused_fire = 0, refused_unjammed = 0;  // trials refused, by reason
+  std::vector<exchange_level_diagnostics> levels;
+};
+
 struct population_summary {
   population_parameters parameters;
   shear_reference reference;
@@ -211,6 +244,7 @@ struct population_summary {
   estimate t_edw, t_edw_over_t_dyn;                  // combined over the finished starts
   bool t_edw_found = false;
   std::string t_edw_note;
+  std::vector<exchange_start_diagnostics> exchange;  // the replica-exchange sampler's, when it ran
   std::uint64_t replica_steps = 0;
   double seconds = 0.0;
   bool interrupted = false;

@@ -1,0 +1,151 @@
+// Replica exchange over the minima of a landscape with an exact answer: a circle of basins, each
+// with its width (its prior weight) and the energy of its minimum; a member is a point of the
+// circle, its energy that of the minimum its basin leads to, a move a uniform step along the
+// circle. Every level must sample P(i) ~ width_i exp(-E_i / T) (the basin-volume measure over
+// minima), pass the fluctuation check, and do so identically on 1 and 2 threads and across a
+// restart. A ladder that cannot move fails the check.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "edwards/analysis/replica_exchange.hpp"
+#include "edwards/analysis/thermodynamics.hpp"
+#include "edwards/core/rng.hpp"
+
+using namespace edwards;
+
+namespace {
+
+// Basins [edge_i, edge_i+1) of the unit circle; the deepest one narrow, behind the others.
+const std::vector<double> edges{0.0, 0.05, 0.25, 0.55, 1.0};
+const std::vector<double> minima{0.0, 0.6, 1.0, 1.6};
+
+struct basin_point {
+  double x = 0.5;
+  double step = 0.2;
+  [[nodiscard]] int basin() const {
+    int b = 0;
+    while (b + 1 < static_cast<int>(minima.size()) && x >= edges[static_cast<std::size_t>(b) + 1]) ++b;
+    return b;
+  }
+  [[nodiscard]] double energy() const { return minima[static_cast<std::size_t>(basin())]; }
+  [[nodiscard]] basin_point propose(std::uint64_t seed, std::size_t /*level*/) const {
+    const double u = counter_rng(seed).uniform4(0, 0, 0).u[0];
+    basin_point p = *this;
+    p.x = x + step * (2.0 * u - 1.0);
+    p.x -= std::floor(p.x);
+    return p;
+  }
+};
+static_assert(exchange_member<basin_point>);
+
+double exact_mean(double t, int moment) {
+  double z = 0.0, e = 0.0;
+  for (std::size_t i = 0; i < minima.size(); ++i) {
+    const double w = (edges[i + 1] - edges[i]) * std::exp(-minima[i] / t);
+    z += w;
+    e += w * std::pow(minima[i], moment);
+  }
+  return e / z;
+}
+
+replica_exchange<basin_point> make(double step, unsigned threads, std::size_t ladders = 8) {
+  const std::vector<double> t{0.15, 0.3, 0.6, 1.2};
+  std::vector<std::vector<basin_point>> l(ladders, std::vector<basin_point>(t.size()));
+  for (std::size_t a = 0; a < ladders; ++a)
+    for (auto& m : l[a]) m = {0.6 + 0.04 * static_cast<double>(a), step};  // every walker starts in basin 3
+  return {t, std::move(l), 7, threads};
+}
+
+// Mean and variance per level over sweeps [from, to), with the error of the mean over ladders.
+std::vector<energy_level> measure(replica_exchange<basin_point>& rx, int from, int to) {
+  const auto levels = rx.temperatures().size(), ladders = rx.ladders().size();
+  std::vector<std::vector<double>> sum(levels, std::vector<double>(ladders, 0.0)), sum2 = sum;
+  for (int s = 0; s < to; ++s) {
+    rx.sweep();
+    if (s < from) continue;
+    for (std::size_t l = 0; l < ladders; ++l)
+      for (std::size_t k = 0; k < levels; ++k) {
+        const double e = rx.member(l, k).energy();
+        sum[k][l] += e;
+        sum2[k][l] += e * e;
+      }
+  }
+  std::vector<energy_level> out;
+  const double n = to - from;
+  for (std::size_t k = 0; k < levels; ++k) {
+    double m = 0.0, m2 = 0.0, mm = 0.0, vv = 0.0;
+    std::vector<double> means(ladders), vars(ladders);
+    for (std::size_t l = 0; l < ladders; ++l) {
+      means[l] = sum[k][l] / n;
+      vars[l] = sum2[k][l] / n - means[l] * means[l];
+      m += means[l] / static_cast<double>(ladders);
+      m2 += vars[l] / static_cast<double>(ladders);
+    }
+    for (std::size_t l = 0; l < ladders; ++l) {
+      mm += (means[l] - m) * (means[l] - m);
+      vv += (vars[l] - m2) * (vars[l] - m2);
+    }
+    const double d = static_cast<double>(ladders) * static_cast<double>(ladders - 1);
+    out.push_back({rx.temperatures()[k], {m, std::sqrt(mm / d)}, {m2, std::sqrt(vv / d)}});
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("replica exchange samples the basin-volume measure over minima") {
+  auto rx = make(0.2, 1);
+  const auto levels = measure(rx, 1000, 21000);
+  for (const auto& lv : levels) {
+    INFO("T = " << lv.temperature << ": <E> = " << lv.mean.value << " +- " << lv.mean.error << ", exact "
+                << exact_mean(lv.temperature, 1));
+    CHECK(std::abs(lv.mean.value - exact_mean(lv.temperature, 1)) < 4.0 * lv.mean.error + 1e-3);
+    CHECK(lv.mean.error < 0.02);
+    const double var = exact_mean(lv.temperature, 2) - std::pow(exact_mean(lv.temperature, 1), 2);
+    CHECK(std::abs(lv.variance.value - var) < 4.0 * lv.variance.error + 2e-3);
+  }
+  // Equilibrium: d<E>/dT = Var / T^2 at every level, within the errors.
+  for (const auto& c : check_fluctuations(levels)) {
+    INFO("T = " << c.temperature << ": ratio " << c.ratio.value << " +- " << c.ratio.error);
+    CHECK(std::abs(c.ratio.value - 1.0) < 0.25);
+  }
+  // The cold walkers reached the deep narrow basin only through the ladder: swaps were accepted
+  // and walkers went from one end to the other.
+  const auto& r = rx.record();
+  for (const auto& s : r.swaps) CHECK(s.rate() > 0.2);
+  std::uint64_t traversals = 0;
+  for (auto t : r.traversals) traversals += t;
+  CHECK(traversals > 100);
+  CHECK(r.moves[0].rate() > 0.0);
+  CHECK(r.moves[0].rate() < r.moves[3].rate());
+}
+
+TEST_CASE("replica exchange that cannot move fails the fluctuation check") {
+  auto rx = make(0.0, 1);  // every trial is its own start: the ladder keeps the start's basin
+  const auto levels = measure(rx, 100, 2100);
+  int inconsistent = 0;
+  for (const auto& c : check_fluctuations(levels)) inconsistent += c.consistent ? 0 : 1;
+  CHECK(inconsistent > 0);
+  for (const auto& lv : levels) CHECK(lv.mean.value == doctest::Approx(1.6));
+}
+
+TEST_CASE("replica exchange: identical on 1 and 2 threads, and across a restart") {
+  auto one = make(0.2, 1, 3);
+  auto two = make(0.2, 2, 3);
+  for (int s = 0; s < 400; ++s) one.sweep(), two.sweep();
+  CHECK(one.record() == two.record());
+  for (std::size_t l = 0; l < 3; ++l)
+    for (std::size_t k = 0; k < 4; ++k) CHECK(one.member(l, k).x == two.member(l, k).x);
+  // Stop after 200 sweeps, rebuild from the members and the record, continue.
+  auto first = make(0.2, 2, 3);
+  for (int s = 0; s < 200; ++s) first.sweep();
+  replica_exchange<basin_point> resumed(first.temperatures(), first.ladders(), 7, first.record(), 1);
+  for (int s = 0; s < 200; ++s) resumed.sweep();
+  CHECK(resumed.record() == one.record());
+  for (std::size_t l = 0; l < 3; ++l)
+    for (std::size_t k = 0; k < 4; ++k) CHECK(resumed.member(l, k).x == one.member(l, k).x);
+  CHECK_THROWS_AS((replica_exchange<basin_point>({1.0, 0.5}, {{basin_point{}, basin_point{}}}, 1)), std::invalid_argument);
+  CHECK_THROWS_AS((replica_exchange<basin_point>({0.5, 1.0}, {{basin_point{}}}, 1)), std::invalid_argument);
+}
