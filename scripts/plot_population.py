@@ -54,7 +54,8 @@ def main(path):
         ax.invert_xaxis()
         ax.set_xlabel("T_aux")
         ax.set_ylabel("E (population mean +- sd)")
-        ax.set_title(f"{s} start: population along the schedule")
+        ax.set_title(f"{s} start: population along the schedule" if "trace" in g
+                     else f"{s} start: replica exchange (no schedule: see the right panel)")
         ax.legend(fontsize=6, ncol=2)
         ax = axes[row][1]
         pts = [(attr(g[n], "T_star"), attr(g[n], "E"), attr(g[n], "E_error"), n) for n in g if n.startswith(("curve", "path"))]

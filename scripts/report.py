@@ -249,7 +249,8 @@ def rate_intro(summary):
 
 
 STAGES = [("packing", "packing.h5"), ("packing_frictional", "packing_frictional.h5"), ("fdt_frictionless", "fdt_frictionless.h5"), ("fdt_frictional", "fdt_frictional.h5"),
-          ("anneal", "anneal.h5"), ("population", "population.h5"), ("rate_sweep", "rate_sweep/sweep.h5")]
+          ("anneal", "anneal.h5"), ("population", "population.h5"), ("exchange", "exchange.h5"),
+          ("rate_sweep", "rate_sweep/sweep.h5")]
 
 
 def main(out):
@@ -278,6 +279,7 @@ def main(out):
     rows += anneal_rows(stage(summary, "anneal"))
     paths = anneal_paths(stage(summary, "anneal"))
     rows += population_rows(out)
+    rows += population_rows(out, "exchange")
     timings = {"stages": summary.get("timings", [])}
 
     figures = sorted(f for f in os.listdir(out) if f.endswith(".png"))
@@ -297,6 +299,7 @@ def main(out):
                "| " + " | ".join(PATH_HEAD) + " |", "|" + " --- |" * len(PATH_HEAD)]
         md += ["| " + " | ".join(row) + " |" for row in paths]
     md += population_sections(out)
+    md += population_sections(out, "exchange")
     rates = rate_rows(summary)
     if rates:
         md += ["", "## The quasi-static plateau: T_dyn and T_kin against the shear rate", "", rate_intro(summary), "",
@@ -324,6 +327,7 @@ def main(out):
         h += ["<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>" for row in paths]
         h += ["</table>"]
     h += population_html(out)
+    h += population_html(out, "exchange")
     if rates:
         h += ["<h2>The quasi-static plateau: T_dyn and T_kin against the shear rate</h2>",
               f"<p>{html.escape(rate_intro(summary))}</p><table><tr>"

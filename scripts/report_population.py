@@ -1,21 +1,28 @@
-"""The population-annealing section of the reproduce report, rendered from population.summary.json
-(as embedded in the run's summary.json).
+"""The sections of the reproduce report on Edwards' measure, rendered from a population run's
+summary (as embedded in the run's summary.json): the population stage (annealing from the melt)
+and the exchange stage (replica exchange over blocked states), both `edwards population` runs.
 
-population_rows(out) -> rows for the main table; population_sections(out) -> Markdown lines of the
-curve, the thermodynamic check, the population diagnostics and the ergodicity comparison.
+population_rows(out, stage) -> rows for the main table; population_sections(out, stage) -> Markdown
+lines of the curve, the thermodynamic check, the sampler's diagnostics and the ergodicity
+comparison; population_html(out, stage) the same as HTML.
 """
 import json
 import os
 
 
-def load(out):
-    """The population stage's summary: embedded in the run's summary.json, else its own file."""
+TITLES = {"population": "Edwards' measure by the auxiliary model",
+          "exchange": "Edwards' measure by replica exchange over blocked states"}
+LABELS = {"population": "Edwards (population)", "exchange": "Edwards (exchange)"}
+
+
+def load(out, stage="population"):
+    """A stage's summary: embedded in the run's summary.json, else its own file (<stage>.summary.json)."""
     run = os.path.join(out, "summary.json")
     if os.path.exists(run):
-        embedded = (json.load(open(run)).get("stages", {}).get("population") or {}).get("summary")
+        embedded = (json.load(open(run)).get("stages", {}).get(stage) or {}).get("summary")
         if embedded:
             return embedded
-    path = os.path.join(out, "population.summary.json")
+    path = os.path.join(out, f"{stage}.summary.json")
     return json.load(open(path)) if os.path.exists(path) else None
 
 
@@ -29,35 +36,64 @@ def ve(d):
     return f"{fmt(d.get('value'))} +- {fmt(d.get('error'), 2)}" if d else "n/a"
 
 
-def population_rows(out):
-    s = load(out)
+def population_rows(out, stage="population"):
+    s = load(out, stage)
     if not s:
         return []
     rows = []
+    label = LABELS.get(stage, stage)
     if s.get("t_edw_found"):
-        rows.append(("Edwards (population): T_Edw", fmt(s["t_edw"]["value"]), fmt(s["t_edw"]["error"], 2),
+        rows.append((f"{label}: T_Edw", fmt(s["t_edw"]["value"]), fmt(s["t_edw"]["error"], 2),
                      "equal to T_dyn"))
-        rows.append(("Edwards (population): T_Edw / T_dyn", fmt(s["t_edw_over_t_dyn"]["value"]),
+        rows.append((f"{label}: T_Edw / T_dyn", fmt(s["t_edw_over_t_dyn"]["value"]),
                      fmt(s["t_edw_over_t_dyn"]["error"], 2), "1"))
     else:
-        rows.append(("Edwards (population): T_Edw", "not found", "", "equal to T_dyn"))
+        rows.append((f"{label}: T_Edw", "not found", "", "equal to T_dyn"))
     pop = s.get("population", {})
-    rows.append(("Edwards (population): replicas / min effective size / min families",
-                 f"{pop.get('replicas')} / {fmt(pop.get('effective_size_min'))} / {pop.get('families_min')}", "",
-                 "(sampler diagnostics)"))
+    if stage == "exchange":
+        rows.append((f"{label}: ladders per start / sweeps", f"{pop.get('replicas')} / "
+                     f"{(s.get('parameters') or {}).get('exchange_sweeps')}", "", "(sampler diagnostics)"))
+    else:
+        rows.append((f"{label}: replicas / min effective size / min families",
+                     f"{pop.get('replicas')} / {fmt(pop.get('effective_size_min'))} / {pop.get('families_min')}", "",
+                     "(sampler diagnostics)"))
     return rows
 
 
-def population_sections(out):
-    s = load(out)
+def exchange_lines(s):
+    """The replica exchange's diagnostics: per start and level, the step, acceptances, new states and stationarity."""
+    ex = s.get("exchange")
+    if not ex:
+        return []
+    md = ["Replica exchange (docs/tutorial.md 4c): every level samples blocked states with weight V(J) exp(-E/T*), "
+          "V the FIRE basin's volume; moves of x0 with the step below (smaller radii, adapted during the burn-in "
+          f"{ex.get('burn_in')} of the sweeps, then fixed). New state: the fraction of sweeps whose state at the level "
+          "changed. Stationarity: <E> over the first and second half of the measured sweeps.", ""]
+    for st in ex.get("starts", []):
+        r = st.get("refused", {})
+        md += [f"{st['start']} start: {st['sweeps']} sweeps, {st['trials']} trials (refused: {r.get('overlap')} overlapping, "
+               f"{r.get('fire_unconverged')} FIRE unconverged, {r.get('stress_free')} stress-free), "
+               f"{st['fire_steps'] / max(1, st['trials']):.0f} FIRE steps per trial, {st['traversals']} traversals.", "",
+               "| T* | step | moves accepted | new state | swap up | <E> first half | <E> second half | z |",
+               "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+        md += [f"| {fmt(lv['t_star'])} | {fmt(lv.get('step_smaller_radii'))} | {lv['move_acceptance']:.2f} | "
+               f"{lv['new_state_fraction']:.2f} | {fmt(lv.get('swap_acceptance'), 2)} | {ve(lv.get('energy_first_half'))} | "
+               f"{ve(lv.get('energy_second_half'))} | {fmt(lv.get('stationarity_z'), 2)} |" for lv in st.get("levels", [])]
+        md += [""]
+    return md
+
+
+def population_sections(out, stage="population"):
+    s = load(out, stage)
     if not s:
         return []
     pop = s.get("population", {})
     params = s.get("parameters", {})
-    md = ["", "## Edwards' measure by the auxiliary model", "",
+    where = ("levels of one ladder per replica" if stage == "exchange" else "branches leave from "
+             + ("the melt" if params.get("curve_from") == "melt" else str(params.get("curve_from", "A"))))
+    md = ["", f"## {TITLES.get(stage, stage)}", "",
           f"Sampler: {pop.get('sampler', 'population annealing')}, {pop.get('replicas')} replicas per start; the curve's "
-          f"branches leave from {'the melt' if params.get('curve_from') == 'melt' else params.get('curve_from', 'A')} "
-          "(docs/tutorial.md 4b says why).", "",
+          f"{where} (docs/tutorial.md 4b and 4c say why).", "",
           f"T_Edw: {'found' if s.get('t_edw_found') else 'not found'}. {s.get('t_edw_note', '')}", "",
           f"<E> during shear {ve(s.get('energy_shear'))} (paper units {ve(s.get('energy_shear_paper_units'))}); "
           f"T_dyn {ve(s.get('t_dyn'))}.", ""]
@@ -99,6 +135,7 @@ def population_sections(out):
         width = s.get("force_bin_width", 0.2)
         md += ["", "P(f / <f>) (bins of " + f"{width:g}" + "): inherent structures "
                + " ".join(f"{x:.2f}" for x in inh.get("force_distribution", [])), ""]
+    md += exchange_lines(s)
     ergo = s.get("ergodicity", [])
     if ergo:
         md += ["### Ergodicity: random start against sheared start", "",
@@ -108,7 +145,7 @@ def population_sections(out):
     return md
 
 
-def population_html(out):
+def population_html(out, stage="population"):
     """The same sections as HTML: headings, paragraphs and tables from the Markdown lines."""
     import html as h
     lines, table = [], []
@@ -122,7 +159,7 @@ def population_html(out):
                 + "</tr>" for i, row in enumerate(cells)) + "</table>")
             table.clear()
 
-    for line in population_sections(out):
+    for line in population_sections(out, stage):
         if line.startswith("|"):
             table.append(line)
             continue

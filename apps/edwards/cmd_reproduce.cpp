@@ -54,6 +54,7 @@ struct stage_plan {
   sweep_stage rate_sweep;
   std::string anneal_scale;
   std::vector<std::string> population;  // options of the population stage
+  std::vector<std::string> exchange;    // options of the replica-exchange stage (an `edwards population` too)
   double frictional_servo_strain = 2.0;   // strain of the frictional packing's sheared servo
 };
 
@@ -97,11 +98,22 @@ stage_plan plan(bool quick) {
   // at load 9). Errors 20-30 % on the small grains' T_dyn, more on the large (docs/tutorial.md 3b).
   const sweep_stage sweep_quick{{1e-4, 3e-4, 1e-3}, 3, 20, 1, 0.05, 0.05, "1e-4"};
   const sweep_stage sweep_full{{3e-5, 1e-4, 3e-4, 1e-3}, 4, 50, 4, 0.4, 0.5, "1e-4"};
+  // Replica exchange over blocked states (docs/tutorial.md 4c): the same levels T_dyn / 100 ..
+  // 100 T_dyn, ladders of random configurations and of the shear's frames; its cost is FIRE from
+  // every trial x0 (3,000-5,000 steps each at 10 MPa). Quick: 3 ladders of 4 levels, 10 sweeps (a
+  // smoke run). Full: 6 ladders of 6 levels, 60 sweeps (4,300 trials, ~2e7 FIRE steps).
+  const std::vector<std::string> exchange_common{"--no-paper-paths", "--curve-span", "100", "--no-hessian",
+                                                 "--exchange-step", "0.02"};
+  std::vector<std::string> exchange_quick{"--replicas", "3", "--curve-points", "4", "--exchange-sweeps", "10",
+                                          "--shear-frames", "8", "--bootstrap", "100"};
+  std::vector<std::string> exchange_full{"--replicas", "6", "--curve-points", "6", "--exchange-sweeps", "60"};
+  exchange_quick.insert(exchange_quick.end(), exchange_common.begin(), exchange_common.end());
+  exchange_full.insert(exchange_full.end(), exchange_common.begin(), exchange_common.end());
   if (quick)
     return {{8, 50, 4, 0.3, 1.0, {"1e-4"}}, {6, 50, 1, 0.3, 0.2, {"2e-4", "1e-4"}}, sweep_quick, "0.15",
-            population_quick};
+            population_quick, exchange_quick};
   return {{16, 100, 8, 0.5, 1.0, {"1e-4", "5e-5", "7.6e-5"}}, {20, 100, 1, 1.0, 1.0, {"2e-4", "1e-4"}}, sweep_full,
-          "1", population_full};
+          "1", population_full, exchange_full};
 }
 
 // Runs the rate sweep as a child (`edwards sweep`, its points one at a time with all threads:
@@ -201,7 +213,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     edwards::packing_parameters pp;
     pp.grains = opt->grains;
     pp.seed = opt->seed;
-    fmt::print(stderr, "reproduce: 1/6 packings ({} grains at {:.3g} G, frictionless and mu = 0.3)\n", pp.grains,
+    fmt::print(stderr, "reproduce: 1/7 packings ({} grains at {:.3g} G, frictionless and mu = 0.3)\n", pp.grains,
                pp.target_pressure);
     make_packing("packing.h5", pp);
     edwards::packing_parameters frictional = pp;
@@ -227,7 +239,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     shear[1].args = fdt_args("packing_frictional.h5", "fdt_frictional.h5", p.frictional, "0.3");
     shear[1].log = at("fdt_frictional.log");
     fmt::print(stderr,
-               "reproduce: 2-3/6 frictionless shear ({} trajectories x {} origins, window {} strain) and frictional "
+               "reproduce: 2-3/7 frictionless shear ({} trajectories x {} origins, window {} strain) and frictional "
                "shear ({} origins), logs in {}\n",
                p.frictionless.trajectories, p.frictionless.origins, p.frictionless.window, p.frictional.origins, opt->dir);
     t0 = std::chrono::steady_clock::now();
@@ -243,7 +255,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
 
     // 4. Edwards annealing at the frictionless packing's volume, T* endpoints from its T_dyn.
     t0 = std::chrono::steady_clock::now();
-    fmt::print(stderr, "reproduce: 4/6 Edwards annealing (one trajectory, the paper's protocol)\n");
+    fmt::print(stderr, "reproduce: 4/7 Edwards annealing (one trajectory, the paper's protocol)\n");
     std::vector<edwards::cli::child> anneal(1);
     anneal[0].args = {"anneal", "-i", at("fdt_frictionless.h5"), "-o", at("anneal.h5"), "--scale", p.anneal_scale,
                       "--seed", std::to_string(opt->seed)};
@@ -255,7 +267,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
 
     // 5. Edwards' measure by population annealing, from a random and from the sheared start.
     t0 = std::chrono::steady_clock::now();
-    fmt::print(stderr, "reproduce: 5/6 population annealing of the auxiliary model (random and sheared starts)\n");
+    fmt::print(stderr, "reproduce: 5/7 population annealing of the auxiliary model (random and sheared starts)\n");
     std::vector<edwards::cli::child> population(1);
     population[0].args = {"population", "-i", at("fdt_frictionless.h5"), "-o", at("population.h5"), "--seed",
                           std::to_string(opt->seed), "--progress-seconds", "30"};
@@ -266,9 +278,22 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
                                            fmt::join(population[0].args, " "), rc, population[0].log));
     timings.emplace_back("Edwards measure (population annealing)", seconds_since(t0));
 
-    // 6. The quasi-static plateau: T_dyn and T_kin against the shear rate.
+    // 6. Edwards' measure by replica exchange over blocked states, the second sampler.
     t0 = std::chrono::steady_clock::now();
-    fmt::print(stderr, "reproduce: 6/6 rate sweep ({} rates, paper units {}; {} trajectories x {} origins of {} strain)\n",
+    fmt::print(stderr, "reproduce: 6/7 replica exchange over blocked states (random and sheared starts)\n");
+    std::vector<edwards::cli::child> exchange(1);
+    exchange[0].args = {"population", "-i", at("fdt_frictionless.h5"), "-o", at("exchange.h5"), "--seed",
+                        std::to_string(opt->seed), "--progress-seconds", "30"};
+    exchange[0].args.insert(exchange[0].args.end(), p.exchange.begin(), p.exchange.end());
+    exchange[0].log = at("exchange.log");
+    if (const int rc = edwards::cli::run_all(exchange, 1)[0]; rc != 0)
+      throw std::runtime_error(fmt::format("stage `edwards {}` failed with exit code {}; see {}",
+                                           fmt::join(exchange[0].args, " "), rc, exchange[0].log));
+    timings.emplace_back("Edwards measure (replica exchange)", seconds_since(t0));
+
+    // 7. The quasi-static plateau: T_dyn and T_kin against the shear rate.
+    t0 = std::chrono::steady_clock::now();
+    fmt::print(stderr, "reproduce: 7/7 rate sweep ({} rates, paper units {}; {} trajectories x {} origins of {} strain)\n",
                p.rate_sweep.rates_paper.size(), fmt::join(p.rate_sweep.rates_paper, ", "), p.rate_sweep.trajectories,
                p.rate_sweep.origins, p.rate_sweep.window);
     run_rate_sweep(p.rate_sweep, at("packing.h5"), at("rate_sweep"), at("rate_sweep.log"), opt->seed,
@@ -281,6 +306,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     edwards::cli::draw_figures("fdt", at("fdt_frictional.h5"));
     edwards::cli::draw_figures("anneal", at("anneal.h5"));
     edwards::cli::draw_figures("population", at("population.h5"));
+    edwards::cli::draw_figures("population", at("exchange.h5"));
     timings.emplace_back("figures", seconds_since(t0));
     timings.emplace_back("total", seconds_since(total0));
     {
@@ -303,7 +329,8 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
       w.flag("/quick", opt->quick);
       for (const auto& [stage, file] : std::vector<std::pair<std::string, std::string>>{
                {"packing", "packing.h5"}, {"packing_frictional", "packing_frictional.h5"}, {"fdt_frictionless", "fdt_frictionless.h5"},
-               {"fdt_frictional", "fdt_frictional.h5"}, {"anneal", "anneal.h5"}, {"population", "population.h5"}}) {
+               {"fdt_frictional", "fdt_frictional.h5"}, {"anneal", "anneal.h5"}, {"population", "population.h5"},
+               {"exchange", "exchange.h5"}}) {
         w.embed("/stages/" + stage, edwards::summary_path(at(file)));
         w.text("/stages/" + stage + "/output", file);
       }

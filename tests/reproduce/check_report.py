@@ -46,7 +46,7 @@ def same(a, b, what):
         failures.append(f"{what}: summary.json {a}, HDF5 {b}")
 
 
-for st in ("packing", "anneal", "population"):
+for st in ("packing", "anneal", "population", "exchange"):
     stage(st)
 for name, label in (("fdt_frictionless.h5", "frictionless"), ("fdt_frictional.h5", "frictional (mu = 0.3)")):
     js = stage(name[:-3])
@@ -93,6 +93,22 @@ if curve_rows < 6:
 for key in ("t_edw", "t_edw_over_t_dyn", "e_blocked_curve", "ergodicity", "population", "units"):
     if key not in summary:
         failures.append(f"population.summary.json lacks '{key}'")
+# Replica exchange: every level of every start is a row of its section, and its diagnostics are there.
+exchange = json.load(open(os.path.join(out, "exchange.summary.json")))
+if "replica exchange" not in exchange.get("population", {}).get("sampler", ""):
+    failures.append(f"exchange.summary.json: sampler {exchange.get('population', {}).get('sampler')}")
+section = md.split("## Edwards' measure by replica exchange over blocked states", 1)
+if len(section) != 2:
+    failures.append("report: no replica-exchange section")
+else:
+    for st in exchange["starts"]:
+        for c in st["e_blocked_curve"]:
+            row = f"| {fmt(c['t_star'])} | {fmt(c.get('mean'), 5)} | {fmt(c.get('error'), 2)} |"
+            if row not in section[1]:
+                failures.append(f"exchange curve row missing: {row} ({st['start']} start)")
+    for st in exchange.get("exchange", {}).get("starts", []):
+        if f"{st['start']} start: {st['sweeps']} sweeps, {st['trials']} trials" not in section[1]:
+            failures.append(f"exchange diagnostics of the {st['start']} start missing")
 # The rate sweep (the quasi-static plateau): summary.json's rate_sweep holds, per rate, the numbers
 # of the sweep's own table (rate_sweep/sweep.h5), the rates span a decade around the paper's
 # (1e-4 in its units), both unit systems agree with the conversion, and the report shows a row per
