@@ -63,7 +63,12 @@ force_totals auxiliary_field::evaluate(const particle_state& s, const lees_edwar
   return totals_;
 }
 
-void auxiliary_field::compute(const particle_state& s, const lees_edwards_box& box) {
+force_totals auxiliary_field::evaluate_energy(const particle_state& s, const lees_edwards_box& box) {
+  compute(s, box, false);
+  return totals_;
+}
+
+void auxiliary_field::compute(const particle_state& s, const lees_edwards_box& box, bool block_gradient) {
   list_.update(s.x, s.radius, box);
   const auto n = s.n();
   if (grain_force_.cols() != n) {
@@ -133,12 +138,13 @@ void auxiliary_field::compute(const particle_state& s, const lees_edwards_box& b
   gauss_newton_bound_ = 2.0 * b_inf * b_one;
 
   // Pass 2: -grad E_block = -2 sum_b J_ab (F_a - F_b), antisymmetric per pair.
-  for (const auto& c : contacts_) {
-    const vec3 u = grain_force_.col(c.i) - grain_force_.col(c.j);
-    const vec3 ju = 2.0 * apply_pair_jacobian(c.n, c.stiffness, c.force_over_distance, u);
-    block_force_.col(c.i) -= ju;
-    block_force_.col(c.j) += ju;
-  }
+  if (block_gradient)
+    for (const auto& c : contacts_) {
+      const vec3 u = grain_force_.col(c.i) - grain_force_.col(c.j);
+      const vec3 ju = 2.0 * apply_pair_jacobian(c.n, c.stiffness, c.force_over_distance, u);
+      block_force_.col(c.i) -= ju;
+      block_force_.col(c.j) += ju;
+    }
 
   // Diagnostics of force balance (a loop, not a temporary: no allocation per step).
   mean_force_ = contacts_.empty() ? 0.0 : force_sum / static_cast<double>(contacts_.size());

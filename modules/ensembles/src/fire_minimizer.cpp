@@ -31,7 +31,7 @@ fire_report fire_minimize(particle_state& s, const lees_edwards_box& box, auxili
   fire_report r;
   double floor = 0.0;
   const auto evaluate = [&] {
-    field.evaluate(s, box);
+    field.evaluate_energy(s, box);  // FIRE descends E alone: the E_block gradient is not needed
     const double mean = field.mean_contact_force();
     r.stress_free = field.contacts().empty() || field.energy() < floor;
     r.max_force_ratio = mean > 0.0 ? field.max_grain_force() / mean : 0.0;

@@ -54,6 +54,9 @@ class auxiliary_field {
   force_totals accumulate(particle_state& s, const lees_edwards_box& box, double dt, std::uint64_t step);
   // The same evaluation without touching s.f (for diagnostics; also refreshes the neighbour list).
   force_totals evaluate(const particle_state& s, const lees_edwards_box& box);
+  // E, F_a, E_block and the force-balance diagnostics without the E_block gradient (pass 2, about
+  // a third of an evaluation): what a minimiser of E needs. block_forces() is zero after it.
+  force_totals evaluate_energy(const particle_state& s, const lees_edwards_box& box);
 
   // Results of the last evaluation.
   [[nodiscard]] double energy() const { return totals_.energy; }
@@ -86,7 +89,7 @@ class auxiliary_field {
   [[nodiscard]] const neighbor_list& list() const { return list_; }
 
  private:
-  void compute(const particle_state& s, const lees_edwards_box& box);
+  void compute(const particle_state& s, const lees_edwards_box& box, bool block_gradient = true);
 
   hertz_normal law_;
   neighbor_list list_;

@@ -47,7 +47,8 @@ struct fire_report {
 };
 
 // Minimises E (the field's Hertz energy; its weights are not used) from s in place: positions
-// change, velocities are left at zero. The field's last evaluation is of the final state.
+// change, velocities are left at zero. The field's last evaluation is of the final state, without
+// the E_block gradient (evaluate_energy: block_forces() is zero; evaluate() again for it).
 fire_report fire_minimize(particle_state& s, const lees_edwards_box& box, auxiliary_field& field,
                           const fire_parameters& p = {});
 
