@@ -111,6 +111,9 @@ def population_sections(out, stage="population"):
             md += ["", f"T_Edw with the auxiliary model's measure: {ve(st.get('t_edw'))} ({st.get('t_edw_note') or 'found'}); "
                        f"with the flat measure (reweighted by |det' H|): {ve(st.get('t_edw_flat_measure'))} "
                        f"({st.get('t_edw_flat_measure_note') or 'found'})."]
+        if "t_star_inherent" in st:
+            md += ["", f"T* where the curve reaches the energy of the shear's inherent structures (blocked against "
+                       f"blocked): {ve(st.get('t_star_inherent'))} ({st.get('t_star_inherent_note') or 'found'})."]
         md += ["", "| point | T* | T_aux | E | pressure | shear stress yz | coordination | blocked | jammed | families |",
                "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
         for p in st.get("points", []):

@@ -75,14 +75,15 @@ stage_plan plan(bool quick) {
   // T* from T_dyn / 100 to 100 T_dyn, as independent annealing runs (no reweighting): at the
   // paper's A the structure is frozen and T* selects nothing, and population annealing's weights
   // degenerate to one family across the freeze-out, which leaves no error bar (docs/tutorial.md
-  // 4b, "From the melt"). The paper's protocol itself runs in stage 4 (anneal). Full: 24
-  // replicas per start, 7 points (1.8e7 replica-steps; 32 replicas took 26.5 min at load 5-6); quick: 8
-  // replicas, every stage at 0.05 of its default length (4.9e5 replica-steps: a smoke run).
+  // 4b, "From the melt"). The paper's protocol itself runs in stage 4 (anneal). Full: 16
+  // replicas per start, 7 points (1.2e7 replica-steps; 24 took 13.8 min of a full run on a shared
+  // machine: 16 leave time for the replica exchange, stage 6); quick: 8 replicas, every stage at
+  // 0.05 of its default length (4.9e5 replica-steps: a smoke run).
   const std::vector<std::string> population_common{"--curve-from", "melt", "--no-reweight", "--no-paper-paths",
                                                    "--curve-span", "100"};
   std::vector<std::string> population_quick{"--replicas", "8", "--scale", "0.05", "--curve-points", "6",
                                             "--bootstrap", "100"};
-  std::vector<std::string> population_full{"--replicas", "24", "--equilibrate-steps", "20000", "--path-steps", "10000",
+  std::vector<std::string> population_full{"--replicas", "16", "--equilibrate-steps", "20000", "--path-steps", "10000",
                                            "--t-aux-ramp-steps", "40000", "--hold-end-steps", "2000",
                                            "--quench-steps", "5000", "--curve-points", "7"};
   population_quick.insert(population_quick.end(), population_common.begin(), population_common.end());
@@ -100,13 +101,14 @@ stage_plan plan(bool quick) {
   const sweep_stage sweep_full{{3e-5, 1e-4, 3e-4, 1e-3}, 4, 50, 4, 0.4, 0.5, "1e-4"};
   // Replica exchange over blocked states (docs/tutorial.md 4c): the same levels T_dyn / 100 ..
   // 100 T_dyn, ladders of random configurations and of the shear's frames; its cost is FIRE from
-  // every trial x0 (3,000-5,000 steps each at 10 MPa). Quick: 3 ladders of 4 levels, 10 sweeps (a
-  // smoke run). Full: 6 ladders of 6 levels, 60 sweeps (4,300 trials, ~2e7 FIRE steps).
+  // every trial x0 (6,000-11,000 steps each at 10 MPa). Quick: 3 ladders of 4 levels, 10 sweeps (a
+  // smoke run). Full: 6 ladders of 6 levels, 40 sweeps (2,900 trials, ~2.5e7 FIRE steps; 60 sweeps
+  // took 17 min on a shared machine).
   const std::vector<std::string> exchange_common{"--no-paper-paths", "--curve-span", "100", "--no-hessian",
                                                  "--exchange-step", "0.02"};
   std::vector<std::string> exchange_quick{"--replicas", "3", "--curve-points", "4", "--exchange-sweeps", "10",
                                           "--shear-frames", "8", "--bootstrap", "100"};
-  std::vector<std::string> exchange_full{"--replicas", "6", "--curve-points", "6", "--exchange-sweeps", "60"};
+  std::vector<std::string> exchange_full{"--replicas", "6", "--curve-points", "6", "--exchange-sweeps", "40"};
   exchange_quick.insert(exchange_quick.end(), exchange_common.begin(), exchange_common.end());
   exchange_full.insert(exchange_full.end(), exchange_common.begin(), exchange_common.end());
   if (quick)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <cstdlib>
@@ -29,10 +30,39 @@ unsigned from_environment() {
 }
 
 // Workers kept between calls: starting threads costs 20-100 us (more on a loaded machine) and the
-// contact loop of 10^4 grains calls parallel_for twice a step of ~2 ms. One call at a time: a
+// contact loop of 10^4 grains calls parallel_for twice a step of ~1 ms. One call at a time: a
 // nested call (from a body) or a concurrent one (from another thread) finds the pool busy and
 // starts threads of its own, as every call did before.
+//
+// Hand-over: a job is published by bumping an atomic generation; an idle worker spins on it for
+// up to spin_limit before it sleeps on the condition variable, and the caller spins the same way
+// on the count of blocks still running. Waking a sleeping thread costs tens to hundreds of
+// microseconds on a virtual machine (an inter-processor interrupt to a halted vCPU), which the
+// contact loop's two calls per step paid every step: with sleeping hand-overs alone, two threads
+// ran a 10,648-grain shear 1.04 times faster than one. The spin is bounded, so a pool left idle
+// costs nothing after it. Which block runs where is unchanged: results do not depend on it.
 thread_local bool in_worker = false;
+
+constexpr auto spin_limit = std::chrono::microseconds(200);
+
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#else
+  std::this_thread::yield();
+#endif
+}
+
+// Spins until done() or spin_limit has passed; true if done() held.
+template <class Done>
+bool spin_until(Done done) {
+  const auto until = std::chrono::steady_clock::now() + spin_limit;
+  for (unsigned k = 0;; ++k) {
+    if (done()) return true;
+    cpu_relax();
+    if ((k & 63u) == 63u && std::chrono::steady_clock::now() > until) return done();
+  }
+}
 
 class worker_pool {
  public:
@@ -40,6 +70,7 @@ class worker_pool {
     {
       const std::lock_guard lock(m_);
       stop_ = true;
+      stop_flag_ = true;
     }
     wake_.notify_all();
     for (auto& t : workers_) t.join();
@@ -54,18 +85,21 @@ class worker_pool {
       const std::lock_guard lock(m_);
       while (workers_.size() + 1 < blocks) {
         const std::size_t index = workers_.size() + 1;
-        workers_.emplace_back([this, index, seen = generation_] { work(index, seen); });
+        workers_.emplace_back([this, index, seen = generation_.load()] { work(index, seen); });
       }
       job_ = &block;
       blocks_ = blocks;
-      pending_ = blocks - 1;
-      ++generation_;
+      pending_.store(blocks - 1, std::memory_order_relaxed);
+      generation_.fetch_add(1, std::memory_order_release);
     }
     wake_.notify_all();
     block(0);
-    {
+    if (!spin_until([&] { return pending_.load(std::memory_order_acquire) == 0; })) {
       std::unique_lock lock(m_);
-      done_.wait(lock, [&] { return pending_ == 0; });
+      done_.wait(lock, [&] { return pending_.load(std::memory_order_acquire) == 0; });
+    }
+    {
+      const std::lock_guard lock(m_);
       job_ = nullptr;
     }
     busy_ = false;
@@ -75,17 +109,27 @@ class worker_pool {
  private:
   void work(std::size_t index, std::uint64_t seen) {
     in_worker = true;
-    std::unique_lock lock(m_);
     for (;;) {
-      wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
-      if (stop_) return;
-      seen = generation_;
-      if (index >= blocks_) continue;
-      const auto* job = job_;
-      lock.unlock();
+      const auto published = [&] { return stop_flag_.load(std::memory_order_acquire) || generation_.load(std::memory_order_acquire) != seen; };
+      if (!spin_until(published)) {
+        std::unique_lock lock(m_);
+        wake_.wait(lock, [&] { return stop_ || generation_.load(std::memory_order_acquire) != seen; });
+      }
+      const std::function<void(std::size_t)>* job = nullptr;
+      std::size_t blocks = 0;
+      {
+        const std::lock_guard lock(m_);
+        if (stop_) return;
+        seen = generation_.load(std::memory_order_acquire);
+        job = job_;
+        blocks = blocks_;
+      }
+      if (index >= blocks || job == nullptr) continue;
       (*job)(index);
-      lock.lock();
-      if (--pending_ == 0) done_.notify_one();
+      if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+        const std::lock_guard lock(m_);
+        done_.notify_one();
+      }
     }
   }
 
@@ -94,9 +138,11 @@ class worker_pool {
   std::condition_variable wake_, done_;
   std::vector<std::thread> workers_;
   const std::function<void(std::size_t)>* job_ = nullptr;
-  std::size_t blocks_ = 0, pending_ = 0;
-  std::uint64_t generation_ = 0;
+  std::size_t blocks_ = 0;
+  std::atomic<std::size_t> pending_{0};
+  std::atomic<std::uint64_t> generation_{0};
   bool stop_ = false;
+  std::atomic<bool> stop_flag_{false};
 };
 
 worker_pool& pool() {

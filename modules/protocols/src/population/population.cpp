@@ -402,6 +402,13 @@ std::string format_summary(const population_summary& s) {
                        r.points[k].flat_states, r.points[k].flat_effective);
     o += r.flat_crossing.found ? fmt::format("    T_Edw, flat measure {:.4g} +- {:.2g}\n", r.t_edw_flat.value, r.t_edw_flat.error)
                                : fmt::format("    T_Edw, flat measure, not found: {}\n", r.flat_crossing.note);
+    if (s.shear_inherent)
+      o += r.inherent_crossing.found
+               ? fmt::format("    T* at the shear's inherent-structure energy {:.5g}: {:.4g} +- {:.2g} ({:.3g} T_dyn)\n",
+                             s.shear_inherent->energy.mean.value, r.t_inherent.value, r.t_inherent.error,
+                             r.t_inherent.value / s.t_dyn.value)
+               : fmt::format("    T* at the shear's inherent-structure energy {:.5g}: not found: {}\n",
+                             s.shear_inherent->energy.mean.value, r.inherent_crossing.note);
   }
   for (const auto& d : s.exchange) {
     o += fmt::format("  replica exchange, {} start: {} sweeps, {} trials (refused: {} overlapping, {} FIRE unconverged, {} "

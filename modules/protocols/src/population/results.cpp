@@ -2,6 +2,8 @@
 // with a bootstrap error over families, and the comparison of the two starts.
 #include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <utility>
 
 #include <fmt/core.h>
 
@@ -83,10 +85,32 @@ void analyse_start(population_start_result& r, const std::vector<endpoint_plan>&
   r.t_edw_over_t_dyn = ratio(r.t_edw, {t_dyn, 0.0});
 }
 
+namespace {
+
+// The crossing of a curve (t, value +- error) with a target, its error from the crossings of the
+// curve shifted by +- one error (a monotonic curve's band).
+std::pair<crossing, estimate> band_crossing(const std::vector<double>& t, const std::vector<estimate>& e, double target) {
+  std::vector<double> mid, lo, hi;
+  for (const auto& x : e) {
+    const double err = std::isfinite(x.error) ? x.error : 0.0;
+    mid.push_back(x.value);
+    lo.push_back(x.value - err);
+    hi.push_back(x.value + err);
+  }
+  const auto c = find_crossing(t, mid, target);
+  if (!c.found) return {c, {}};
+  const auto a = find_crossing(t, lo, target), b = find_crossing(t, hi, target);
+  const double err = a.found && b.found ? 0.5 * std::abs(a.temperature - b.temperature) : std::nan("");
+  return {c, {c.temperature, err}};
+}
+
+}  // namespace
+
 void analyse_flat(population_start_result& r, double energy_shear) {
   r.flat_crossing = {};
   r.t_edw_flat = {};
-  std::vector<double> t, e, lo, hi;
+  std::vector<double> t;
+  std::vector<estimate> e;
   for (auto k : r.curve) {
     const auto& pt = r.points[k];
     if (!std::isfinite(pt.energy_flat.value)) {
@@ -94,17 +118,9 @@ void analyse_flat(population_start_result& r, double energy_shear) {
       return;
     }
     t.push_back(pt.t_star);
-    e.push_back(pt.energy_flat.value);
-    const double err = std::isfinite(pt.energy_flat.error) ? pt.energy_flat.error : 0.0;
-    lo.push_back(pt.energy_flat.value - err);
-    hi.push_back(pt.energy_flat.value + err);
+    e.push_back(pt.energy_flat);
   }
-  r.flat_crossing = find_crossing(t, e, energy_shear);
-  if (!r.flat_crossing.found) return;
-  // Error: the crossings of the curve shifted by +- one error (a monotonic curve's band).
-  const auto a = find_crossing(t, lo, energy_shear), b = find_crossing(t, hi, energy_shear);
-  const double err = a.found && b.found ? 0.5 * std::abs(a.temperature - b.temperature) : std::nan("");
-  r.t_edw_flat = {r.flat_crossing.temperature, err};
+  std::tie(r.flat_crossing, r.t_edw_flat) = band_crossing(t, e, energy_shear);
 }
 
 void compare_starts(population_summary& s) {
@@ -155,8 +171,12 @@ void compare_inherent(population_summary& s) {
   s.inherent_comparison.clear();
   if (!s.shear_inherent) return;
   const auto& is = *s.shear_inherent;
-  for (const auto& r : s.starts) {
+  for (auto& r : s.starts) {
     if (r.curve.empty()) continue;
+    std::vector<double> t;
+    std::vector<estimate> e;
+    for (auto k : r.curve) t.push_back(r.points[k].t_star), e.push_back(r.points[k].energy.mean);
+    std::tie(r.inherent_crossing, r.t_inherent) = band_crossing(t, e, is.energy.mean.value);
     // The curve point nearest T_dyn in ln T* (T_Edw when the curve crosses there).
     std::size_t best = r.curve.front();
     for (auto k : r.curve)

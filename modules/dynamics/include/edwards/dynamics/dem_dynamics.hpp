@@ -3,6 +3,7 @@
 #include <string>
 #include <string_view>
 
+#include "edwards/core/parallel.hpp"
 #include "edwards/dynamics/dynamics.hpp"
 #include "edwards/forces/force_field.hpp"
 
@@ -22,14 +23,20 @@ class dem_dynamics {
 
   void step() {
     const double h = 0.5 * dt_;
-    kick(h);
-    state_.x.noalias() += dt_ * state_.v;
+    // The cell moves first (the kick and drift do not read it), so each grain is kicked, drifted
+    // and wrapped in one pass.
     box_.advance(dt_);
-    for (Eigen::Index i = 0; i < state_.n(); ++i) box_.wrap(state_.x.col(i), state_.v.col(i), state_.image.col(i));
+    for_grains([&](Eigen::Index begin, Eigen::Index end) {
+      kick(h, begin, end);
+      for (Eigen::Index i = begin; i < end; ++i) {
+        state_.x.col(i) += dt_ * state_.v.col(i);
+        box_.wrap(state_.x.col(i), state_.v.col(i), state_.image.col(i));
+      }
+    });
     ++step_;
     time_ += dt_;
     compute_forces();
-    kick(h);
+    for_grains([&](Eigen::Index begin, Eigen::Index end) { kick(h, begin, end); });
   }
 
   // Sets every grain on the linear shear profile v_y = shear_rate (z - L/2) (plus nothing else).
@@ -80,11 +87,30 @@ class dem_dynamics {
   }
 
  private:
-  void kick(double h) {
-    for (Eigen::Index i = 0; i < state_.n(); ++i) {
+  void kick(double h, Eigen::Index begin, Eigen::Index end) {
+    for (Eigen::Index i = begin; i < end; ++i) {
       state_.v.col(i) += (h / state_.mass[i]) * state_.f.col(i);
       state_.w.col(i) += (h / state_.inertia[i]) * state_.torque.col(i);
     }
+  }
+
+  // body(begin, end) over contiguous ranges of grains: on the field's threads from 4,096 grains
+  // (where the contact loop threads too), else in one call. Every grain's arithmetic is its own,
+  // so the bits do not depend on the split.
+  template <class Body>
+  void for_grains(Body&& body) {
+    const Eigen::Index n = state_.n();
+    unsigned threads = 1;
+    if constexpr (requires(const Field& f) { f.threads(); }) threads = field_.threads();
+    if (threads <= 1 || n < 4096) {
+      body(Eigen::Index{0}, n);
+      return;
+    }
+    const auto t = static_cast<Eigen::Index>(threads);
+    parallel_for(threads, threads, [&](std::size_t c) {
+      const auto k = static_cast<Eigen::Index>(c);
+      body(k * n / t, (k + 1) * n / t);
+    });
   }
 
   particle_state state_;

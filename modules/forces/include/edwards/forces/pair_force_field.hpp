@@ -1,6 +1,7 @@
 #pragma once
 #include <algorithm>
 #include <chrono>
+#include <utility>
 #include <vector>
 
 #include "edwards/core/parallel.hpp"
@@ -89,18 +90,22 @@ class pair_force_field {
       const auto target = static_cast<std::int32_t>(b * list_.pair_count() / blocks);
       first[b] = std::lower_bound(start.begin(), start.begin() + n, target) - start.begin();
     }
+    if (blocks > 1) touched_ranges(first, blocks);
     std::vector<block_totals> part(blocks);
     parallel_for(blocks, std::min<unsigned>(threads_, static_cast<unsigned>(blocks)), [&](std::size_t b) {
       double* f = s.f.data();
       double* torque = s.torque.data();
       int* z = z_.data();
       if (b > 0) {
+        // Only the grains this block's pairs can touch need a zeroed slot (rows [first_b,
+        // first_b+1) and their neighbours): a spatially ordered packing keeps that near n / blocks.
+        const auto [lo, hi] = touched_[b];
         f = f_buf_.data() + (b - 1) * 3 * nu;
         torque = t_buf_.data() + (b - 1) * 3 * nu;
         z = z_buf_.data() + (b - 1) * nu;
-        std::fill(f, f + 3 * nu, 0.0);
-        std::fill(torque, torque + 3 * nu, 0.0);
-        std::fill(z, z + nu, 0);
+        std::fill(f + 3 * lo, f + 3 * hi, 0.0);
+        std::fill(torque + 3 * lo, torque + 3 * hi, 0.0);
+        std::fill(z + lo, z + hi, 0);
       }
       part[b] = accumulate_rows(s, box, dt, first[b], first[b + 1], f, torque, z);
     });
@@ -351,7 +356,28 @@ class pair_force_field {
     b.count = 0;
   }
 
-  // state += buffer 1 + buffer 2 + ..., grain by grain in block order; grains split over threads.
+  // Per block b > 0, the grains [lo, hi) its pairs can touch: its rows and their largest
+  // neighbour. Recomputed when the list or the block boundaries change (not every step).
+  void touched_ranges(const std::vector<Eigen::Index>& first, std::size_t blocks) {
+    if (touched_build_ == list_.build_count() && touched_first_ == first) return;
+    touched_.assign(blocks, {0, 0});
+    const auto& start = list_.row_start();
+    const auto& nbr = list_.neighbors();
+    for (std::size_t b = 1; b < blocks; ++b) {
+      std::size_t lo = static_cast<std::size_t>(first[b]), hi = static_cast<std::size_t>(first[b + 1]);
+      for (auto k = start[static_cast<std::size_t>(first[b])]; k < start[static_cast<std::size_t>(first[b + 1])]; ++k) {
+        const auto j = static_cast<std::size_t>(nbr[static_cast<std::size_t>(k)]);
+        lo = std::min(lo, j);
+        hi = std::max(hi, j + 1);
+      }
+      touched_[b] = {lo, hi};
+    }
+    touched_build_ = list_.build_count();
+    touched_first_ = first;
+  }
+
+  // state += buffer 1 + buffer 2 + ..., grain by grain in block order (a buffer adds only where
+  // its block touched: elsewhere it holds zeros); grains split over threads.
   void reduce_blocks(particle_state& s, std::size_t blocks) {
     const auto nu = static_cast<std::size_t>(s.n());
     const std::size_t chunks = std::min<std::size_t>(threads_, blocks);
@@ -360,14 +386,16 @@ class pair_force_field {
       double* f = s.f.data();
       double* torque = s.torque.data();
       for (std::size_t b = 1; b < blocks; ++b) {
+        const std::size_t from = std::max(begin, touched_[b].first), to = std::min(end, touched_[b].second);
+        if (from >= to) continue;
         const double* fb = f_buf_.data() + (b - 1) * 3 * nu;
         const double* tb = t_buf_.data() + (b - 1) * 3 * nu;
         const int* zb = z_buf_.data() + (b - 1) * nu;
-        for (std::size_t k = 3 * begin; k < 3 * end; ++k) {
+        for (std::size_t k = 3 * from; k < 3 * to; ++k) {
           f[k] += fb[k];
           torque[k] += tb[k];
         }
-        for (std::size_t i = begin; i < end; ++i) z_[i] += zb[i];
+        for (std::size_t i = from; i < to; ++i) z_[i] += zb[i];
       }
     });
   }
@@ -434,6 +462,9 @@ class pair_force_field {
   bool wide_ = avx2_available();
   std::vector<double> f_buf_, t_buf_;  // blocks 1.. of the loop: forces and torques, 3n each
   std::vector<int> z_buf_;
+  std::vector<std::pair<std::size_t, std::size_t>> touched_;  // per block: grains [lo, hi) it touches
+  std::uint64_t touched_build_ = static_cast<std::uint64_t>(-1);
+  std::vector<Eigen::Index> touched_first_;
   phase_seconds phases_;
 };
 

@@ -204,6 +204,10 @@ struct population_start_result {
   estimate t_edw, t_edw_over_t_dyn;
   crossing flat_crossing;              // the same on the flat-measure curve
   estimate t_edw_flat;
+  // Blocked against blocked: the T* where the curve crosses the energy of the shear's inherent
+  // structures (with shear_trajectory); error from the curve's +- one-error band.
+  crossing inherent_crossing;
+  estimate t_inherent;
   [[nodiscard]] const population_point* point(const std::string& name) const;
 };
 
