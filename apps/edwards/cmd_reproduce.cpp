@@ -101,14 +101,14 @@ stage_plan plan(bool quick) {
   const sweep_stage sweep_full{{3e-5, 1e-4, 3e-4, 1e-3}, 4, 50, 4, 0.4, 0.5, "1e-4"};
   // Replica exchange over blocked states (docs/tutorial.md 4c): the same levels T_dyn / 100 ..
   // 100 T_dyn, ladders of random configurations and of the shear's frames; its cost is FIRE from
-  // every trial x0 (6,000-11,000 steps each at 10 MPa). Quick: 3 ladders of 4 levels, 10 sweeps (a
-  // smoke run). Full: 6 ladders of 6 levels, 40 sweeps (2,900 trials, ~2.5e7 FIRE steps; 60 sweeps
-  // took 17 min on a shared machine).
+  // every trial x0 (6,000-11,000 steps each at 10 MPa). Quick: 3 ladders of 3 levels, 6 sweeps (a
+  // smoke run of ~110 trials, ~10 s). Full: 8 ladders of 6 levels, 60 sweeps (5,800 trials, ~4.6e7
+  // FIRE steps; 6 ladders x 40 sweeps took 243 s of a 999-s full run on the idle machine).
   const std::vector<std::string> exchange_common{"--no-paper-paths", "--curve-span", "100", "--no-hessian",
                                                  "--exchange-step", "0.02"};
-  std::vector<std::string> exchange_quick{"--replicas", "3", "--curve-points", "4", "--exchange-sweeps", "10",
+  std::vector<std::string> exchange_quick{"--replicas", "3", "--curve-points", "3", "--exchange-sweeps", "6",
                                           "--shear-frames", "8", "--bootstrap", "100"};
-  std::vector<std::string> exchange_full{"--replicas", "6", "--curve-points", "6", "--exchange-sweeps", "40"};
+  std::vector<std::string> exchange_full{"--replicas", "8", "--curve-points", "6", "--exchange-sweeps", "60"};
   exchange_quick.insert(exchange_quick.end(), exchange_common.begin(), exchange_common.end());
   exchange_full.insert(exchange_full.end(), exchange_common.begin(), exchange_common.end());
   if (quick)

@@ -46,8 +46,12 @@ class pair_force_field {
   void restore(neighbor_list list, std::vector<history> h) {
     list_ = std::move(list);
     history_ = std::move(h);
+    touched_build_ = static_cast<std::uint64_t>(-1);  // another list: the touched ranges are recomputed
   }
-  neighbor_list& mutable_list() { return list_; }
+  neighbor_list& mutable_list() {
+    touched_build_ = static_cast<std::uint64_t>(-1);
+    return list_;
+  }
 
   // Threads that run the loop's blocks (1: the calling thread only). The numbers do not depend
   // on it: the blocks and their reduction order are a function of the grain count alone.
