@@ -1,0 +1,171 @@
+// The replica-exchange sampler's chains: the cells and first members of a start, the rows of a
+// sweep, the diagnostics of a chain (exchange_chain.hpp; the sampler itself: exchange.cpp).
+#include <algorithm>
+#include <map>
+
+#include <fmt/core.h>
+
+#include "edwards/core/parallel.hpp"
+#include "edwards/io/snapshot.hpp"
+#include "exchange_chain.hpp"
+
+namespace edwards::population_detail {
+
+namespace {
+
+// The cells and starting x0 of a start's ladders: random configurations in the input's cell (the
+// next seed when FIRE refuses one, decided later), or the shear's frames spread over the
+// trajectory, each in its own cell (the input state when there is no trajectory).
+void starting_points(chain_setup& c, const population_parameters& p, const std::string& start,
+                     const io::loaded_packing& packing) {
+  lees_edwards_box cell = packing.box;
+  cell.set_shear_rate(0.0);
+  c.box.assign(p.replicas, cell);
+  c.first_x0.assign(p.replicas, packing.state.x);
+  if (start != "shear" || p.shear_trajectory.empty()) return;
+  const int usable = io::snapshot_frames(p.shear_trajectory) - 1;  // frame 0 is where the shear started
+  for (std::size_t l = 0; l < p.replicas && usable > 0; ++l) {
+    auto frame = io::read_snapshot(p.shear_trajectory, 1 + static_cast<int>((static_cast<long>(l) * usable) /
+                                                                             static_cast<long>(p.replicas)));
+    frame.box.set_shear_rate(0.0);
+    c.box[l] = frame.box;
+    c.first_x0[l] = frame.state.x;
+  }
+}
+
+// One row per ladder of the members at `level` (measure_rows: E, pressure, z, shear stress, P(f)).
+Eigen::MatrixXd rows_at(const exchanger& rx, std::size_t level, const population_parameters& p) {
+  std::vector<sampler> states;
+  std::vector<std::uint64_t> family;
+  for (std::size_t l = 0; l < rx.ladders().size(); ++l) {
+    states.push_back(rx.member(l, level).blocked());
+    family.push_back(l);
+  }
+  return measure_rows(states, family, states, p.blocked_tolerance, false);
+}
+
+void append_rows(Eigen::MatrixXd& to, const Eigen::MatrixXd& rows) {
+  const auto n = to.rows();
+  to.conservativeResize(n + rows.rows(), population_columns);
+  to.bottomRows(rows.rows()) = rows;
+}
+
+// Mean E over the measured rows with sweep in (from, to], by ladder, and its error over ladders.
+estimate half_mean(const chain_run& ch, std::size_t k, double from, double to) {
+  const auto& r = ch.rows[k];
+  std::map<double, std::pair<double, double>> by_ladder;
+  for (Eigen::Index i = 0; i < r.rows(); ++i) {
+    const double s = ch.row_sweep[k][static_cast<std::size_t>(i)];
+    if (s <= from || s > to) continue;
+    auto& [sum, n] = by_ladder[r(i, col_family)];
+    sum += r(i, col_energy);
+    n += 1.0;
+  }
+  std::vector<double> means;
+  for (const auto& [id, sn] : by_ladder) means.push_back(sn.first / sn.second);
+  if (means.size() < 2) return {std::nan(""), std::nan("")};
+  double m = 0.0;
+  for (double v : means) m += v / static_cast<double>(means.size());
+  double s2 = 0.0;
+  for (double v : means) s2 += (v - m) * (v - m);
+  return {m, std::sqrt(s2 / (static_cast<double>(means.size()) * static_cast<double>(means.size() - 1)))};
+}
+
+}  // namespace
+
+std::unique_ptr<chain_setup> make_setup(const population_parameters& p, const io::loaded_packing& packing,
+                                        const std::string& start, std::size_t levels) {
+  auto c = std::make_unique<chain_setup>();
+  c->grains = packing.state;
+  starting_points(*c, p, start, packing);
+  c->field = make_field(p);
+  c->sampler.t_star = c->sampler.t_aux = p.quench_temperature;
+  c->sampler.dt = p.dt;
+  c->sampler.dt_safety = p.dt_safety;
+  c->fire.max_steps = std::max<std::uint64_t>(1, p.minimize_steps);
+  c->fire.force_tolerance = 0.5 * p.blocked_tolerance;
+  c->step.assign(levels, p.exchange_step * packing.state.radius.minCoeff());
+  return c;
+}
+
+std::vector<double> temperatures_of(const std::vector<endpoint_plan>& endpoints) {
+  std::vector<double> t;
+  for (const auto& e : endpoints) t.push_back(e.t_star);
+  return t;
+}
+
+// The first member of every ladder: its x0 mapped by FIRE (random starts: the next seed when FIRE
+// refuses one).
+std::vector<blocked_member> starting_members(const population_parameters& p, const std::string& start,
+                                             const io::loaded_packing& packing, const chain_setup& c) {
+  std::vector<blocked_member> first(p.replicas);
+  parallel_for(p.replicas, [&](std::size_t l) {
+    for (std::uint64_t attempt = 0; attempt < 100; ++attempt) {
+      Eigen::Matrix3Xd x0 =
+          start == "random"
+              ? random_configuration(packing.state, c.box[l], population::replica_seed(p.seed, 7000 + attempt, l)).x
+              : c.first_x0[l];
+      first[l] = blocked_member(c, l, std::move(x0));
+      if (std::isfinite(first[l].energy()) || start != "random") break;
+    }
+  });
+  for (std::size_t l = 0; l < first.size(); ++l)
+    if (!std::isfinite(first[l].energy()))
+      throw std::invalid_argument(fmt::format(
+          "population: the {} start's ladder {} has no jammed blocked state to begin from (FIRE from its x0 ended short "
+          "of force balance within minimize_steps = {}, or stress-free); accepted: a packing dense enough to jam, or a "
+          "larger --minimize-steps",
+          start, l, p.minimize_steps));
+  return first;
+}
+
+void measure_sweep(chain_run& ch, const population_parameters& p) {
+  const auto& rx = *ch.rx;
+  const std::size_t levels = rx.temperatures().size(), ladders = rx.ladders().size();
+  for (std::size_t k = 0; k < levels; ++k) {
+    const auto rows = rows_at(rx, k, p);
+    append_rows(ch.rows[k], rows);
+    for (std::size_t l = 0; l < ladders; ++l) {
+      ch.row_sweep[k].push_back(static_cast<double>(rx.sweeps()));
+      double& last = ch.last_energy[l * levels + k];
+      const double e = rx.member(l, k).energy();
+      if (ch.measured[k] >= ladders && e != last) ++ch.new_states[k];
+      last = e;
+      ++ch.measured[k];
+    }
+  }
+}
+
+exchange_start_diagnostics diagnose_chain(const chain_run& ch, const std::string& start, const population_parameters& p) {
+  const auto& rx = *ch.rx;
+  const auto& rec = rx.record();
+  exchange_start_diagnostics d;
+  d.start = start;
+  d.sweeps = rec.sweeps;
+  d.trials = ch.setup->trials;
+  d.refused_overlap = ch.setup->refused_overlap;
+  d.refused_fire = ch.setup->refused_fire;
+  d.refused_unjammed = ch.setup->refused_unjammed;
+  d.fire_steps = ch.setup->fire_steps;
+  for (auto t : rec.traversals) d.traversals += t;
+  const double burn = std::floor(p.exchange_burn_in * static_cast<double>(p.exchange_sweeps));
+  const double mid = burn + 0.5 * (static_cast<double>(p.exchange_sweeps) - burn);
+  for (std::size_t k = 0; k < rx.temperatures().size(); ++k) {
+    exchange_level_diagnostics lv;
+    lv.t_star = rx.temperatures()[k];
+    lv.step = ch.setup->step[k] / ch.setup->grains.radius.minCoeff();
+    lv.move_acceptance = rec.moves[k].rate();
+    const auto ladders = rx.ladders().size();
+    const double changes_possible = static_cast<double>(ch.measured[k]) - static_cast<double>(ladders);
+    lv.new_state_fraction = changes_possible > 0.0 ? static_cast<double>(ch.new_states[k]) / changes_possible : 0.0;
+    if (k < rec.swaps.size()) lv.swap_acceptance = rec.swaps[k].rate();
+    lv.first_half = half_mean(ch, k, burn, std::floor(mid));
+    lv.second_half = half_mean(ch, k, std::floor(mid), 1e300);
+    const double err = std::hypot(lv.first_half.error, lv.second_half.error);
+    if (err > 0.0) lv.stationarity_z = (lv.second_half.value - lv.first_half.value) / err;
+    d.levels.push_back(lv);
+  }
+  return d;
+}
+
+}  // namespace edwards::population_detail

@@ -1,0 +1,156 @@
+#pragma once
+// Internal to the population experiment's replica-exchange sampler (exchange*.cpp): the member of a
+// ladder (x0 and its blocked state), what a start's chain carries between sweeps, and the
+// functions that make, measure, diagnose and checkpoint it. Why the sampler and what it samples:
+// exchange.cpp.
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "detail.hpp"
+#include "edwards/analysis/replica_exchange.hpp"
+#include "edwards/ensembles/fire_minimizer.hpp"
+
+namespace edwards::population_detail {
+
+inline constexpr double refused_energy = std::numeric_limits<double>::infinity();
+// x0 stays where every pair overlaps by less than this fraction of the smaller radius: the
+// centres stay apart, so Hertz forces stay finite and the contact normals defined. (0.45, the
+// random start's own cap, refused 9 in 10 moves of random starts: many of their pairs sit at it.)
+inline constexpr double overlap_cap = 0.9;
+// The stream of the moves' normals (their seeds are already mixed per sweep, ladder and level).
+inline constexpr std::uint64_t move_stream = 0x6d6f7665ULL;
+
+// What every member of a start shares, and counters of the work (integer sums: the same
+// whatever the thread count).
+struct chain_setup {
+  particle_state grains;  // species, radii, masses, ids; positions unused
+  // Per ladder: its cell (frozen), and the x0 it starts from. The shear's frames each have their
+  // own Lees-Edwards offset, so a frame's ladder keeps that frame's cell.
+  std::vector<lees_edwards_box> box;
+  std::vector<Eigen::Matrix3Xd> first_x0;
+  auxiliary_field field;
+  auxiliary_langevin_parameters sampler;
+  fire_parameters fire;
+  std::vector<double> step;  // per level, per coordinate, a length (adapted during the burn-in)
+  // Refused: x0 overlapping beyond the cap, FIRE not converged, or a stress-free end.
+  mutable std::atomic<std::uint64_t> trials{0}, refused_overlap{0}, refused_fire{0}, refused_unjammed{0}, fire_steps{0};
+  [[nodiscard]] std::uint64_t refused() const { return refused_overlap + refused_fire + refused_unjammed; }
+};
+
+inline bool separable(const chain_setup& c, const lees_edwards_box& box, const Eigen::Matrix3Xd& x) {
+  const auto& r = c.grains.radius;
+  for (Eigen::Index i = 0; i < x.cols(); ++i)
+    for (Eigen::Index j = i + 1; j < x.cols(); ++j) {
+      const double gap = box.minimum_image(vec3(x.col(i) - x.col(j))).norm() - (r[i] + r[j]);
+      if (gap < -overlap_cap * std::min(r[i], r[j])) return false;
+    }
+  return true;
+}
+
+class blocked_member {
+ public:
+  blocked_member() = default;
+  // x0 and its blocked state: FIRE from x0 (a fresh field each time, so J is a function of x0
+  // alone); refused (energy +infinity) when x0 overlaps too much or FIRE ends short of a jammed
+  // force balance.
+  blocked_member(const chain_setup& c, std::size_t ladder, Eigen::Matrix3Xd x0)
+      : setup_(&c), ladder_(ladder), x0_(std::move(x0)) {
+    ++c.trials;
+    const auto& box = c.box[ladder];
+    if (!separable(c, box, x0_)) {
+      ++c.refused_overlap;
+      return;
+    }
+    particle_state s = c.grains;
+    s.x = x0_;
+    s.v.setZero();
+    s.w.setZero();
+    s.f.setZero();
+    s.torque.setZero();
+    s.image.setZero();
+    auto d = std::make_shared<sampler>(std::move(s), box, c.field, c.sampler);
+    const auto fr = fire_minimize(d->state(), d->box(), d->field(), c.fire);
+    c.fire_steps += fr.steps;
+    d->compute_forces();
+    if (!fr.converged || fr.stress_free) {
+      ++(fr.stress_free ? c.refused_unjammed : c.refused_fire);
+      return;
+    }
+    e_ = d->energy();
+    j_ = std::move(d);
+  }
+
+  [[nodiscard]] double energy() const { return e_; }
+  [[nodiscard]] const Eigen::Matrix3Xd& x0() const { return x0_; }
+  [[nodiscard]] const sampler& blocked() const { return *j_; }
+
+  // x0 + the level's step * (a standard normal per coordinate), wrapped into the cell.
+  [[nodiscard]] blocked_member propose(std::uint64_t seed, std::size_t level) const {
+    const double step = setup_->step[level];
+    const counter_rng rng(seed);
+    Eigen::Matrix3Xd x = x0_;
+    for (Eigen::Index i = 0; i < x.cols(); ++i) {
+      const auto z = rng.normal4(0, static_cast<std::uint64_t>(i), move_stream);
+      Eigen::Vector3d v = Eigen::Vector3d::Zero();
+      Eigen::Vector3i image = Eigen::Vector3i::Zero();
+      Eigen::Vector3d xi = x.col(i) + step * Eigen::Vector3d(z.z[0], z.z[1], z.z[2]);
+      setup_->box[ladder_].wrap(xi, v, image);
+      x.col(i) = xi;
+    }
+    return {*setup_, ladder_, std::move(x)};
+  }
+
+ private:
+  const chain_setup* setup_ = nullptr;
+  std::size_t ladder_ = 0;
+  Eigen::Matrix3Xd x0_;
+  std::shared_ptr<const sampler> j_;
+  double e_ = refused_energy;
+};
+static_assert(exchange_member<blocked_member>);
+
+using exchanger = replica_exchange<blocked_member>;
+
+// One start's chain and what it measured so far.
+struct chain_run {
+  std::unique_ptr<chain_setup> setup;
+  std::optional<exchanger> rx;
+  std::vector<Eigen::MatrixXd> rows;                 // per level
+  std::vector<std::vector<double>> row_sweep;        // per level: the sweep of each row
+  std::vector<double> last_energy;                   // [ladder * levels + level] at the last measured sweep
+  std::vector<std::uint64_t> new_states, measured;   // per level
+  Eigen::MatrixXd initial;                           // the ladders' starting blocked states
+};
+
+// The run between two sweeps: the starts finished (in `base`, as the annealing sampler keeps
+// them) and the chain under way.
+struct exchange_run {
+  population_run base;
+  std::optional<chain_run> chain;
+  std::vector<exchange_start_diagnostics> diagnostics;  // of the finished starts
+};
+
+// exchange_chain.cpp: the setup of a start, its first members, the measurement of a sweep and the
+// diagnostics of a chain.
+std::unique_ptr<chain_setup> make_setup(const population_parameters& p, const io::loaded_packing& packing,
+                                        const std::string& start, std::size_t levels);
+std::vector<double> temperatures_of(const std::vector<endpoint_plan>& endpoints);
+std::vector<blocked_member> starting_members(const population_parameters& p, const std::string& start,
+                                             const io::loaded_packing& packing, const chain_setup& c);
+void measure_sweep(chain_run& ch, const population_parameters& p);
+exchange_start_diagnostics diagnose_chain(const chain_run& ch, const std::string& start, const population_parameters& p);
+
+// exchange_checkpoint.cpp: a chain and the finished starts' diagnostics in a checkpoint's archive.
+std::uint64_t chain_seed(const population_parameters& p, std::size_t start_index);
+void save_chain(const chain_run& ch, archive& a);
+chain_run restore_chain(const archive& a, const population_parameters& p, const io::loaded_packing& packing,
+                        const std::vector<double>& temps, std::size_t start_index, const std::string& start_name);
+void save_diagnostics(const std::vector<exchange_start_diagnostics>& ds, archive& a);
+std::vector<exchange_start_diagnostics> restore_diagnostics(const archive& a, std::size_t starts);
+
+}  // namespace edwards::population_detail
