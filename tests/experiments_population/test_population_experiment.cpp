@@ -12,6 +12,7 @@
 #include "edwards/core/parallel.hpp"
 #include "edwards/core/rng.hpp"
 #include "edwards/ensembles/blocked_state.hpp"
+#include "edwards/io/trajectory_writer.hpp"
 #include "edwards/protocols/packing.hpp"
 #include "edwards/protocols/population.hpp"
 #include "edwards/protocols/run_control.hpp"
@@ -326,6 +327,12 @@ TEST_CASE("Replica exchange over blocked states: ladders per start, every row bl
   const auto j = nlohmann::json::parse(in);
   CHECK(j["population"]["sampler"].get<std::string>().find("replica exchange") != std::string::npos);
   CHECK(j["exchange"]["starts"].size() == 2);
+  // The same diagnostics in the HDF5 output: one table per start, a row per level.
+  const auto levels = io::read_dataset(p.output, "/results/exchange/random/levels");
+  CHECK(levels.rows() == 4);
+  CHECK(levels.cols() == 10);
+  CHECK(levels(0, 0) == doctest::Approx(s.exchange[0].levels[0].t_star));
+  CHECK(levels(3, 2) == doctest::Approx(s.exchange[0].levels[3].move_acceptance));
   CHECK(j["e_blocked_curve"].size() == 4);
 }
 
