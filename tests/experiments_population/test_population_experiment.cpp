@@ -16,6 +16,7 @@
 #include "edwards/protocols/packing.hpp"
 #include "edwards/protocols/population.hpp"
 #include "edwards/protocols/run_control.hpp"
+#include "edwards/protocols/sheared_checkpoint.hpp"
 #include "auxiliary_support.hpp"
 #include "test_support.hpp"
 
@@ -73,6 +74,20 @@ struct fixture {
     io::run_metadata meta;
     meta.command_line = "test_population_experiment";
     return run_population(start, ref, p, meta);
+  }
+  // The run of q stopped after `stop` steps (checked interrupted), then continued from its
+  // checkpoint to the end (checked finished).
+  population_summary stopped_and_resumed(population_parameters q, std::uint64_t stop) const {
+    q.control.stop_after_steps = stop;
+    const auto first = run(q);
+    REQUIRE(first.interrupted);
+    run_control::reset_stop();
+    q.control.stop_after_steps = 0;
+    io::run_metadata meta;
+    meta.command_line = "test_population_experiment --restart";
+    auto resumed = resume_population(default_checkpoint_path(q.output), ref, q, meta);
+    REQUIRE_FALSE(resumed.interrupted);
+    return resumed;
   }
 };
 
@@ -184,17 +199,7 @@ TEST_CASE("Population run stopped at a level boundary continues bit for bit from
   // populations at A and B saved), and inside the shear start's trunk.
   for (std::uint64_t stop : {6u * 1000u, 6u * 3000u, 6u * 7000u}) {
     INFO("stop after " << stop << " replica-steps");
-    auto q = f.params("part.h5");
-    q.control.stop_after_steps = stop;
-    const auto first = f.run(q);
-    REQUIRE(first.interrupted);
-    run_control::reset_stop();
-    q.control.stop_after_steps = 0;
-    io::run_metadata meta;
-    meta.command_line = "test_population_experiment --restart";
-    const auto resumed = resume_population(f.dir.file("part.ckpt.h5"), f.ref, q, meta);
-    REQUIRE_FALSE(resumed.interrupted);
-    check_same(whole, resumed);
+    check_same(whole, f.stopped_and_resumed(f.params("part.h5"), stop));
   }
 }
 
@@ -348,17 +353,7 @@ TEST_CASE("Replica exchange: identical on 1 and 2 threads, and continued bit for
   // Stops in the random start's burn-in, in its measured sweeps, and in the shear start.
   for (std::uint64_t stop : {4u, 9u, 17u}) {
     INFO("stop after " << stop << " sweeps");
-    auto q = exchange_protocol(f, "xpart.h5");
-    q.control.stop_after_steps = stop;
-    const auto first = f.run(q);
-    REQUIRE(first.interrupted);
-    run_control::reset_stop();
-    q.control.stop_after_steps = 0;
-    io::run_metadata meta;
-    meta.command_line = "test_population_experiment --restart";
-    const auto resumed = resume_population(f.dir.file("xpart.ckpt.h5"), f.ref, q, meta);
-    REQUIRE_FALSE(resumed.interrupted);
-    check_same_exchange(two, resumed);
+    check_same_exchange(two, f.stopped_and_resumed(exchange_protocol(f, "xpart.h5"), stop));
   }
   auto bad = exchange_protocol(f, "bad.h5");
   bad.paper_paths = true;

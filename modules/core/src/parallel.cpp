@@ -70,7 +70,6 @@ class worker_pool {
     {
       const std::lock_guard lock(m_);
       stop_ = true;
-      stop_flag_ = true;
     }
     wake_.notify_all();
     for (auto& t : workers_) t.join();
@@ -110,7 +109,7 @@ class worker_pool {
   void work(std::size_t index, std::uint64_t seen) {
     in_worker = true;
     for (;;) {
-      const auto published = [&] { return stop_flag_.load(std::memory_order_acquire) || generation_.load(std::memory_order_acquire) != seen; };
+      const auto published = [&] { return stop_.load(std::memory_order_acquire) || generation_.load(std::memory_order_acquire) != seen; };
       if (!spin_until(published)) {
         std::unique_lock lock(m_);
         wake_.wait(lock, [&] { return stop_ || generation_.load(std::memory_order_acquire) != seen; });
@@ -141,8 +140,7 @@ class worker_pool {
   std::size_t blocks_ = 0;
   std::atomic<std::size_t> pending_{0};
   std::atomic<std::uint64_t> generation_{0};
-  bool stop_ = false;
-  std::atomic<bool> stop_flag_{false};
+  std::atomic<bool> stop_{false};  // set under m_ (the sleepers' predicate), read by the spinners too
 };
 
 worker_pool& pool() {

@@ -106,10 +106,6 @@ class exchange_machine {
     for (auto& m : first) ladders.emplace_back(temps_.size(), m);
     ch.rx.emplace(temps_, std::move(ladders), chain_seed(p_, run_.base.start_index));
     ch.rows.assign(temps_.size(), Eigen::MatrixXd(0, population_columns));
-    ch.row_sweep.assign(temps_.size(), {});
-    ch.last_energy.assign(p_.replicas * temps_.size(), 0.0);
-    ch.new_states.assign(temps_.size(), 0);
-    ch.measured.assign(temps_.size(), 0);
     spdlog::info("population: {} start, replica exchange: {} ladders of {} levels from T* = {:.3g} to {:.3g}; starting "
                  "blocked states <E> = {:.5g}",
                  start_name(), p_.replicas, temps_.size(), temps_.front(), temps_.back(), ch.initial.col(col_energy).mean());

@@ -1,7 +1,6 @@
 // The replica-exchange sampler's chains: the cells and first members of a start, the rows of a
 // sweep, the diagnostics of a chain (exchange_chain.hpp; the sampler itself: exchange.cpp).
 #include <algorithm>
-#include <map>
 
 #include <fmt/core.h>
 
@@ -50,25 +49,16 @@ void append_rows(Eigen::MatrixXd& to, const Eigen::MatrixXd& rows) {
   to.bottomRows(rows.rows()) = rows;
 }
 
-// Mean E over the measured rows with sweep in (from, to], by ladder, and its error over ladders.
-estimate half_mean(const chain_run& ch, std::size_t k, double from, double to) {
-  const auto& r = ch.rows[k];
-  std::map<double, std::pair<double, double>> by_ladder;
-  for (Eigen::Index i = 0; i < r.rows(); ++i) {
-    const double s = ch.row_sweep[k][static_cast<std::size_t>(i)];
-    if (s <= from || s > to) continue;
-    auto& [sum, n] = by_ladder[r(i, col_family)];
-    sum += r(i, col_energy);
-    n += 1.0;
-  }
+// Mean E over the measured sweeps [from, to) (counted from the first measured one), by ladder,
+// and its error over the ladders.
+estimate half_mean(const Eigen::MatrixXd& rows, std::size_t ladders, std::size_t from, std::size_t to) {
   std::vector<double> means;
-  for (const auto& [id, sn] : by_ladder) means.push_back(sn.first / sn.second);
-  if (means.size() < 2) return {std::nan(""), std::nan("")};
-  double m = 0.0;
-  for (double v : means) m += v / static_cast<double>(means.size());
-  double s2 = 0.0;
-  for (double v : means) s2 += (v - m) * (v - m);
-  return {m, std::sqrt(s2 / (static_cast<double>(means.size()) * static_cast<double>(means.size() - 1)))};
+  for (std::size_t l = 0; l < ladders; ++l) {
+    std::vector<double> e;
+    for (std::size_t m = from; m < to; ++m) e.push_back(rows(static_cast<Eigen::Index>(m * ladders + l), col_energy));
+    if (!e.empty()) means.push_back(mean(e));
+  }
+  return means.size() >= 2 ? mean_estimate(means) : estimate{std::nan(""), std::nan("")};
 }
 
 }  // namespace
@@ -120,20 +110,7 @@ std::vector<blocked_member> starting_members(const population_parameters& p, con
 }
 
 void measure_sweep(chain_run& ch, const population_parameters& p) {
-  const auto& rx = *ch.rx;
-  const std::size_t levels = rx.temperatures().size(), ladders = rx.ladders().size();
-  for (std::size_t k = 0; k < levels; ++k) {
-    const auto rows = rows_at(rx, k, p);
-    append_rows(ch.rows[k], rows);
-    for (std::size_t l = 0; l < ladders; ++l) {
-      ch.row_sweep[k].push_back(static_cast<double>(rx.sweeps()));
-      double& last = ch.last_energy[l * levels + k];
-      const double e = rx.member(l, k).energy();
-      if (ch.measured[k] >= ladders && e != last) ++ch.new_states[k];
-      last = e;
-      ++ch.measured[k];
-    }
-  }
+  for (std::size_t k = 0; k < ch.rows.size(); ++k) append_rows(ch.rows[k], rows_at(*ch.rx, k, p));
 }
 
 exchange_start_diagnostics diagnose_chain(const chain_run& ch, const std::string& start, const population_parameters& p) {
@@ -148,19 +125,27 @@ exchange_start_diagnostics diagnose_chain(const chain_run& ch, const std::string
   d.refused_unjammed = ch.setup->refused_unjammed;
   d.fire_steps = ch.setup->fire_steps;
   for (auto t : rec.traversals) d.traversals += t;
-  const double burn = std::floor(p.exchange_burn_in * static_cast<double>(p.exchange_sweeps));
-  const double mid = burn + 0.5 * (static_cast<double>(p.exchange_sweeps) - burn);
+  // Measured sweeps so far; the halves split the run's measured sweeps as planned (the first
+  // floor(M / 2), M = exchange_sweeps - burn-in), so a stopped run shows what it has of each.
+  const auto ladders = rx.ladders().size();
+  const auto burn = static_cast<std::size_t>(std::floor(p.exchange_burn_in * static_cast<double>(p.exchange_sweeps)));
+  const std::size_t half = (static_cast<std::size_t>(p.exchange_sweeps) - burn) / 2;
   for (std::size_t k = 0; k < rx.temperatures().size(); ++k) {
+    const auto& r = ch.rows[k];
+    const auto measured = static_cast<std::size_t>(r.rows()) / ladders;
     exchange_level_diagnostics lv;
     lv.t_star = rx.temperatures()[k];
     lv.step = ch.setup->step[k] / ch.setup->grains.radius.minCoeff();
     lv.move_acceptance = rec.moves[k].rate();
-    const auto ladders = rx.ladders().size();
-    const double changes_possible = static_cast<double>(ch.measured[k]) - static_cast<double>(ladders);
-    lv.new_state_fraction = changes_possible > 0.0 ? static_cast<double>(ch.new_states[k]) / changes_possible : 0.0;
+    // A new state: the level's energy in a ladder differs from the sweep before.
+    std::size_t changed = 0;
+    for (Eigen::Index i = static_cast<Eigen::Index>(ladders); i < r.rows(); ++i)
+      changed += r(i, col_energy) != r(i - static_cast<Eigen::Index>(ladders), col_energy) ? 1 : 0;
+    const auto possible = static_cast<std::size_t>(r.rows()) - std::min<std::size_t>(ladders, static_cast<std::size_t>(r.rows()));
+    lv.new_state_fraction = possible > 0 ? static_cast<double>(changed) / static_cast<double>(possible) : 0.0;
     if (k < rec.swaps.size()) lv.swap_acceptance = rec.swaps[k].rate();
-    lv.first_half = half_mean(ch, k, burn, std::floor(mid));
-    lv.second_half = half_mean(ch, k, std::floor(mid), 1e300);
+    lv.first_half = half_mean(r, ladders, 0, std::min(half, measured));
+    lv.second_half = half_mean(r, ladders, std::min(half, measured), measured);
     const double err = std::hypot(lv.first_half.error, lv.second_half.error);
     if (err > 0.0) lv.stationarity_z = (lv.second_half.value - lv.first_half.value) / err;
     d.levels.push_back(lv);

@@ -39,7 +39,6 @@ struct chain_setup {
   std::vector<double> step;  // per level, per coordinate, a length (adapted during the burn-in)
   // Refused: x0 overlapping beyond the cap, FIRE not converged, or a stress-free end.
   mutable std::atomic<std::uint64_t> trials{0}, refused_overlap{0}, refused_fire{0}, refused_unjammed{0}, fire_steps{0};
-  [[nodiscard]] std::uint64_t refused() const { return refused_overlap + refused_fire + refused_unjammed; }
 };
 
 inline bool separable(const chain_setup& c, const lees_edwards_box& box, const Eigen::Matrix3Xd& x) {
@@ -120,10 +119,9 @@ using exchanger = replica_exchange<blocked_member>;
 struct chain_run {
   std::unique_ptr<chain_setup> setup;
   std::optional<exchanger> rx;
-  std::vector<Eigen::MatrixXd> rows;                 // per level
-  std::vector<std::vector<double>> row_sweep;        // per level: the sweep of each row
-  std::vector<double> last_energy;                   // [ladder * levels + level] at the last measured sweep
-  std::vector<std::uint64_t> new_states, measured;   // per level
+  // Per level, one row per ladder for every sweep after the burn-in, in sweep order: row i is
+  // ladder i % L of the (i / L)-th measured sweep (L ladders).
+  std::vector<Eigen::MatrixXd> rows;
   Eigen::MatrixXd initial;                           // the ladders' starting blocked states
 };
 

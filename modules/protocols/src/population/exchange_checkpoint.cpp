@@ -43,14 +43,10 @@ void save_chain(const chain_run& ch, archive& a) {
                                    static_cast<std::int64_t>(ch.setup->refused_fire.load()),
                                    static_cast<std::int64_t>(ch.setup->refused_unjammed.load()),
                                    static_cast<std::int64_t>(ch.setup->fire_steps.load())});
-  a.put_integers("exchange.new_states", std::vector<std::int64_t>(ch.new_states.begin(), ch.new_states.end()));
-  a.put_integers("exchange.measured", std::vector<std::int64_t>(ch.measured.begin(), ch.measured.end()));
-  a.put("exchange.last_energy", row_of(ch.last_energy));
   a.put("exchange.step", row_of(ch.setup->step));
   a.put("exchange.initial", ch.initial);
   for (std::size_t k = 0; k < levels; ++k) {
     a.put(fmt::format("exchange.rows.{}", k), ch.rows[k]);
-    a.put(fmt::format("exchange.row_sweep.{}", k), row_of(ch.row_sweep[k]));
   }
 }
 
@@ -96,13 +92,9 @@ chain_run restore_chain(const archive& a, const population_parameters& p, const 
   ch.setup->refused_unjammed = static_cast<std::uint64_t>(work[4]);
   ch.setup->fire_steps = static_cast<std::uint64_t>(work[5]);
   ch.rx.emplace(temps, std::move(l), chain_seed(p, start_index), std::move(rec));
-  for (auto v : a.get_integers("exchange.new_states")) ch.new_states.push_back(static_cast<std::uint64_t>(v));
-  for (auto v : a.get_integers("exchange.measured")) ch.measured.push_back(static_cast<std::uint64_t>(v));
-  ch.last_energy = vector_of(a.matrix("exchange.last_energy", 1, static_cast<Eigen::Index>(ladders * levels)));
   ch.initial = a.matrix("exchange.initial", static_cast<Eigen::Index>(ladders), population_columns);
   for (std::size_t k = 0; k < levels; ++k) {
     ch.rows.push_back(a.matrix(fmt::format("exchange.rows.{}", k), -1, population_columns));
-    ch.row_sweep.push_back(vector_of(a.matrix(fmt::format("exchange.row_sweep.{}", k), 1, -1)));
   }
   return ch;
 }

@@ -46,11 +46,7 @@ class pair_force_field {
   void restore(neighbor_list list, std::vector<history> h) {
     list_ = std::move(list);
     history_ = std::move(h);
-    touched_build_ = static_cast<std::uint64_t>(-1);  // another list: the touched ranges are recomputed
-  }
-  neighbor_list& mutable_list() {
-    touched_build_ = static_cast<std::uint64_t>(-1);
-    return list_;
+    layout_ = {};  // another list: its blocks are laid out again
   }
 
   // Threads that run the loop's blocks (1: the calling thread only). The numbers do not depend
@@ -85,16 +81,8 @@ class pair_force_field {
       t_buf_.resize((blocks - 1) * 3 * nu);
       z_buf_.resize((blocks - 1) * nu);
     }
-    // Row boundaries: block b starts at the first row whose pairs begin at or after b / blocks
-    // of all pairs.
-    const auto& start = list_.row_start();
-    std::vector<Eigen::Index> first(blocks + 1, n);
-    first[0] = 0;
-    for (std::size_t b = 1; b < blocks; ++b) {
-      const auto target = static_cast<std::int32_t>(b * list_.pair_count() / blocks);
-      first[b] = std::lower_bound(start.begin(), start.begin() + n, target) - start.begin();
-    }
-    if (blocks > 1) touched_ranges(first, blocks);
+    const auto& lay = layout(n, blocks);
+    const auto& first = lay.first;
     std::vector<block_totals> part(blocks);
     parallel_for(blocks, std::min<unsigned>(threads_, static_cast<unsigned>(blocks)), [&](std::size_t b) {
       double* f = s.f.data();
@@ -103,7 +91,7 @@ class pair_force_field {
       if (b > 0) {
         // Only the grains this block's pairs can touch need a zeroed slot (rows [first_b,
         // first_b+1) and their neighbours): a spatially ordered packing keeps that near n / blocks.
-        const auto [lo, hi] = touched_[b];
+        const auto [lo, hi] = lay.touched[b];
         f = f_buf_.data() + (b - 1) * 3 * nu;
         torque = t_buf_.data() + (b - 1) * 3 * nu;
         z = z_buf_.data() + (b - 1) * nu;
@@ -360,13 +348,27 @@ class pair_force_field {
     b.count = 0;
   }
 
-  // Per block b > 0, the grains [lo, hi) its pairs can touch: its rows and their largest
-  // neighbour. Recomputed when the list or the block boundaries change (not every step).
-  void touched_ranges(const std::vector<Eigen::Index>& first, std::size_t blocks) {
-    if (touched_build_ == list_.build_count() && touched_first_ == first) return;
-    touched_.assign(blocks, {0, 0});
+  // The blocks of the loop, a function of the list alone, laid out once per list (a rebuild or
+  // restore()): block b's rows start at the first row whose pairs begin at or after b / blocks
+  // of all pairs; touched[b] (b > 0) holds the grains [lo, hi) its pairs can write, its rows and
+  // their neighbours.
+  struct block_layout {
+    std::uint64_t build = static_cast<std::uint64_t>(-1);
+    std::vector<Eigen::Index> first;
+    std::vector<std::pair<std::size_t, std::size_t>> touched;
+  };
+  const block_layout& layout(Eigen::Index n, std::size_t blocks) {
+    if (layout_.build == list_.build_count() && layout_.first.size() == blocks + 1) return layout_;
     const auto& start = list_.row_start();
     const auto& nbr = list_.neighbors();
+    auto& first = layout_.first;
+    first.assign(blocks + 1, n);
+    first[0] = 0;
+    for (std::size_t b = 1; b < blocks; ++b) {
+      const auto target = static_cast<std::int32_t>(b * list_.pair_count() / blocks);
+      first[b] = std::lower_bound(start.begin(), start.begin() + n, target) - start.begin();
+    }
+    layout_.touched.assign(blocks, {0, 0});
     for (std::size_t b = 1; b < blocks; ++b) {
       std::size_t lo = static_cast<std::size_t>(first[b]), hi = static_cast<std::size_t>(first[b + 1]);
       for (auto k = start[static_cast<std::size_t>(first[b])]; k < start[static_cast<std::size_t>(first[b + 1])]; ++k) {
@@ -374,10 +376,10 @@ class pair_force_field {
         lo = std::min(lo, j);
         hi = std::max(hi, j + 1);
       }
-      touched_[b] = {lo, hi};
+      layout_.touched[b] = {lo, hi};
     }
-    touched_build_ = list_.build_count();
-    touched_first_ = first;
+    layout_.build = list_.build_count();
+    return layout_;
   }
 
   // state += buffer 1 + buffer 2 + ..., grain by grain in block order (a buffer adds only where
@@ -390,7 +392,7 @@ class pair_force_field {
       double* f = s.f.data();
       double* torque = s.torque.data();
       for (std::size_t b = 1; b < blocks; ++b) {
-        const std::size_t from = std::max(begin, touched_[b].first), to = std::min(end, touched_[b].second);
+        const std::size_t from = std::max(begin, layout_.touched[b].first), to = std::min(end, layout_.touched[b].second);
         if (from >= to) continue;
         const double* fb = f_buf_.data() + (b - 1) * 3 * nu;
         const double* tb = t_buf_.data() + (b - 1) * 3 * nu;
@@ -466,9 +468,7 @@ class pair_force_field {
   bool wide_ = avx2_available();
   std::vector<double> f_buf_, t_buf_;  // blocks 1.. of the loop: forces and torques, 3n each
   std::vector<int> z_buf_;
-  std::vector<std::pair<std::size_t, std::size_t>> touched_;  // per block: grains [lo, hi) it touches
-  std::uint64_t touched_build_ = static_cast<std::uint64_t>(-1);
-  std::vector<Eigen::Index> touched_first_;
+  block_layout layout_;
   phase_seconds phases_;
 };
 
