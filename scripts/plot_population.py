@@ -40,7 +40,7 @@ def main(path):
     for row, s in enumerate(starts):
         g = res[s]
         ax = axes[row][0]
-        if "trace" in g:
+        if "trace" in g and g["trace"].shape[0] > 0:
             tr = g["trace"][()]
             names = str(attr(g["trace"], "branches", "")).split(",")
             for b in np.unique(tr[:, 0]):
@@ -48,14 +48,26 @@ def main(path):
                 label = "trunk" if b < 0 else (names[int(b)] if int(b) < len(names) else f"branch {int(b)}")
                 line, = ax.plot(tr[m, 2], tr[m, 3], lw=1.5 if b < 0 else 1.0, label=label, color="k" if b < 0 else None)
                 ax.fill_between(tr[m, 2], tr[m, 3] - tr[m, 4], tr[m, 3] + tr[m, 4], color=line.get_color(), alpha=0.15)
-        ax.axhline(e_shear, color="r", ls="--", lw=1, label="<E> during shear")
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.invert_xaxis()
-        ax.set_xlabel("T_aux")
-        ax.set_ylabel("E (population mean +- sd)")
-        ax.set_title(f"{s} start: population along the schedule" if "trace" in g
-                     else f"{s} start: replica exchange (no schedule: see the right panel)")
+            ax.axhline(e_shear, color="r", ls="--", lw=1, label="<E> during shear")
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.invert_xaxis()
+            ax.set_xlabel("T_aux")
+            ax.set_ylabel("E (population mean +- sd)")
+            ax.set_title(f"{s} start: population along the schedule")
+        else:
+            # Replica exchange: no schedule; the two starts' curves side by side (the ergodicity test).
+            for other in starts:
+                cv = sorted((attr(res[other][n], "T_star"), attr(res[other][n], "E"), attr(res[other][n], "E_error"))
+                            for n in res[other] if n.startswith("curve"))
+                if cv:
+                    t, e, err = zip(*cv)
+                    ax.errorbar(t, e, yerr=np.nan_to_num(np.array(err, dtype=float)), fmt="o-", label=f"{other} start")
+            ax.axhline(e_shear, color="r", ls="--", lw=1, label="<E> during shear")
+            ax.set_xscale("log")
+            ax.set_xlabel("T*")
+            ax.set_ylabel("<E> of the blocked states")
+            ax.set_title("replica exchange: both starts (equal in equilibrium)")
         ax.legend(fontsize=6, ncol=2)
         ax = axes[row][1]
         pts = [(attr(g[n], "T_star"), attr(g[n], "E"), attr(g[n], "E_error"), n) for n in g if n.startswith(("curve", "path"))]
