@@ -4,6 +4,9 @@ edwards_test(test_fdt_calibration test_fdt_calibration.cpp LIBS edwards::observa
              LABEL integration TIMEOUT 300)
 # run_fdt on a small sheared packing, few origins: the file layout and the refusals (~seconds).
 edwards_test(test_run_fdt test_run_fdt.cpp LIBS edwards::protocols edwards::io edwards::analysis LABEL integration)
+# pool_fdt on two small runs: one input is its run, two pool by trajectory, refusals (~seconds).
+edwards_test(test_fdt_pool test_fdt_pool.cpp LIBS edwards::protocols edwards::io edwards::analysis nlohmann_json::nlohmann_json
+             LABEL integration)
 # The error bars against the scatter over 8 independent trajectories of a 200-grain packing
 # (~0.45 M steps, ~14 s of cpu, ~21 s wall on a loaded machine); the validation build runs 16
 # trajectories at the reproduction's rate (~8 M steps).

@@ -68,7 +68,7 @@ TEST_CASE("fdt: the scatter of T_dyn over independent trajectories matches the j
   const auto& f = sum.per_force.front();
   REQUIRE(f.trajectories.size() == chosen.trajectories);
   for (std::size_t c = 0; c < f.fdt.components.size(); ++c) {
-    const auto s = scatter_of(f, c);
+    const auto s = scatter_of(f.trajectories, c);
     const double ratio = s.scatter / s.rms_error;
     MESSAGE(f.fdt.components[c].name << ": mean T_dyn " << s.mean << ", scatter " << s.scatter << ", rms jackknife error "
                                      << s.rms_error << ", ratio " << ratio << "; pooled " << f.fdt.components[c].temperature.value

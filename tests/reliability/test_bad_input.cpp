@@ -110,6 +110,10 @@ TEST_CASE("bad invocations exit 2 with a message naming the field") {
       {{"shear", "-i", junk}, {"junk.h5", neither, "binary"}},
       {{"fdt", "-i", junk}, {"junk.h5", neither}},
       {{"shear", "-i", lammps_outside}, {"outside.data", "Atoms: line 12", "outside the box"}},
+      // pool: an interrupted fdt run, another subcommand's output, a missing file.
+      {{"pool", dir.file("f.h5"), "-o", dir.file("p.h5"), "--no-figures"}, {"f.h5", "interrupted"}},
+      {{"pool", dir.file("s.h5"), "-o", dir.file("p.h5"), "--no-figures"}, {"s.h5", "not an fdt output"}},
+      {{"pool", dir.file("missing.h5")}, {"missing.h5"}},
       // Restarts: missing file, another protocol, other parameters.
       {{"shear", "--restart", dir.file("none.ckpt.h5")}, {"--restart", "none.ckpt.h5"}},
       {{"shear", "--restart", dir.file("f.ckpt.h5"), "-o", dir.file("x.h5")}, {"protocol = 'fdt'"}},

@@ -323,6 +323,7 @@ void record_run(io::run_metadata& meta, const fdt_parameters& p, const fdt_plan&
   meta.set("control_variate", static_cast<std::int64_t>(p.control_variate));
   meta.set("trajectories", static_cast<std::int64_t>(p.trajectories)).set("trajectory_kick", p.trajectory_kick);
   meta.set("fixed_window_fraction", p.analysis.window.min_fraction);
+  meta.set("fit_t_min", p.analysis.window.t_min.value_or(0.0));  // 0: the rule of fdt_analyzer.hpp
   for (std::size_t j = 0; j < p.forces.size(); ++j) meta.set(fmt::format("force_{}", j), p.forces[j]);
 }
 

@@ -11,15 +11,42 @@
 #include "edwards/core/units.hpp"
 #include "edwards/protocols/fdt.hpp"
 #include "edwards/protocols/series_tools.hpp"
+#include "fdt_analysis.hpp"
 #include "fdt_trajectory.hpp"
 
 namespace edwards {
 
 namespace fdt_detail {
 
-namespace {
-
 std::string trajectory_prefix(std::size_t k) { return k == 0 ? std::string() : fmt::format("t{}_", k); }
+
+// Twins: chi = chi_perturbed - beta(t) chi_unperturbed. beta = 1 is the plain twin
+// difference; with control_variate, beta(t) = cov(chi_p, chi_u) / var(chi_u) over the
+// realisations, clipped to [0, 1], the variance-minimising weight of a control variate whose
+// mean is zero (the unforced grains' <eps x> has mean zero). While the twins are correlated
+// beta ~ 1; once chaos has decorrelated them beta -> 0 and chi tends to the direct estimator,
+// whose noise sqrt(B / N_s) / f is sqrt(2) below the twin difference's. beta is taken from all
+// realisations of `data` (not re-estimated per jackknife deletion): a bias O(1 / R), far below
+// the errors.
+void subtract_twin(fdt_data& data, const std::vector<Eigen::MatrixXd>& unperturbed, bool control_variate) {
+  const auto cols = static_cast<Eigen::Index>(data.lag.size());
+  for (std::size_t s = 0; s < data.components.size(); ++s) {
+    auto& chi_p = data.components[s].response;
+    const auto& chi_u = unperturbed.at(s);
+    for (Eigen::Index k = 0; k < cols; ++k) {
+      double beta = 1.0;
+      if (control_variate && chi_p.rows() >= 2) {
+        const Eigen::ArrayXd a = chi_p.col(k).array() - chi_p.col(k).mean();
+        const Eigen::ArrayXd b = chi_u.col(k).array() - chi_u.col(k).mean();
+        const double var = (b * b).sum();
+        beta = var > 0.0 ? std::clamp((a * b).sum() / var, 0.0, 1.0) : 1.0;
+      }
+      chi_p.col(k) -= beta * chi_u.col(k);
+    }
+  }
+}
+
+namespace {
 
 // The analysis input of force j from the trajectories listed, every origin of theirs that is
 // complete; realisations grouped by their position in `which`. Twins take B from the
@@ -63,29 +90,7 @@ fdt_data force_data(const std::vector<fdt_measurements>& m, const std::vector<st
       data.group.push_back(g);
     }
   }
-  // Twins: chi = chi_perturbed - beta(t) chi_unperturbed. beta = 1 is the plain twin
-  // difference; with control_variate, beta(t) = cov(chi_p, chi_u) / var(chi_u) over the
-  // realisations, clipped to [0, 1], the variance-minimising weight of a control variate whose
-  // mean is zero (the unforced grains' <eps x> has mean zero). While the twins are correlated
-  // beta ~ 1; once chaos has decorrelated them beta -> 0 and chi tends to the direct estimator,
-  // whose noise sqrt(B / N_s) / f is sqrt(2) below the twin difference's. beta is taken from all
-  // realisations pooled (not re-estimated per jackknife deletion): a bias O(1 / R), far below
-  // the errors.
-  if (p.twin)
-    for (std::size_t s = 0; s < species.size(); ++s) {
-      auto& chi_p = data.components[s].response;
-      const auto& chi_u = unperturbed[s];
-      for (Eigen::Index k = 0; k < cols; ++k) {
-        double beta = 1.0;
-        if (p.control_variate && rows >= 2) {
-          const Eigen::ArrayXd a = chi_p.col(k).array() - chi_p.col(k).mean();
-          const Eigen::ArrayXd b = chi_u.col(k).array() - chi_u.col(k).mean();
-          const double var = (b * b).sum();
-          beta = var > 0.0 ? std::clamp((a * b).sum() / var, 0.0, 1.0) : 1.0;
-        }
-        chi_p.col(k) -= beta * chi_u.col(k);
-      }
-    }
+  if (p.twin) subtract_twin(data, unperturbed, p.control_variate);
   return data;
 }
 
@@ -146,100 +151,87 @@ void write_raw_series(const std::vector<fdt_measurements>& m, io::trajectory_wri
   }
 }
 
-void analyse_and_write(const std::vector<fdt_measurements>& m, const fdt_parameters& p, io::trajectory_writer& w,
-                       fdt_summary& sum) {
+namespace {
+
+// One table of analyses alone (trajectories or runs): T_eff (fixed window), its error and T_auto
+// per species, one row each.
+series alone_table(const std::string& name, const std::string& what, const fdt_force_result& fr,
+                   const std::vector<fdt_result>& alone) {
+  series ts;
+  ts.name = name;
+  ts.description = "each " + what + " analysed alone: T_eff (fixed window) and its jackknife error over that " + what +
+                   "'s origins; step = " + what + " index";
+  for (const auto& comp : fr.fdt.components)
+    for (const auto* col : {"T_eff/", "T_eff_error/", "T_auto/"}) ts.columns.push_back(col + comp.name);
+  for (std::size_t t = 0; t < alone.size(); ++t) {
+    Eigen::RowVectorXd v(static_cast<Eigen::Index>(ts.columns.size()));
+    Eigen::Index i = 0;
+    for (const auto& comp : alone[t].components) {
+      v(i++) = comp.temperature.value;
+      v(i++) = comp.temperature.error;
+      v(i++) = comp.automatic_temperature.value;
+    }
+    ts.append(static_cast<std::int64_t>(t), static_cast<double>(t), v);
+  }
+  return ts;
+}
+
+}  // namespace
+
+void write_force_result(io::trajectory_writer& w, std::size_t j, const fdt_force_result& fr) {
   const unit_system paper = unit_system::paper();
   const auto to_paper = [&](double v) { return unit_system::convert(v, "temperature", unit_system{}, paper); };
-  std::size_t completed = 0;
-  std::vector<std::size_t> used;
-  for (std::size_t t = 0; t < m.size(); ++t) {
-    completed += m[t].completed;
-    if (m[t].completed > 0) used.push_back(t);
+  const auto group0 = fmt::format("/results/f{}", j);
+  for (auto s : fr.fdt.to_series()) w.write_result_series(renamed(std::move(s), fmt::format("f{}_", j)));
+  for (std::size_t c = 0; c < fr.fdt.components.size(); ++c) {
+    const auto& comp = fr.fdt.components[c];
+    const auto group = group0 + "/" + comp.name;
+    w.set_attribute(group, "force", fr.force);
+    w.set_attribute(group, "T_dyn", comp.temperature.value);
+    w.set_attribute(group, "T_dyn_error", comp.temperature.error);
+    w.set_attribute(group, "T_dyn_error_origins", comp.error_by_realisation);
+    w.set_attribute(group, "T_dyn_error_trajectories", comp.error_by_group);
+    w.set_attribute(group, "T_dyn_paper", to_paper(comp.temperature.value));
+    w.set_attribute(group, "T_dyn_error_paper", to_paper(comp.temperature.error));
+    w.set_attribute(group, "T_dyn_auto", comp.automatic_temperature.value);
+    w.set_attribute(group, "T_dyn_auto_error", comp.automatic_temperature.error);
+    w.set_attribute(group, "T_dyn_auto_t_min", comp.automatic_window.t_min);
+    w.set_attribute(group, "t_min", comp.window.t_min);
+    w.set_attribute(group, "t_max", comp.window.t_max);
+    w.set_attribute(group, "window_consistent", static_cast<std::int64_t>(comp.window_consistent));
+    const auto put_scatter = [&](const std::string& prefix, const std::vector<fdt_result>& alone) {
+      if (alone.empty()) return;
+      const auto sc = scatter_of(alone, c);
+      w.set_attribute(group, prefix + "_count", static_cast<std::int64_t>(sc.count));
+      w.set_attribute(group, prefix + "_scatter", sc.scatter);
+      w.set_attribute(group, prefix + "_error_rms", sc.rms_error);
+    };
+    put_scatter("trajectory", fr.trajectories);
+    put_scatter("run", fr.runs);
   }
-  // The analysis takes complete origins only: an interrupted window has fewer lags than the others.
-  if (completed >= 2) {
-    const fdt_analyzer analyzer(p.analysis);
-    for (std::size_t j = 0; j < p.forces.size(); ++j) {
-      fdt_force_result fr{p.forces[j], analyzer.analyze(force_data(m, used, j, p, sum.species)), {}};
-      const auto group0 = fmt::format("/results/f{}", j);
-      for (auto s : fr.fdt.to_series()) w.write_result_series(renamed(std::move(s), fmt::format("f{}_", j)));
-      if (m.size() >= 2)
-        for (const auto t : used)
-          if (m[t].completed >= 2) fr.trajectories.push_back(analyzer.analyze(force_data(m, {t}, j, p, sum.species)));
-      for (std::size_t c = 0; c < fr.fdt.components.size(); ++c) {
-        const auto& comp = fr.fdt.components[c];
-        const auto group = group0 + "/" + comp.name;
-        w.set_attribute(group, "force", fr.force);
-        w.set_attribute(group, "T_dyn", comp.temperature.value);
-        w.set_attribute(group, "T_dyn_error", comp.temperature.error);
-        w.set_attribute(group, "T_dyn_error_origins", comp.error_by_realisation);
-        w.set_attribute(group, "T_dyn_error_trajectories", comp.error_by_group);
-        w.set_attribute(group, "T_dyn_paper", to_paper(comp.temperature.value));
-        w.set_attribute(group, "T_dyn_error_paper", to_paper(comp.temperature.error));
-        w.set_attribute(group, "T_dyn_auto", comp.automatic_temperature.value);
-        w.set_attribute(group, "T_dyn_auto_error", comp.automatic_temperature.error);
-        w.set_attribute(group, "T_dyn_auto_t_min", comp.automatic_window.t_min);
-        w.set_attribute(group, "t_min", comp.window.t_min);
-        w.set_attribute(group, "t_max", comp.window.t_max);
-        w.set_attribute(group, "window_consistent", static_cast<std::int64_t>(comp.window_consistent));
-        if (!fr.trajectories.empty()) {
-          const auto sc = scatter_of(fr, c);
-          w.set_attribute(group, "trajectory_count", static_cast<std::int64_t>(sc.count));
-          w.set_attribute(group, "trajectory_scatter", sc.scatter);
-          w.set_attribute(group, "trajectory_error_rms", sc.rms_error);
-        }
-      }
-      w.set_attribute(group0, "force", fr.force);
-      w.set_attribute(group0, "force_paper", unit_system::convert(fr.force, "force", unit_system{}, paper));
-      w.set_attribute(group0, "realisations", static_cast<std::int64_t>(fr.fdt.realisations));
-      w.set_attribute(group0, "trajectories", static_cast<std::int64_t>(fr.fdt.groups));
-      w.set_attribute(group0, "error_over_trajectories", static_cast<std::int64_t>(fr.fdt.error_over_groups));
-      if (fr.fdt.components.size() >= 2) {
-        const auto& a = fr.fdt.components[0];
-        const auto& b = fr.fdt.components[1];
-        const auto r = fr.fdt.temperature_ratio(a.name, b.name);
-        w.set_attribute(group0, "species_ratio", r.value);
-        w.set_attribute(group0, "species_ratio_error", r.error);
-        const auto ra = jackknife_ratio(a.automatic_temperature, b.automatic_temperature);
-        w.set_attribute(group0, "species_ratio_auto", ra.value);
-        w.set_attribute(group0, "species_ratio_auto_error", ra.error);
-      }
-      if (!fr.trajectories.empty()) {
-        series ts;
-        ts.name = fmt::format("f{}_fdt_trajectories", j);
-        ts.description = "each trajectory analysed alone: T_eff (fixed window) and its jackknife error over that "
-                         "trajectory's origins; step = trajectory index";
-        for (const auto& comp : fr.fdt.components)
-          for (const auto* col : {"T_eff/", "T_eff_error/", "T_auto/"}) ts.columns.push_back(col + comp.name);
-        for (std::size_t t = 0; t < fr.trajectories.size(); ++t) {
-          Eigen::RowVectorXd v(static_cast<Eigen::Index>(ts.columns.size()));
-          Eigen::Index i = 0;
-          for (const auto& comp : fr.trajectories[t].components) {
-            v(i++) = comp.temperature.value;
-            v(i++) = comp.temperature.error;
-            v(i++) = comp.automatic_temperature.value;
-          }
-          ts.append(static_cast<std::int64_t>(t), static_cast<double>(t), v);
-        }
-        w.write_result_series(ts);
-      }
-      sum.per_force.push_back(std::move(fr));
-    }
+  w.set_attribute(group0, "force", fr.force);
+  w.set_attribute(group0, "force_paper", unit_system::convert(fr.force, "force", unit_system{}, paper));
+  w.set_attribute(group0, "realisations", static_cast<std::int64_t>(fr.fdt.realisations));
+  w.set_attribute(group0, "trajectories", static_cast<std::int64_t>(fr.fdt.groups));
+  w.set_attribute(group0, "error_over_trajectories", static_cast<std::int64_t>(fr.fdt.error_over_groups));
+  if (fr.fdt.components.size() >= 2) {
+    const auto& a = fr.fdt.components[0];
+    const auto& b = fr.fdt.components[1];
+    const auto r = fr.fdt.temperature_ratio(a.name, b.name);
+    w.set_attribute(group0, "species_ratio", r.value);
+    w.set_attribute(group0, "species_ratio_error", r.error);
+    const auto ra = jackknife_ratio(a.automatic_temperature, b.automatic_temperature);
+    w.set_attribute(group0, "species_ratio_auto", ra.value);
+    w.set_attribute(group0, "species_ratio_auto_error", ra.error);
   }
-  const auto n_species = static_cast<Eigen::Index>(sum.species.size());
-  for (Eigen::Index s = 0; s < n_species; ++s) {
-    const auto tx = pooled_mean(m, "kinetic_temperature_x", "", s);
-    sum.kinetic_temperature_x.push_back(tx.mean);
-    sum.kinetic_temperature_x_error.push_back(tx.error);
-    sum.kinetic_temperature_3d.push_back(pooled_mean(m, "kinetic_temperature_3d", "", s).mean);
-  }
-  const auto en = pooled_mean(m, "energy", "E");
-  sum.energy_mean = en.mean;
-  sum.energy_sd = en.sd;
-  sum.energy_error = en.error;
-  const auto pr = pooled_mean(m, "pressure_tensor", "pressure");
-  sum.pressure = pr.mean;
-  sum.pressure_error = pr.error;
+  if (!fr.trajectories.empty())
+    w.write_result_series(alone_table(fmt::format("f{}_fdt_trajectories", j), "trajectory", fr, fr.trajectories));
+  if (!fr.runs.empty()) w.write_result_series(alone_table(fmt::format("f{}_fdt_runs", j), "run", fr, fr.runs));
+}
+
+void write_background(io::trajectory_writer& w, const fdt_summary& sum) {
+  const unit_system paper = unit_system::paper();
+  const auto to_paper = [&](double v) { return unit_system::convert(v, "temperature", unit_system{}, paper); };
   for (std::size_t a = 0; a + 1 < sum.per_force.size(); ++a)
     for (const auto& comp : sum.per_force[a].fdt.components) {
       const auto cmp = compare_temperatures(comp, sum.per_force[a + 1].fdt.component(comp.name));
@@ -261,17 +253,54 @@ void analyse_and_write(const std::vector<fdt_measurements>& m, const fdt_paramet
   w.set_attribute("/results", "pressure", sum.pressure);
   w.set_attribute("/results", "pressure_error", sum.pressure_error);
   w.set_attribute("/results", "interrupted", static_cast<std::int64_t>(sum.interrupted));
-  w.set_attribute("/results", "completed_origins", static_cast<std::int64_t>(completed));
-  w.set_attribute("/results", "trajectories", static_cast<std::int64_t>(m.size()));
+  w.set_attribute("/results", "trajectories", static_cast<std::int64_t>(sum.trajectories));
   w.set_attribute("/results", "units", std::string("reduced: G = 1, rho = 1, R_u = R1 = 0.105 mm; *_paper: R_u = R1 + R2 = 0.18 mm"));
+}
+
+void analyse_and_write(const std::vector<fdt_measurements>& m, const fdt_parameters& p, io::trajectory_writer& w,
+                       fdt_summary& sum) {
+  std::size_t completed = 0;
+  std::vector<std::size_t> used;
+  for (std::size_t t = 0; t < m.size(); ++t) {
+    completed += m[t].completed;
+    if (m[t].completed > 0) used.push_back(t);
+  }
+  // The analysis takes complete origins only: an interrupted window has fewer lags than the others.
+  if (completed >= 2) {
+    const fdt_analyzer analyzer(p.analysis);
+    for (std::size_t j = 0; j < p.forces.size(); ++j) {
+      fdt_force_result fr{p.forces[j], analyzer.analyze(force_data(m, used, j, p, sum.species)), {}, {}};
+      if (m.size() >= 2)
+        for (const auto t : used)
+          if (m[t].completed >= 2) fr.trajectories.push_back(analyzer.analyze(force_data(m, {t}, j, p, sum.species)));
+      write_force_result(w, j, fr);
+      sum.per_force.push_back(std::move(fr));
+    }
+  }
+  const auto n_species = static_cast<Eigen::Index>(sum.species.size());
+  for (Eigen::Index s = 0; s < n_species; ++s) {
+    const auto tx = pooled_mean(m, "kinetic_temperature_x", "", s);
+    sum.kinetic_temperature_x.push_back(tx.mean);
+    sum.kinetic_temperature_x_error.push_back(tx.error);
+    sum.kinetic_temperature_3d.push_back(pooled_mean(m, "kinetic_temperature_3d", "", s).mean);
+  }
+  const auto en = pooled_mean(m, "energy", "E");
+  sum.energy_mean = en.mean;
+  sum.energy_sd = en.sd;
+  sum.energy_error = en.error;
+  const auto pr = pooled_mean(m, "pressure_tensor", "pressure");
+  sum.pressure = pr.mean;
+  sum.pressure_error = pr.error;
+  write_background(w, sum);
+  w.set_attribute("/results", "completed_origins", static_cast<std::int64_t>(completed));
 }
 
 }  // namespace fdt_detail
 
-trajectory_scatter scatter_of(const fdt_force_result& f, std::size_t component) {
+trajectory_scatter scatter_of(const std::vector<fdt_result>& alone, std::size_t component) {
   trajectory_scatter s;
   std::vector<double> v, e;
-  for (const auto& t : f.trajectories) {
+  for (const auto& t : alone) {
     v.push_back(t.components.at(component).temperature.value);
     e.push_back(t.components.at(component).temperature.error);
   }
@@ -293,8 +322,9 @@ std::string format_summary(const fdt_summary& s) {
   const unit_system paper = unit_system::paper();
   const auto tp = [&](double v) { return unit_system::convert(v, "temperature", unit_system{}, paper); };
   const auto fp = [&](double v) { return unit_system::convert(v, "force", unit_system{}, paper); };
-  std::string t = fmt::format("fdt: {} steps (dt = {:.4g}), {} trajectories, in {:.1f} s{}\n", s.steps_total, s.dt,
-                              s.trajectories, s.seconds, s.interrupted ? " (interrupted)" : "");
+  std::string t = s.runs > 0 ? fmt::format("pool: {} fdt runs, {} trajectories (dt = {:.4g})\n", s.runs, s.trajectories, s.dt)
+                             : fmt::format("fdt: {} steps (dt = {:.4g}), {} trajectories, in {:.1f} s{}\n", s.steps_total,
+                                           s.dt, s.trajectories, s.seconds, s.interrupted ? " (interrupted)" : "");
   t += fmt::format("  <E> during shear {:.4e} (sd {:.2e}; paper units {:.4e}), pressure {:.4e} G\n", s.energy_mean,
                    s.energy_sd, unit_system::convert(s.energy_mean, "energy", unit_system{}, paper), s.pressure);
   t += "  reduced units R_u = R1 (0.105 mm) | paper units R_u = R1 + R2 (0.18 mm); T_dyn over the fixed late window,\n"
@@ -323,12 +353,16 @@ std::string format_summary(const fdt_summary& s) {
                        pf.force, fp(pf.force), a.name, b.name, r.value, r.error, ra.value, ra.error,
                        pf.fdt.error_over_groups ? fmt::format("{} trajectories", pf.fdt.groups)
                                                 : fmt::format("{} origins", pf.fdt.realisations));
-      for (std::size_t c = 0; c < pf.fdt.components.size() && !pf.trajectories.empty(); ++c) {
-        const auto sc = scatter_of(pf, c);
-        t += fmt::format("    {}: {} trajectories alone: scatter of T_dyn {:.3e}, rms jackknife error {:.3e} (ratio {:.2f})\n",
-                         pf.fdt.components[c].name, sc.count, sc.scatter, sc.rms_error,
-                         sc.rms_error > 0 ? sc.scatter / sc.rms_error : 0.0);
-      }
+      const auto scatter_lines = [&](const std::vector<fdt_result>& alone, const char* what) {
+        for (std::size_t c = 0; c < pf.fdt.components.size() && !alone.empty(); ++c) {
+          const auto sc = scatter_of(alone, c);
+          t += fmt::format("    {}: {} {} alone: scatter of T_dyn {:.3e}, rms jackknife error {:.3e} (ratio {:.2f})\n",
+                           pf.fdt.components[c].name, sc.count, what, sc.scatter, sc.rms_error,
+                           sc.rms_error > 0 ? sc.scatter / sc.rms_error : 0.0);
+        }
+      };
+      scatter_lines(pf.trajectories, "trajectories");
+      scatter_lines(pf.runs, "runs");
     }
   for (std::size_t a = 0; a + 1 < s.per_force.size(); ++a)
     for (std::size_t c = 0; c < s.per_force[a].fdt.components.size(); ++c) {

@@ -28,12 +28,15 @@ void write_force(summary_writer& w, const std::string& at, const fdt_force_resul
     w.number(sp + "/t_dyn_auto_window/t_min", comp.automatic_window.t_min);
     w.number(sp + "/t_dyn_auto_window/t_max", comp.automatic_window.t_max);
     w.flag(sp + "/window_consistent", comp.window_consistent);
-    if (!fr.trajectories.empty()) {
-      const auto sc = scatter_of(fr, c);
-      w.integer(sp + "/trajectory_scatter/count", static_cast<std::int64_t>(sc.count));
-      w.number(sp + "/trajectory_scatter/scatter", sc.scatter);
-      w.number(sp + "/trajectory_scatter/rms_error", sc.rms_error);
-    }
+    const auto put_scatter = [&](const std::string& key, const std::vector<fdt_result>& alone) {
+      if (alone.empty()) return;
+      const auto sc = scatter_of(alone, c);
+      w.integer(sp + "/" + key + "/count", static_cast<std::int64_t>(sc.count));
+      w.number(sp + "/" + key + "/scatter", sc.scatter);
+      w.number(sp + "/" + key + "/rms_error", sc.rms_error);
+    };
+    put_scatter("trajectory_scatter", fr.trajectories);
+    put_scatter("run_scatter", fr.runs);
   }
   if (fr.fdt.components.size() >= 2) {
     const auto& a = fr.fdt.components[0];

@@ -83,19 +83,22 @@ struct fdt_force_result {
   double force = 0.0;
   fdt_result fdt;                       // all trajectories pooled
   std::vector<fdt_result> trajectories;  // each trajectory alone (K >= 2, those with >= 2 origins)
+  std::vector<fdt_result> runs;          // pool_fdt only: each input run alone
 };
 
-// The error test of one species at one force: the scatter of the per-trajectory T_dyn against
-// their own (origin) jackknife errors. scatter / rms_error near 1 when the error bars are right.
+// The error test of one species at one force: the scatter of the T_dyn of independent analyses
+// (each trajectory alone, or each run alone) against their own jackknife errors. scatter /
+// rms_error near 1 when the error bars are right.
 struct trajectory_scatter {
   std::size_t count = 0;
   double mean = 0.0, scatter = 0.0, rms_error = 0.0;  // scatter: sample sd of the K estimates
 };
-[[nodiscard]] trajectory_scatter scatter_of(const fdt_force_result& f, std::size_t component);
+[[nodiscard]] trajectory_scatter scatter_of(const std::vector<fdt_result>& alone, std::size_t component);
 
 struct fdt_summary {
   std::vector<std::string> species;
   std::size_t trajectories = 1;
+  std::size_t runs = 0;  // pool_fdt: the runs pooled (0: one run, run_fdt)
   std::vector<fdt_force_result> per_force;
   std::vector<double> kinetic_temperature_x;      // per species, over the unperturbed trajectory
   std::vector<double> kinetic_temperature_x_error;  // batch-means errors (fdt_results.cpp)
@@ -108,6 +111,24 @@ struct fdt_summary {
   double seconds = 0.0;
   bool interrupted = false;
 };
+
+// Independent fdt runs pooled into one analysis (`edwards pool`): every origin of every
+// trajectory of every run, grouped by trajectory (so the headline error is over trajectories of
+// all the runs), through the same twin difference and analyzer as run_fdt, so that one input
+// gives its run's own numbers. Each run alone and each trajectory alone are analysed too: the
+// scatter of the runs' T_dyn against their own errors tests the error bars across independent
+// packings and seeds (fdt_force_result::runs). The runs must share the protocol (contact law,
+// rate, dt to 1e-3, window, lags, forces, twin, control variate, Einstein factor, fit window);
+// an interrupted run is refused. The background means (E, pressure, T_kin) are the runs' means
+// weighted by their trajectories, errors combined as independent. Writes `output` (the /results
+// layout of an fdt output, without frames) and its summary.json.
+struct fdt_pool_parameters {
+  std::vector<std::string> inputs;
+  std::string output = "pooled.h5";
+
+  void validate() const;
+};
+fdt_summary pool_fdt(const fdt_pool_parameters& p, io::run_metadata meta);
 
 // Checkpoints, output publication, signals and numerical health as run_shear (shear.hpp). The
 // checkpoint holds the unperturbed dynamics, the branch under way (if any), every observable

@@ -1,0 +1,274 @@
+// pool_fdt: independent fdt runs (their output files) pooled into one analysis. The rows are
+// read back from the raw per-origin series each run wrote (fdt_results.cpp, write_raw_series)
+// and go through the same twin difference and analyzer as in the run itself, so that pooling
+// one file gives that run's own numbers.
+#include <cmath>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+#include <fmt/core.h>
+#include <fmt/ranges.h>
+#include <spdlog/spdlog.h>
+
+#include "edwards/core/units.hpp"
+#include "edwards/protocols/fdt.hpp"
+#include "edwards/protocols/parameters.hpp"
+#include "edwards/protocols/run_output.hpp"
+#include "edwards/protocols/summary.hpp"
+#include "fdt_analysis.hpp"
+
+namespace edwards {
+
+namespace {
+
+double number_of(const io::parameter_value& v) {
+  if (const auto* d = std::get_if<double>(&v)) return *d;
+  if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
+  throw std::invalid_argument("pool: expected a number, found the text '" + std::get<std::string>(v) + "'");
+}
+
+// What one input run holds: its protocol and, per trajectory, force and origin, B, chi and the
+// unforced twin's chi (rows of species columns).
+struct input_run {
+  std::string path;
+  std::map<std::string, double> protocol;  // the parameters that must agree between runs
+  std::map<std::string, io::parameter_value> recorded;  // the same as the file holds them
+  std::vector<double> forces;
+  std::vector<std::string> species;
+  std::vector<double> lag;
+  bool twin = false, control_variate = false;
+  std::size_t trajectories = 0, origins = 0;
+  std::int64_t seed = 0;
+  std::map<std::string, series> raw;  // the per-origin series by name
+  double energy = 0.0, energy_sd = 0.0, energy_error = 0.0, pressure = 0.0, pressure_error = 0.0;
+  std::vector<double> t_kin_x, t_kin_x_error, t_kin_3d;
+
+  [[nodiscard]] const series& get(const std::string& name) const {
+    const auto it = raw.find(name);
+    if (it == raw.end())
+      throw std::invalid_argument(fmt::format("pool: input '{}' has no series '{}' (not an fdt output, or written by an "
+                                              "older version without per-origin series)",
+                                              path, name));
+    return it->second;
+  }
+};
+
+// The parameters that shape what the rows mean: two runs pool only if these agree (floating
+// ones to 1e-3 relative: dt follows each packing's measured pressure).
+constexpr const char* protocol_keys[] = {"friction", "shear_modulus", "poisson_ratio", "restitution", "eta_n",
+                                         "gamma_n", "gamma_t", "tangential_ratio", "shear_rate", "dt",
+                                         "window_steps", "sample_interval", "lags", "twin", "control_variate",
+                                         "einstein_factor", "fixed_window_fraction"};
+
+input_run read_run(const std::string& path) {
+  input_run r;
+  r.path = path;
+  const auto attr = [&](const char* object, const std::string& name) {
+    try {
+      return io::read_attribute(path, object, name);
+    } catch (const io::io_error&) {
+      throw std::invalid_argument(fmt::format("pool: input '{}' has no attribute {} of {} (not an fdt output?)", path,
+                                              name, object));
+    }
+  };
+  if (number_of(attr("/results", "interrupted")) != 0.0)
+    throw std::invalid_argument(fmt::format("pool: input '{}' is an interrupted run: continue it with `edwards fdt "
+                                            "--restart` first (only complete runs pool)",
+                                            path));
+  for (const auto* key : protocol_keys) {
+    r.recorded[key] = attr("/parameters", key);
+    r.protocol[key] = number_of(r.recorded[key]);
+  }
+  r.twin = r.protocol["twin"] != 0.0;
+  r.control_variate = r.protocol["control_variate"] != 0.0;
+  r.trajectories = static_cast<std::size_t>(number_of(attr("/parameters", "trajectories")));
+  r.origins = static_cast<std::size_t>(number_of(attr("/parameters", "origins")));
+  r.seed = static_cast<std::int64_t>(number_of(attr("/parameters", "seed")));
+  for (std::size_t j = 0;; ++j) {
+    try {
+      r.forces.push_back(number_of(io::read_attribute(path, "/parameters", fmt::format("force_{}", j))));
+    } catch (const io::io_error&) {
+      break;
+    }
+  }
+  if (r.forces.empty()) throw std::invalid_argument(fmt::format("pool: input '{}' records no force", path));
+  r.protocol["fit_t_min"] = [&] {  // files before fit_t_min was recorded: the automatic window (0)
+    try {
+      return number_of(io::read_attribute(path, "/parameters", "fit_t_min"));
+    } catch (const io::io_error&) {
+      return 0.0;
+    }
+  }();
+  for (auto& s : io::read_series(path))
+    if (s.name.find("_origin_") != std::string::npos) r.raw.emplace(s.name, std::move(s));
+  const auto& first = r.get("f0_response_origin_0");
+  r.species = first.columns;
+  r.lag = first.time;
+  r.energy = number_of(attr("/results", "energy_mean"));
+  r.energy_sd = number_of(attr("/results", "energy_sd"));
+  r.energy_error = number_of(attr("/results", "energy_mean_error"));
+  r.pressure = number_of(attr("/results", "pressure"));
+  r.pressure_error = number_of(attr("/results", "pressure_error"));
+  for (const auto& sp : r.species) {
+    const auto g = "/results/kinetic/" + sp;
+    r.t_kin_x.push_back(number_of(attr(g.c_str(), "T_kin_x")));
+    r.t_kin_x_error.push_back(number_of(attr(g.c_str(), "T_kin_x_error")));
+    r.t_kin_3d.push_back(number_of(attr(g.c_str(), "T_kin_3d")));
+  }
+  return r;
+}
+
+bool close(double a, double b) { return std::abs(a - b) <= 1e-3 * std::max(std::abs(a), std::abs(b)); }
+
+void check_compatible(const input_run& a, const input_run& b) {
+  const auto differ = [&](const std::string& field, const std::string& va, const std::string& vb) {
+    throw std::invalid_argument(fmt::format("pool: inputs '{}' and '{}' differ in {} ({} against {}): only runs of one "
+                                            "protocol pool",
+                                            a.path, b.path, field, va, vb));
+  };
+  for (const std::string key : protocol_keys)  // in the list's order: the physics first
+    if (!close(a.protocol.at(key), b.protocol.at(key)))
+      differ(key, fmt::format("{:g}", a.protocol.at(key)), fmt::format("{:g}", b.protocol.at(key)));
+  if (!close(a.protocol.at("fit_t_min"), b.protocol.at("fit_t_min")))
+    differ("fit_t_min", fmt::format("{:g}", a.protocol.at("fit_t_min")), fmt::format("{:g}", b.protocol.at("fit_t_min")));
+  if (a.forces.size() != b.forces.size()) differ("the number of forces", fmt::format("{}", a.forces.size()),
+                                                 fmt::format("{}", b.forces.size()));
+  for (std::size_t j = 0; j < a.forces.size(); ++j)
+    if (!close(a.forces[j], b.forces[j]))
+      differ(fmt::format("force_{}", j), fmt::format("{:g}", a.forces[j]), fmt::format("{:g}", b.forces[j]));
+  if (a.species != b.species)
+    differ("species", fmt::format("{}", fmt::join(a.species, ",")), fmt::format("{}", fmt::join(b.species, ",")));
+  if (a.lag.size() != b.lag.size()) differ("lags", fmt::format("{}", a.lag.size()), fmt::format("{}", b.lag.size()));
+}
+
+// The rows of force j from the trajectories `which` ((run, trajectory) pairs), grouped by their
+// position in `which`, with the twin difference done over exactly those rows (as run_fdt's
+// force_data does over its trajectories).
+fdt_data rows_of(const std::vector<input_run>& runs, const std::vector<std::pair<std::size_t, std::size_t>>& which,
+                 std::size_t j) {
+  const input_run& ref = runs.at(which.front().first);
+  const auto cols = static_cast<Eigen::Index>(ref.lag.size());
+  Eigen::Index rows = 0;
+  for (const auto& [r, t] : which) rows += static_cast<Eigen::Index>(runs[r].origins);
+  fdt_data data;
+  data.lag = ref.lag;
+  for (const auto& sp : ref.species) data.components.push_back({sp, Eigen::MatrixXd(rows, cols), Eigen::MatrixXd(rows, cols)});
+  std::vector<Eigen::MatrixXd> unperturbed(ref.species.size(), Eigen::MatrixXd(rows, cols));
+  Eigen::Index row = 0;
+  for (std::size_t g = 0; g < which.size(); ++g) {
+    const auto& run = runs[which[g].first];
+    const auto pre = fdt_detail::trajectory_prefix(which[g].second);
+    for (std::size_t k = 0; k < run.origins; ++k, ++row) {
+      const auto at = fmt::format("origin_{}", k);
+      const auto& b = run.get(run.twin ? pre + "twin_msd_" + at : pre + fmt::format("f{}_msd_", j) + at);
+      const auto& chi = run.get(pre + fmt::format("f{}_response_", j) + at);
+      const series* chi0 = run.twin ? &run.get(pre + fmt::format("f{}_unperturbed_response_", j) + at) : nullptr;
+      for (std::size_t s = 0; s < ref.species.size(); ++s) {
+        const auto c = static_cast<Eigen::Index>(s);
+        data.components[s].correlation.row(row) = b.values.col(c).head(cols).transpose();
+        data.components[s].response.row(row) = chi.values.col(c).head(cols).transpose();
+        if (chi0) unperturbed[s].row(row) = chi0->values.col(c).head(cols).transpose();
+      }
+      data.group.push_back(g);
+    }
+  }
+  if (ref.twin) fdt_detail::subtract_twin(data, unperturbed, ref.control_variate);
+  return data;
+}
+
+}  // namespace
+
+void fdt_pool_parameters::validate() const {
+  require_range("inputs", static_cast<double>(inputs.size()), !inputs.empty(), "at least one fdt output file");
+  const std::set<std::string> distinct(inputs.begin(), inputs.end());
+  if (distinct.size() != inputs.size())
+    throw std::invalid_argument("pool: an input file is named twice (its trajectories would count twice)");
+  for (const auto& in : inputs)
+    if (in == output) throw std::invalid_argument("pool: the output '" + output + "' is also an input");
+}
+
+fdt_summary pool_fdt(const fdt_pool_parameters& p, io::run_metadata meta) {
+  p.validate();
+  std::vector<input_run> runs;
+  for (const auto& in : p.inputs) {
+    runs.push_back(read_run(in));
+    if (runs.size() > 1) check_compatible(runs.front(), runs.back());
+  }
+  const input_run& ref = runs.front();
+  fdt_options analysis;
+  analysis.einstein_factor = ref.protocol.at("einstein_factor");
+  analysis.window.min_fraction = ref.protocol.at("fixed_window_fraction");
+  if (ref.protocol.at("fit_t_min") > 0.0) analysis.window.t_min = ref.protocol.at("fit_t_min");
+  const fdt_analyzer analyzer(analysis);
+
+  meta.subcommand = "pool";
+  meta.seed = static_cast<std::uint64_t>(ref.seed);
+  for (const auto& [key, v] : ref.recorded) meta.set(key, v);
+  meta.set("fit_t_min", ref.protocol.at("fit_t_min"));
+  for (std::size_t j = 0; j < ref.forces.size(); ++j) meta.set(fmt::format("force_{}", j), ref.forces[j]);
+  std::size_t total = 0;
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    meta.set(fmt::format("input_{}", r), runs[r].path);
+    meta.set(fmt::format("input_{}_seed", r), runs[r].seed);
+    meta.set(fmt::format("input_{}_trajectories", r), static_cast<std::int64_t>(runs[r].trajectories));
+    total += runs[r].trajectories;
+  }
+  meta.set("inputs", static_cast<std::int64_t>(runs.size())).set("trajectories", static_cast<std::int64_t>(total));
+
+  fdt_summary sum;
+  sum.species = ref.species;
+  sum.trajectories = total;
+  sum.runs = runs.size();
+  sum.dt = ref.protocol.at("dt");
+  std::vector<std::pair<std::size_t, std::size_t>> all;
+  for (std::size_t r = 0; r < runs.size(); ++r)
+    for (std::size_t t = 0; t < runs[r].trajectories; ++t) all.emplace_back(r, t);
+  for (std::size_t j = 0; j < ref.forces.size(); ++j) {
+    fdt_force_result fr{ref.forces[j], analyzer.analyze(rows_of(runs, all, j)), {}, {}};
+    if (all.size() >= 2)
+      for (const auto& rt : all)
+        if (runs[rt.first].origins >= 2) fr.trajectories.push_back(analyzer.analyze(rows_of(runs, {rt}, j)));
+    if (runs.size() >= 2)
+      for (std::size_t r = 0; r < runs.size(); ++r) {
+        std::vector<std::pair<std::size_t, std::size_t>> mine;
+        for (const auto& rt : all)
+          if (rt.first == r) mine.push_back(rt);
+        fr.runs.push_back(analyzer.analyze(rows_of(runs, mine, j)));
+      }
+    sum.per_force.push_back(std::move(fr));
+  }
+  // Background means: the runs' own, weighted by their trajectories; errors as independent runs.
+  const auto weighted = [&](auto value) {
+    double v = 0.0;
+    for (const auto& r : runs) v += value(r) * static_cast<double>(r.trajectories);
+    return v / static_cast<double>(total);
+  };
+  const auto weighted_error = [&](auto error) {
+    double v = 0.0;
+    for (const auto& r : runs) v += std::pow(error(r) * static_cast<double>(r.trajectories), 2);
+    return std::sqrt(v) / static_cast<double>(total);
+  };
+  sum.energy_mean = weighted([](const input_run& r) { return r.energy; });
+  sum.energy_sd = weighted([](const input_run& r) { return r.energy_sd; });
+  sum.energy_error = weighted_error([](const input_run& r) { return r.energy_error; });
+  sum.pressure = weighted([](const input_run& r) { return r.pressure; });
+  sum.pressure_error = weighted_error([](const input_run& r) { return r.pressure_error; });
+  for (std::size_t s = 0; s < ref.species.size(); ++s) {
+    sum.kinetic_temperature_x.push_back(weighted([&](const input_run& r) { return r.t_kin_x[s]; }));
+    sum.kinetic_temperature_x_error.push_back(weighted_error([&](const input_run& r) { return r.t_kin_x_error[s]; }));
+    sum.kinetic_temperature_3d.push_back(weighted([&](const input_run& r) { return r.t_kin_3d[s]; }));
+  }
+
+  run_output out(p.output, meta);
+  for (std::size_t j = 0; j < sum.per_force.size(); ++j) fdt_detail::write_force_result(out.writer(), j, sum.per_force[j]);
+  fdt_detail::write_background(out.writer(), sum);
+  out.writer().set_attribute("/results", "inputs", static_cast<std::int64_t>(runs.size()));
+  out.finish();
+  fdt_parameters fp;
+  fp.output = p.output;
+  write_fdt_summary(summary_path(p.output), sum, fp, meta);
+  return sum;
+}
+
+}  // namespace edwards

@@ -1,0 +1,160 @@
+// edwards::pool_fdt on small fdt runs: one input gives its run's own numbers bit for bit (the
+// rows read back, the twin difference and the analyzer are the run's), two runs pool into one
+// analysis grouped by trajectory whose per-run analyses are each run's own, and runs that do
+// not share a protocol, interrupted runs and repeated inputs are refused naming what differs.
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <variant>
+
+#include <nlohmann/json.hpp>
+
+#include "edwards/io/snapshot.hpp"
+#include "edwards/io/trajectory_writer.hpp"
+#include "edwards/protocols/fdt.hpp"
+#include "edwards/protocols/packing.hpp"
+#include "edwards/protocols/summary.hpp"
+#include "test_support.hpp"
+
+using namespace edwards;
+
+namespace {
+
+using edwards::testing::scratch_dir;
+
+const io::loaded_packing& small_packing() {
+  static const io::loaded_packing p = [] {
+    packing_parameters pp;
+    pp.grains = 32;
+    pp.seed = 5;
+    auto pk = prepare_packing(pp);
+    io::loaded_packing out;
+    out.state = pk.state;
+    out.box = pk.box;
+    return out;
+  }();
+  return p;
+}
+
+// Two trajectories of three short origins each: ~8000 steps of 32 grains.
+fdt_parameters small_run(const std::string& output, std::uint64_t seed) {
+  fdt_parameters p;
+  p.transient_strain = 0.005;
+  p.origins = 3;
+  p.window_strain = 0.01;
+  p.lags = 8;
+  p.forces = {1.7e-5, 2.6e-5};
+  p.twin = true;
+  p.control_variate = true;
+  p.trajectories = 2;
+  p.seed = seed;
+  p.output = output;
+  p.control.progress_seconds = 0.0;
+  p.control.checkpoint_seconds = 0.0;
+  return p;
+}
+
+io::run_metadata meta_of(const char* sub) {
+  io::run_metadata m;
+  m.subcommand = sub;
+  return m;
+}
+
+void check_same(const fdt_result& a, const fdt_result& b) {
+  REQUIRE(a.components.size() == b.components.size());
+  CHECK(a.realisations == b.realisations);
+  CHECK(a.groups == b.groups);
+  for (std::size_t c = 0; c < a.components.size(); ++c) {
+    CHECK(a.components[c].temperature.value == b.components[c].temperature.value);
+    CHECK(a.components[c].temperature.error == b.components[c].temperature.error);
+    CHECK(a.components[c].automatic_temperature.value == b.components[c].automatic_temperature.value);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("pool_fdt: one run pooled is that run, two runs pool by trajectory with each run alone as its own") {
+  scratch_dir dir;
+  const auto a = run_fdt(small_packing(), small_run(dir.file("a.h5"), 11), meta_of("fdt"));
+  const auto b = run_fdt(small_packing(), small_run(dir.file("b.h5"), 12), meta_of("fdt"));
+
+  fdt_pool_parameters one;
+  one.inputs = {dir.file("a.h5")};
+  one.output = dir.file("one.h5");
+  const auto p1 = pool_fdt(one, meta_of("pool"));
+  REQUIRE(p1.per_force.size() == a.per_force.size());
+  for (std::size_t j = 0; j < a.per_force.size(); ++j) {
+    CHECK(p1.per_force[j].force == a.per_force[j].force);
+    check_same(p1.per_force[j].fdt, a.per_force[j].fdt);
+    REQUIRE(p1.per_force[j].trajectories.size() == a.per_force[j].trajectories.size());
+    for (std::size_t t = 0; t < a.per_force[j].trajectories.size(); ++t)
+      check_same(p1.per_force[j].trajectories[t], a.per_force[j].trajectories[t]);
+    CHECK(p1.per_force[j].runs.empty());
+  }
+  CHECK(p1.energy_mean == a.energy_mean);
+  CHECK(p1.kinetic_temperature_x == a.kinetic_temperature_x);
+
+  fdt_pool_parameters two;
+  two.inputs = {dir.file("a.h5"), dir.file("b.h5")};
+  two.output = dir.file("two.h5");
+  const auto p2 = pool_fdt(two, meta_of("pool"));
+  CHECK(p2.trajectories == 4);
+  CHECK(p2.runs == 2);
+  for (std::size_t j = 0; j < a.per_force.size(); ++j) {
+    const auto& f = p2.per_force[j];
+    CHECK(f.fdt.groups == 4);
+    CHECK(f.fdt.realisations == 12);
+    CHECK(f.trajectories.size() == 4);
+    REQUIRE(f.runs.size() == 2);
+    check_same(f.runs[0], a.per_force[j].fdt);
+    check_same(f.runs[1], b.per_force[j].fdt);
+    // The pooled estimate is neither run's: the rows of both are in it.
+    CHECK(f.fdt.components[0].temperature.value != a.per_force[j].fdt.components[0].temperature.value);
+    CHECK(f.fdt.components[0].temperature.value != b.per_force[j].fdt.components[0].temperature.value);
+  }
+  CHECK(p2.energy_mean == doctest::Approx((a.energy_mean + b.energy_mean) / 2).epsilon(1e-12));
+
+  // The file: the /results layout of an fdt output, the runs' table and the inputs recorded.
+  const auto t = io::read_attribute(two.output, "/results/f0/" + p2.species[0], "T_dyn");
+  CHECK(std::get<double>(t) == p2.per_force[0].fdt.components[0].temperature.value);
+  CHECK(io::read_series(two.output, "f0_fdt_runs").samples() == 2);
+  CHECK(io::read_series(two.output, "f1_fdt_trajectories").samples() == 4);
+  const auto js = nlohmann::json::parse(std::ifstream(summary_path(two.output)));
+  CHECK(js["subcommand"] == "pool");
+  CHECK(js["parameters"]["input_1"] == dir.file("b.h5"));
+  CHECK(js["parameters"]["input_1_seed"] == 12);
+  CHECK(js["forces"][0]["species"][p2.species[0]].contains("run_scatter"));
+}
+
+TEST_CASE("pool_fdt refuses runs of another protocol, interrupted runs and repeated inputs") {
+  scratch_dir dir;
+  run_fdt(small_packing(), small_run(dir.file("a.h5"), 11), meta_of("fdt"));
+  auto other = small_run(dir.file("c.h5"), 13);
+  other.forces = {1.7e-5, 5e-5};
+  run_fdt(small_packing(), other, meta_of("fdt"));
+  auto stopped = small_run(dir.file("s.h5"), 14);
+  stopped.control.stop_after_steps = 3000;
+  REQUIRE(run_fdt(small_packing(), stopped, meta_of("fdt")).interrupted);
+
+  const auto refuse = [&](std::vector<std::string> inputs, const std::string& output, const std::string& says) {
+    fdt_pool_parameters p;
+    p.inputs = std::move(inputs);
+    p.output = output;
+    std::string what;
+    try {
+      pool_fdt(p, meta_of("pool"));
+    } catch (const std::invalid_argument& e) {
+      what = e.what();
+    }
+    CHECK_MESSAGE(what.find(says) != std::string::npos, "expected '" << says << "' in: " << what);
+    if (output != dir.file("a.h5")) CHECK_FALSE(std::filesystem::exists(output));
+  };
+  refuse({dir.file("a.h5"), dir.file("c.h5")}, dir.file("p.h5"), "force_1");
+  refuse({dir.file("a.h5"), dir.file("s.h5")}, dir.file("p.h5"), "interrupted");
+  refuse({dir.file("a.h5"), dir.file("a.h5")}, dir.file("p.h5"), "named twice");
+  refuse({dir.file("a.h5")}, dir.file("a.h5"), "also an input");
+  refuse({}, dir.file("p.h5"), "inputs");
+}
