@@ -68,11 +68,14 @@ def exchange_lines(s):
     md = ["Replica exchange (docs/tutorial.md 4c): every level samples blocked states with weight V(J) exp(-E/T*), "
           "V the FIRE basin's volume; moves of x0 with the step below (smaller radii, adapted during the burn-in "
           f"{ex.get('burn_in')} of the sweeps, then fixed). New state: the fraction of sweeps whose state at the level "
-          "changed. Stationarity: <E> over the first and second half of the measured sweeps.", ""]
+          "changed. Stationarity: <E> over the first and second half of the measured sweeps."
+          + (f" x0 confined within {ex['radius_smaller_radii']} smaller radii (rms) of its blocked state: the weight is "
+             "that ball's part of the basin, V_D(J)." if ex.get("radius_smaller_radii") else ""), ""]
     for st in ex.get("starts", []):
         r = st.get("refused", {})
         md += [f"{st['start']} start: {st['sweeps']} sweeps, {st['trials']} trials (refused: {r.get('overlap')} overlapping, "
-               f"{r.get('fire_unconverged')} FIRE unconverged, {r.get('stress_free')} stress-free), "
+               f"{r.get('fire_unconverged')} FIRE unconverged, {r.get('stress_free')} stress-free"
+               + (f", {r['far_from_blocked']} far from their blocked state" if r.get("far_from_blocked") else "") + "), "
                f"{st['fire_steps'] / max(1, st['trials']):.0f} FIRE steps per trial, {st['traversals']} traversals.", "",
                "| T* | step | moves accepted | new state | swap up | <E> first half | <E> second half | z |",
                "| --- | --- | --- | --- | --- | --- | --- | --- |"]

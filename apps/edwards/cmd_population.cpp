@@ -77,6 +77,10 @@ const edwards::cli::registrar population{{"population", 45, [](CLI::App& app) ->
       ->capture_default_str();
   sub->add_option("--exchange-burn-in", p.exchange_burn_in, "replica exchange: fraction of the sweeps before measuring")
       ->capture_default_str();
+  sub->add_option("--exchange-radius", p.exchange_radius,
+                  "replica exchange: > 0 confines x0 within this rms distance (smaller radii) of its own blocked state, "
+                  "where FIRE's map is smooth; the chains start on their blocked states (0: x0 anywhere)")
+      ->capture_default_str();
   sub->add_option("--quench-temperature", p.quench_temperature, "T* = T_aux of the final quench")->capture_default_str();
   sub->add_option("--t-dyn", p.t_dyn, "centre of the T* curve (0: T_dyn of the reference file)")->capture_default_str();
   sub->add_option("--curve-points", p.curve_points, "endpoints T_dyn x span^u, u evenly in [-1, 1]")->capture_default_str();

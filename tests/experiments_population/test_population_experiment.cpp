@@ -280,6 +280,7 @@ void check_same_exchange(const population_summary& a, const population_summary& 
     CHECK(a.exchange[s].trials == b.exchange[s].trials);
     CHECK(a.exchange[s].fire_steps == b.exchange[s].fire_steps);
     CHECK(a.exchange[s].traversals == b.exchange[s].traversals);
+    CHECK(a.exchange[s].refused_far == b.exchange[s].refused_far);
     for (std::size_t k = 0; k < a.exchange[s].levels.size(); ++k) {
       CHECK(same_bits(a.exchange[s].levels[k].move_acceptance, b.exchange[s].levels[k].move_acceptance));
       CHECK(same_bits(a.exchange[s].levels[k].step, b.exchange[s].levels[k].step));
@@ -361,4 +362,37 @@ TEST_CASE("Replica exchange: identical on 1 and 2 threads, and continued bit for
   bad = exchange_protocol(f, "bad.h5");
   bad.exchange_step = 0.0;
   CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("exchange_step = 0"), std::invalid_argument);
+}
+
+TEST_CASE("Replica exchange confined near blocked states (exchange_radius): refusals, 1 and 2 threads, restart") {
+  const auto& f = shared();
+  auto p = exchange_protocol(f, "c1.h5");
+  p.exchange_radius = 0.05;
+  p.exchange_step = 0.05;  // steps beyond the radius: some trials must be refused as far
+  set_thread_count(1);
+  const auto one = f.run(p);
+  REQUIRE(one.exchange.size() == 2);
+  for (const auto& d : one.exchange) {
+    INFO(d.start);
+    // Each ladder's first x0 is quenched, then moved onto its blocked state and mapped again.
+    CHECK(d.trials == 2 * 3 + 12 * 12);
+    CHECK(d.refused_far > 0);
+    CHECK(d.refused_far < d.trials);
+  }
+  for (const auto& r : one.starts)
+    for (std::size_t q = 1; q < r.points.size(); ++q) CHECK(r.points[q].blocked_fraction == 1.0);
+  const auto j = nlohmann::json::parse(std::ifstream(population_summary_path(p.output)));
+  CHECK(j["exchange"]["radius_smaller_radii"] == 0.05);
+  CHECK(j["exchange"]["starts"][0]["refused"]["far_from_blocked"] == one.exchange[0].refused_far);
+  p.output = f.dir.file("c2.h5");
+  set_thread_count(2);
+  const auto two = f.run(p);
+  check_same_exchange(one, two);
+  auto part = exchange_protocol(f, "cpart.h5");
+  part.exchange_radius = 0.05;
+  part.exchange_step = 0.05;
+  check_same_exchange(two, f.stopped_and_resumed(part, 9));
+  auto bad = exchange_protocol(f, "bad.h5");
+  bad.exchange_radius = 2.0;
+  CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("exchange_radius = 2"), std::invalid_argument);
 }

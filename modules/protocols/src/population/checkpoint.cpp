@@ -138,6 +138,7 @@ restart_parameters restart_key(const population_parameters& p, double t_dyn) {
   r.push_back({"hessian", "--no-hessian", static_cast<std::int64_t>(p.hessian)});
   r.push_back({"exchange_sweeps", "--exchange-sweeps", static_cast<std::int64_t>(p.exchange_sweeps)});
   r.push_back({"exchange_step", "--exchange-step", p.exchange_step});
+  r.push_back({"exchange_radius", "--exchange-radius", p.exchange_radius});
   r.push_back({"exchange_burn_in", "--exchange-burn-in", p.exchange_burn_in});
   return r;
 }

@@ -75,6 +75,7 @@ std::unique_ptr<chain_setup> make_setup(const population_parameters& p, const io
   c->fire.max_steps = std::max<std::uint64_t>(1, p.minimize_steps);
   c->fire.force_tolerance = 0.5 * p.blocked_tolerance;
   c->step.assign(levels, p.exchange_step * packing.state.radius.minCoeff());
+  c->radius = p.exchange_radius * packing.state.radius.minCoeff();
   return c;
 }
 
@@ -96,6 +97,8 @@ std::vector<blocked_member> starting_members(const population_parameters& p, con
               ? random_configuration(packing.state, c.box[l], population::replica_seed(p.seed, 7000 + attempt, l)).x
               : c.first_x0[l];
       first[l] = blocked_member(c, l, std::move(x0));
+      // Confined chains (radius > 0) start on their blocked state: x0 = J(x0), at distance 0.
+      if (c.radius > 0.0 && first[l].mapped()) first[l] = blocked_member(c, l, first[l].blocked().state().x);
       if (std::isfinite(first[l].energy()) || start != "random") break;
     }
   });
@@ -123,6 +126,7 @@ exchange_start_diagnostics diagnose_chain(const chain_run& ch, const std::string
   d.refused_overlap = ch.setup->refused_overlap;
   d.refused_fire = ch.setup->refused_fire;
   d.refused_unjammed = ch.setup->refused_unjammed;
+  d.refused_far = ch.setup->refused_far;
   d.fire_steps = ch.setup->fire_steps;
   for (auto t : rec.traversals) d.traversals += t;
   // Measured sweeps so far; the halves split the run's measured sweeps as planned (the first

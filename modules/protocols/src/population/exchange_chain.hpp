@@ -37,9 +37,19 @@ struct chain_setup {
   auxiliary_langevin_parameters sampler;
   fire_parameters fire;
   std::vector<double> step;  // per level, per coordinate, a length (adapted during the burn-in)
-  // Refused: x0 overlapping beyond the cap, FIRE not converged, or a stress-free end.
+  double radius = 0.0;       // > 0: x0 within this rms distance per coordinate of J(x0), a length
+  // Refused: x0 overlapping beyond the cap, FIRE not converged, a stress-free end, or x0 too far
+  // from its J.
   mutable std::atomic<std::uint64_t> trials{0}, refused_overlap{0}, refused_fire{0}, refused_unjammed{0}, fire_steps{0};
+  mutable std::atomic<std::uint64_t> refused_far{0};
 };
+
+// The rms distance per coordinate between two configurations of the cell (nearest images).
+inline double rms_distance(const lees_edwards_box& box, const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b) {
+  double s = 0.0;
+  for (Eigen::Index i = 0; i < a.cols(); ++i) s += box.minimum_image(vec3(a.col(i) - b.col(i))).squaredNorm();
+  return std::sqrt(s / static_cast<double>(a.size()));
+}
 
 inline bool separable(const chain_setup& c, const lees_edwards_box& box, const Eigen::Matrix3Xd& x) {
   const auto& r = c.grains.radius;
@@ -80,13 +90,21 @@ class blocked_member {
       ++(fr.stress_free ? c.refused_unjammed : c.refused_fire);
       return;
     }
-    e_ = d->energy();
-    j_ = std::move(d);
+    const double e = d->energy();
+    const bool far = c.radius > 0.0 && rms_distance(box, x0_, d->state().x) > c.radius;
+    j_ = std::move(d);  // kept even when far: the chains' first x0 is moved onto it
+    if (far) {
+      ++c.refused_far;
+      return;
+    }
+    e_ = e;
   }
 
   [[nodiscard]] double energy() const { return e_; }
   [[nodiscard]] const Eigen::Matrix3Xd& x0() const { return x0_; }
   [[nodiscard]] const sampler& blocked() const { return *j_; }
+  // FIRE ended in a jammed force balance (blocked() exists), though x0 may be refused as too far.
+  [[nodiscard]] bool mapped() const { return j_ != nullptr; }
 
   // x0 + the level's step * (a standard normal per coordinate), wrapped into the cell.
   [[nodiscard]] blocked_member propose(std::uint64_t seed, std::size_t level) const {

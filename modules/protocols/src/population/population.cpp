@@ -322,6 +322,8 @@ void population_parameters::validate() const {
   require(positive(exchange_step) && exchange_step <= 0.5, "exchange_step", exchange_step,
           "(0, 0.5] smaller radii per coordinate");
   require(exchange_burn_in >= 0.0 && exchange_burn_in < 1.0, "exchange_burn_in", exchange_burn_in, "[0, 1)");
+  require(exchange_radius >= 0.0 && exchange_radius <= 1.0, "exchange_radius", exchange_radius,
+          "[0, 1] smaller radii, rms per coordinate (0: x0 anywhere)");
   if (exchange_sweeps > 0 && paper_paths)
     throw std::invalid_argument(
         "population: paper_paths = true with exchange_sweeps > 0: the replica exchange samples the curve's levels, "
@@ -412,8 +414,8 @@ std::string format_summary(const population_summary& s) {
   }
   for (const auto& d : s.exchange) {
     o += fmt::format("  replica exchange, {} start: {} sweeps, {} trials (refused: {} overlapping, {} FIRE unconverged, {} "
-                     "stress-free), {:.0f} FIRE steps per trial, {} traversals of the ladder\n",
-                     d.start, d.sweeps, d.trials, d.refused_overlap, d.refused_fire, d.refused_unjammed,
+                     "stress-free, {} far from their blocked state), {:.0f} FIRE steps per trial, {} traversals of the ladder\n",
+                     d.start, d.sweeps, d.trials, d.refused_overlap, d.refused_fire, d.refused_unjammed, d.refused_far,
                      d.trials > 0 ? static_cast<double>(d.fire_steps) / static_cast<double>(d.trials) : 0.0, d.traversals);
     for (const auto& lv : d.levels)
       o += fmt::format("    T* {:9.3e}: step {:.3g}, moves accepted {:.2f}, new state {:.2f}, swap up {:.2f}; <E> first half "

@@ -131,13 +131,19 @@ struct population_parameters {
   // (the curve's) swap. Detailed balance holds in x0 space, so every level samples jammed blocked
   // states J with weight V(J) exp(-E_J / T*) exactly, V(J) the volume of x0 that FIRE takes to J
   // (its basin; Edwards' flat measure would weight every J alike). A trial whose x0 has a pair
-  // overlapping by more than 0.45 of the smaller radius, or whose FIRE does not reach a jammed
-  // force balance within minimize_steps, is refused. `replicas` independent ladders per start:
+  // overlapping by more than 0.9 of the smaller radius, or whose FIRE does not reach a jammed
+  // force balance within minimize_steps, is refused. With exchange_radius > 0, x0 is also confined
+  // within that rms distance (per coordinate, smaller radii) of its own J(x0), a function of x0
+  // alone, so detailed balance still holds; the weight becomes V_D(J), the volume of the ball of
+  // that radius around J that FIRE takes back to J: the same for every J whose basin holds the
+  // ball (the flat measure), and where FIRE's map is smooth (docs/tutorial.md 4c). The chains then
+  // start from x0 = J(x0) of their first x0. `replicas` independent ladders per start:
   // random (x0 a random configuration: T* = infinity's distribution) and shear (x0 the shear's
   // frames). Measured every sweep after the first exchange_burn_in of them; errors over ladders.
   std::uint64_t exchange_sweeps = 0;
   double exchange_step = 0.005;
   double exchange_burn_in = 0.5;
+  double exchange_radius = 0.0;  // 0: x0 anywhere in the cell (the V(J) measure)
 
   std::string output = "population.h5";
   std::string checkpoint;             // "": <output> with .ckpt.h5
@@ -231,6 +237,7 @@ struct exchange_start_diagnostics {
   std::string start;
   std::uint64_t sweeps = 0, trials = 0, fire_steps = 0, traversals = 0;
   std::uint64_t refused_overlap = 0, refused_fire = 0, refused_unjammed = 0;  // trials refused, by reason
+  std::uint64_t refused_far = 0;  // x0 farther than exchange_radius from its J
   std::vector<exchange_level_diagnostics> levels;
 };
 
