@@ -1,6 +1,7 @@
 // `edwards pool`: independent fdt runs (other packings, seeds, machines) analysed as one.
 #include <fmt/core.h>
 
+#include "edwards/core/units.hpp"
 #include "edwards/protocols/fdt.hpp"
 #include "figures.hpp"
 #include "registry.hpp"
@@ -10,6 +11,7 @@ namespace {
 struct pool_options_cli {
   edwards::fdt_pool_parameters p;
   bool figures = true;
+  std::string units = "reduced";
 };
 
 const edwards::cli::registrar pool{{"pool", 32, [](CLI::App& app) -> std::function<int()> {
@@ -23,8 +25,16 @@ const edwards::cli::registrar pool{{"pool", 32, [](CLI::App& app) -> std::functi
   sub->add_option("-o,--output", opt->p.output,
                   "output HDF5 file with the pooled analysis (the /results of an fdt output); <output>.summary.json beside it")
       ->capture_default_str();
+  sub->add_option("--t-min", opt->p.t_min,
+                  "refit every input with the fit window from this lag time (0: the inputs' own window)")
+      ->capture_default_str();
+  sub->add_option("--units", opt->units, "units of --t-min: reduced (R_u = R1) or paper (R_u = R1 + R2, docs/units.md)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"reduced", "paper"}));
   sub->add_flag("!--no-figures", opt->figures, "do not draw the PNG figures");
   return [opt] {
+    opt->p.t_min = edwards::unit_system::convert(opt->p.t_min, "time", edwards::unit_system::named(opt->units),
+                                                 edwards::unit_system{});
     auto meta = edwards::io::run_metadata::from_command_line(edwards::cli::command_line().argc,
                                                             edwards::cli::command_line().argv, "pool");
     const auto summary = edwards::pool_fdt(opt->p, meta);

@@ -127,6 +127,18 @@ TEST_CASE("pool_fdt: one run pooled is that run, two runs pool by trajectory wit
   CHECK(js["parameters"]["input_1"] == dir.file("b.h5"));
   CHECK(js["parameters"]["input_1_seed"] == 12);
   CHECK(js["forces"][0]["species"][p2.species[0]].contains("run_scatter"));
+
+  // A refit with another window: the run made with that window from the start, bit for bit.
+  auto windowed = small_run(dir.file("w.h5"), 11);
+  const double t_min = 0.6 * a.per_force[0].fdt.lag.back();
+  windowed.analysis.window.t_min = t_min;
+  const auto w = run_fdt(small_packing(), windowed, meta_of("fdt"));
+  fdt_pool_parameters refit = one;
+  refit.output = dir.file("refit.h5");
+  refit.t_min = t_min;
+  const auto pr = pool_fdt(refit, meta_of("pool"));
+  for (std::size_t j = 0; j < w.per_force.size(); ++j) check_same(pr.per_force[j].fdt, w.per_force[j].fdt);
+  CHECK(pr.per_force[0].fdt.components[0].temperature.value != p1.per_force[0].fdt.components[0].temperature.value);
 }
 
 TEST_CASE("pool_fdt refuses runs of another protocol, interrupted runs and repeated inputs") {

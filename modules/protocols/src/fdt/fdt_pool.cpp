@@ -121,7 +121,7 @@ input_run read_run(const std::string& path) {
 
 bool close(double a, double b) { return std::abs(a - b) <= 1e-3 * std::max(std::abs(a), std::abs(b)); }
 
-void check_compatible(const input_run& a, const input_run& b) {
+void check_compatible(const input_run& a, const input_run& b, bool ignore_fit_window) {
   const auto differ = [&](const std::string& field, const std::string& va, const std::string& vb) {
     throw std::invalid_argument(fmt::format("pool: inputs '{}' and '{}' differ in {} ({} against {}): only runs of one "
                                             "protocol pool",
@@ -130,7 +130,7 @@ void check_compatible(const input_run& a, const input_run& b) {
   for (const std::string key : protocol_keys)  // in the list's order: the physics first
     if (!close(a.protocol.at(key), b.protocol.at(key)))
       differ(key, fmt::format("{:g}", a.protocol.at(key)), fmt::format("{:g}", b.protocol.at(key)));
-  if (!close(a.protocol.at("fit_t_min"), b.protocol.at("fit_t_min")))
+  if (!ignore_fit_window && !close(a.protocol.at("fit_t_min"), b.protocol.at("fit_t_min")))
     differ("fit_t_min", fmt::format("{:g}", a.protocol.at("fit_t_min")), fmt::format("{:g}", b.protocol.at("fit_t_min")));
   if (a.forces.size() != b.forces.size()) differ("the number of forces", fmt::format("{}", a.forces.size()),
                                                  fmt::format("{}", b.forces.size()));
@@ -181,6 +181,7 @@ fdt_data rows_of(const std::vector<input_run>& runs, const std::vector<std::pair
 
 void fdt_pool_parameters::validate() const {
   require_range("inputs", static_cast<double>(inputs.size()), !inputs.empty(), "at least one fdt output file");
+  require_range("t_min", t_min, std::isfinite(t_min) && t_min >= 0.0, "finite, >= 0 (0: the inputs' own fit window)");
   const std::set<std::string> distinct(inputs.begin(), inputs.end());
   if (distinct.size() != inputs.size())
     throw std::invalid_argument("pool: an input file is named twice (its trajectories would count twice)");
@@ -193,19 +194,20 @@ fdt_summary pool_fdt(const fdt_pool_parameters& p, io::run_metadata meta) {
   std::vector<input_run> runs;
   for (const auto& in : p.inputs) {
     runs.push_back(read_run(in));
-    if (runs.size() > 1) check_compatible(runs.front(), runs.back());
+    if (runs.size() > 1) check_compatible(runs.front(), runs.back(), p.t_min > 0.0);
   }
   const input_run& ref = runs.front();
   fdt_options analysis;
   analysis.einstein_factor = ref.protocol.at("einstein_factor");
   analysis.window.min_fraction = ref.protocol.at("fixed_window_fraction");
-  if (ref.protocol.at("fit_t_min") > 0.0) analysis.window.t_min = ref.protocol.at("fit_t_min");
+  const double t_min = p.t_min > 0.0 ? p.t_min : ref.protocol.at("fit_t_min");
+  if (t_min > 0.0) analysis.window.t_min = t_min;
   const fdt_analyzer analyzer(analysis);
 
   meta.subcommand = "pool";
   meta.seed = static_cast<std::uint64_t>(ref.seed);
   for (const auto& [key, v] : ref.recorded) meta.set(key, v);
-  meta.set("fit_t_min", ref.protocol.at("fit_t_min"));
+  meta.set("fit_t_min", t_min);
   for (std::size_t j = 0; j < ref.forces.size(); ++j) meta.set(fmt::format("force_{}", j), ref.forces[j]);
   std::size_t total = 0;
   for (std::size_t r = 0; r < runs.size(); ++r) {

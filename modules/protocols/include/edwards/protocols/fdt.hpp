@@ -125,6 +125,9 @@ struct fdt_summary {
 struct fdt_pool_parameters {
   std::vector<std::string> inputs;
   std::string output = "pooled.h5";
+  // > 0: the fit window starts at this lag time for every input (a refit: the window's
+  // dependence of T_dyn), instead of the inputs' own (which must then agree).
+  double t_min = 0.0;
 
   void validate() const;
 };
