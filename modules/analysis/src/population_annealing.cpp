@@ -30,12 +30,6 @@ double max_of(std::span<const double> v) {
   for (double x : v) m = std::max(m, x);
   return m;
 }
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 }  // namespace
 
 double log_mean_exp(std::span<const double> log_w) {

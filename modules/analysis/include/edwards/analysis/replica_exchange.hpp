@@ -67,15 +67,9 @@ struct exchange_record {
 
 namespace exchange {
 // The seed of a trial and the uniforms of the sweep (splitmix64-mixed from the run's seed).
-[[nodiscard]] inline std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 [[nodiscard]] inline std::uint64_t trial_seed(std::uint64_t seed, std::uint64_t sweep, std::uint64_t ladder,
                                               std::uint64_t level) {
-  return mix(mix(mix(seed ^ 0x7265706c69636165ULL) + sweep) + (ladder << 20 | level)) >> 11;  // < 2^53
+  return splitmix64(splitmix64(splitmix64(seed ^ 0x7265706c69636165ULL) + sweep) + (ladder << 20 | level)) >> 11;  // < 2^53
 }
 // Metropolis: accept when u < exp(log_ratio); a NaN log ratio is rejected.
 [[nodiscard]] inline bool accept(double log_ratio, double u) { return log_ratio >= 0.0 || u < std::exp(log_ratio); }

@@ -59,4 +59,13 @@ inline constexpr std::uint64_t trajectory_kick = 5;   // fdt: the velocities tha
 inline constexpr std::uint64_t trajectory_seed = 6;   // fdt: the sign seed of trajectory k >= 1
 }  // namespace rng_stream
 
+// SplitMix64's finaliser (Steele, Lea & Flood 2014): a bijective 64-bit mix, for deriving
+// independent seeds from (seed, index) pairs; the streams themselves come from counter_rng.
+[[nodiscard]] constexpr std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
 }  // namespace edwards
