@@ -17,6 +17,7 @@
 #include "edwards/protocols/fdt.hpp"
 #include "edwards/protocols/packing.hpp"
 #include "edwards/protocols/summary.hpp"
+#include "packing_support.hpp"
 #include "test_support.hpp"
 
 using namespace edwards;
@@ -25,19 +26,7 @@ namespace {
 
 using edwards::testing::scratch_dir;
 
-const io::loaded_packing& small_packing() {
-  static const io::loaded_packing p = [] {
-    packing_parameters pp;
-    pp.grains = 32;
-    pp.seed = 5;
-    auto pk = prepare_packing(pp);
-    io::loaded_packing out;
-    out.state = pk.state;
-    out.box = pk.box;
-    return out;
-  }();
-  return p;
-}
+using edwards::testing::small_packing;
 
 // Two trajectories of three short origins each: ~8000 steps of 32 grains.
 fdt_parameters small_run(const std::string& output, std::uint64_t seed) {

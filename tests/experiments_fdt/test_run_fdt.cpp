@@ -20,6 +20,7 @@
 #include "edwards/io/trajectory_writer.hpp"
 #include "edwards/protocols/fdt.hpp"
 #include "edwards/protocols/packing.hpp"
+#include "packing_support.hpp"
 #include "test_support.hpp"
 
 using namespace edwards;
@@ -28,19 +29,7 @@ namespace {
 
 using edwards::testing::scratch_dir;
 
-const io::loaded_packing& small_packing() {
-  static const io::loaded_packing p = [] {
-    packing_parameters pp;
-    pp.grains = 32;
-    pp.seed = 5;
-    auto pk = prepare_packing(pp);
-    io::loaded_packing out;
-    out.state = pk.state;
-    out.box = pk.box;
-    return out;
-  }();
-  return p;
-}
+using edwards::testing::small_packing;
 
 // Few origins, short windows: ~4000 steps of 32 grains.
 fdt_parameters small_run(const std::string& output) {

@@ -13,6 +13,7 @@
 #include "edwards/io/trajectory_writer.hpp"
 #include "edwards/protocols/anneal.hpp"
 #include "edwards/protocols/packing.hpp"
+#include "packing_support.hpp"
 
 namespace edwards::test {
 
@@ -23,11 +24,7 @@ inline const io::loaded_packing& anneal_packing() {
     pp.grains = 32;
     pp.target_fraction = 0.70;
     pp.seed = 3;
-    auto pk = prepare_packing(pp);
-    io::loaded_packing s;
-    s.state = pk.state;
-    s.box = pk.box;
-    return s;
+    return testing::prepared(pp);
   }();
   return start;
 }

@@ -19,6 +19,7 @@
 #include "edwards/protocols/packing.hpp"
 #include "edwards/protocols/shear.hpp"
 #include "edwards/protocols/summary.hpp"
+#include "packing_support.hpp"
 #include "test_support.hpp"
 
 using namespace edwards;
@@ -65,19 +66,7 @@ void check_header(const json& s, const std::string& h5, const std::string& subco
     std::visit([&, n = name](const auto& v) { CHECK_MESSAGE(s["parameters"][n] == json(v), "parameter " << n); }, value);
 }
 
-const io::loaded_packing& small_packing() {
-  static const io::loaded_packing p = [] {
-    packing_parameters pp;
-    pp.grains = 32;
-    pp.seed = 5;
-    auto pk = prepare_packing(pp);
-    io::loaded_packing out;
-    out.state = pk.state;
-    out.box = pk.box;
-    return out;
-  }();
-  return p;
-}
+using edwards::testing::small_packing;
 
 fdt_parameters small_fdt(const std::string& output) {
   fdt_parameters p;
