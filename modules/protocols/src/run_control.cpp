@@ -5,6 +5,7 @@
 #include <cmath>
 #include <csignal>
 
+#include <fmt/core.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -85,8 +86,11 @@ void run_control::report_now(std::uint64_t step, double strain) {
   const double done = static_cast<double>(step - first_);
   const double rate = elapsed > 0.0 ? done / elapsed : 0.0;
   const double eta = rate > 0.0 ? static_cast<double>(last_ - step) / rate : 0.0;
-  spdlog::info("{}: step {} / {} ({:.1f}%), strain {:.4f}, {:.0f} steps/s, ETA {:.0f} s", opt_.label, step,
-             last_, 100.0 * static_cast<double>(step) / static_cast<double>(last_ ? last_ : 1), strain, rate, eta);
+  // Slow counts (sweeps of the replica exchange: seconds each) with three digits, not "0 /s".
+  const std::string per_second = rate >= 100.0 ? fmt::format("{:.0f}", rate) : fmt::format("{:.3g}", rate);
+  const std::string at = std::isnan(strain) ? std::string() : fmt::format(", strain {:.4f}", strain);
+  spdlog::info("{}: {} {} / {} ({:.1f}%){}, {} {}s/s, ETA {:.0f} s", opt_.label, opt_.unit, step, last_,
+               100.0 * static_cast<double>(step) / static_cast<double>(last_ ? last_ : 1), at, per_second, opt_.unit, eta);
 }
 
 double run_control::elapsed_seconds() const { return std::chrono::duration<double>(clock::now() - start_).count(); }

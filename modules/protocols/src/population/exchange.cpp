@@ -53,7 +53,7 @@ class exchange_machine {
         if (static_cast<double>(ch.rx->sweeps()) > burn) measure_sweep(ch, p_);
         else adapt_steps(ch, before);
         const auto done = sweeps_done();
-        control_.report_now(done, 0.0);
+        control_.report_now(done, std::nan(""));  // sweeps, no strain
         if (run_control::stop_requested() || control_.stop_due(done)) {
           stopped_ = true;
           break;
@@ -70,7 +70,8 @@ class exchange_machine {
  private:
   static run_control::options control_options(const population_parameters& p) {
     auto o = p.control;
-    o.label = "population (exchange sweeps)";
+    o.label = "population (replica exchange)";
+    o.unit = "sweep";
     return o;
   }
   [[nodiscard]] std::uint64_t sweeps_done() const {

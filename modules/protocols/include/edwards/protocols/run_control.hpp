@@ -15,6 +15,7 @@ class run_control {
  public:
   struct options {
     std::string label = "run";
+    std::string unit = "step";             // what the counts count, in the progress line ("sweep")
     double progress_seconds = 10.0;        // 0: silent
     std::uint64_t checkpoint_steps = 0;    // 0: not by steps
     double checkpoint_seconds = 600.0;     // 0: not by wall time
@@ -26,7 +27,7 @@ class run_control {
 
   // Call once per step; true when a checkpoint is due now. (The clock is read every 256 steps.)
   bool checkpoint_due(std::uint64_t step);
-  void report(std::uint64_t step, double strain);
+  void report(std::uint64_t step, double strain);  // strain NaN: not printed (runs without shear)
   // The same for loops that come back only every many steps (fdt's rounds of parallel
   // trajectories): the clock is read at every call.
   bool checkpoint_due_now(std::uint64_t step);
