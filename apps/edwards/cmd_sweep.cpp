@@ -197,10 +197,7 @@ struct column {
 };
 
 double attribute(const std::string& file, const std::string& object, const std::string& name) {
-  const auto v = edwards::io::read_attribute(file, object, name);
-  if (const auto* d = std::get_if<double>(&v)) return *d;
-  if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
-  throw std::runtime_error(fmt::format("{}: {}@{} is not a number", file, object, name));
+  return edwards::io::read_number(file, object, name);
 }
 
 std::string cell(double v) { return std::isfinite(v) ? fmt::format("{:.4e}", v) : std::string("nan"); }

@@ -89,4 +89,11 @@ parameter_value read_attribute(const std::string& path, const std::string& objec
   }
 }
 
+double read_number(const std::string& path, const std::string& object_path, const std::string& name) {
+  const auto v = read_attribute(path, object_path, name);
+  if (const auto* d = std::get_if<double>(&v)) return *d;
+  if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
+  throw io_error(path, object_path + "@" + name, "is text '" + std::get<std::string>(v) + "', expected a number");
+}
+
 }  // namespace edwards::io

@@ -33,12 +33,6 @@ double integrated_autocorrelation(const std::vector<double>& x) {
   return std::max(tau, 1.0);
 }
 
-double as_double(const io::parameter_value& v) {
-  if (const auto* d = std::get_if<double>(&v)) return *d;
-  if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
-  throw std::invalid_argument("shear reference: attribute is text, expected a number");
-}
-
 }  // namespace
 
 double shear_reference::z_score(double e) const {
@@ -107,8 +101,8 @@ shear_reference read_shear_reference(const std::string& path, std::size_t batche
   for (const auto& s : packing.state.species_table) {
     const std::string group = fmt::format("/results/f{}/{}", force_index, s.name);
     try {
-      species.emplace_back(s.name, estimate{as_double(io::read_attribute(path, group, "T_dyn")),
-                                            as_double(io::read_attribute(path, group, "T_dyn_error"))});
+      species.emplace_back(s.name, estimate{io::read_number(path, group, "T_dyn"),
+                                            io::read_number(path, group, "T_dyn_error")});
     } catch (const io::io_error&) {
       // a `shear` file has no T_dyn: the endpoints must then be given
     }

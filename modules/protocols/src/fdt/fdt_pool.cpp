@@ -22,28 +22,22 @@ namespace edwards {
 
 namespace {
 
-double number_of(const io::parameter_value& v) {
-  if (const auto* d = std::get_if<double>(&v)) return *d;
-  if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
-  throw std::invalid_argument("pool: expected a number, found the text '" + std::get<std::string>(v) + "'");
-}
-
 // What one input run holds: its protocol and, per trajectory, force and origin, B, chi and the
 // unforced twin's chi (rows of species columns).
 struct input_run {
   std::string path;
   std::map<std::string, double> protocol;  // the parameters that must agree between runs
-  std::map<std::string, io::parameter_value> recorded;  // the same as the file holds them
   std::vector<double> forces;
   std::vector<std::string> species;
   std::vector<double> lag;
-  bool twin = false, control_variate = false;
   std::size_t trajectories = 0, origins = 0;
   std::int64_t seed = 0;
   std::map<std::string, series> raw;  // the per-origin series by name
   double energy = 0.0, energy_sd = 0.0, energy_error = 0.0, pressure = 0.0, pressure_error = 0.0;
   std::vector<double> t_kin_x, t_kin_x_error, t_kin_3d;
 
+  [[nodiscard]] bool twin() const { return protocol.at("twin") != 0.0; }
+  [[nodiscard]] bool control_variate() const { return protocol.at("control_variate") != 0.0; }
   [[nodiscard]] const series& get(const std::string& name) const {
     const auto it = raw.find(name);
     if (it == raw.end())
@@ -64,30 +58,25 @@ constexpr const char* protocol_keys[] = {"friction", "shear_modulus", "poisson_r
 input_run read_run(const std::string& path) {
   input_run r;
   r.path = path;
-  const auto attr = [&](const char* object, const std::string& name) {
+  const auto attr = [&](const std::string& object, const std::string& name) {
     try {
-      return io::read_attribute(path, object, name);
+      return io::read_number(path, object, name);
     } catch (const io::io_error&) {
-      throw std::invalid_argument(fmt::format("pool: input '{}' has no attribute {} of {} (not an fdt output?)", path,
+      throw std::invalid_argument(fmt::format("pool: input '{}' has no numeric attribute {} of {} (not an fdt output?)", path,
                                               name, object));
     }
   };
-  if (number_of(attr("/results", "interrupted")) != 0.0)
+  if (attr("/results", "interrupted") != 0.0)
     throw std::invalid_argument(fmt::format("pool: input '{}' is an interrupted run: continue it with `edwards fdt "
                                             "--restart` first (only complete runs pool)",
                                             path));
-  for (const auto* key : protocol_keys) {
-    r.recorded[key] = attr("/parameters", key);
-    r.protocol[key] = number_of(r.recorded[key]);
-  }
-  r.twin = r.protocol["twin"] != 0.0;
-  r.control_variate = r.protocol["control_variate"] != 0.0;
-  r.trajectories = static_cast<std::size_t>(number_of(attr("/parameters", "trajectories")));
-  r.origins = static_cast<std::size_t>(number_of(attr("/parameters", "origins")));
-  r.seed = static_cast<std::int64_t>(number_of(attr("/parameters", "seed")));
+  for (const auto* key : protocol_keys) r.protocol[key] = attr("/parameters", key);
+  r.trajectories = static_cast<std::size_t>(attr("/parameters", "trajectories"));
+  r.origins = static_cast<std::size_t>(attr("/parameters", "origins"));
+  r.seed = static_cast<std::int64_t>(attr("/parameters", "seed"));
   for (std::size_t j = 0;; ++j) {
     try {
-      r.forces.push_back(number_of(io::read_attribute(path, "/parameters", fmt::format("force_{}", j))));
+      r.forces.push_back(io::read_number(path, "/parameters", fmt::format("force_{}", j)));
     } catch (const io::io_error&) {
       break;
     }
@@ -95,7 +84,7 @@ input_run read_run(const std::string& path) {
   if (r.forces.empty()) throw std::invalid_argument(fmt::format("pool: input '{}' records no force", path));
   r.protocol["fit_t_min"] = [&] {  // files before fit_t_min was recorded: the automatic window (0)
     try {
-      return number_of(io::read_attribute(path, "/parameters", "fit_t_min"));
+      return io::read_number(path, "/parameters", "fit_t_min");
     } catch (const io::io_error&) {
       return 0.0;
     }
@@ -105,16 +94,16 @@ input_run read_run(const std::string& path) {
   const auto& first = r.get("f0_response_origin_0");
   r.species = first.columns;
   r.lag = first.time;
-  r.energy = number_of(attr("/results", "energy_mean"));
-  r.energy_sd = number_of(attr("/results", "energy_sd"));
-  r.energy_error = number_of(attr("/results", "energy_mean_error"));
-  r.pressure = number_of(attr("/results", "pressure"));
-  r.pressure_error = number_of(attr("/results", "pressure_error"));
+  r.energy = attr("/results", "energy_mean");
+  r.energy_sd = attr("/results", "energy_sd");
+  r.energy_error = attr("/results", "energy_mean_error");
+  r.pressure = attr("/results", "pressure");
+  r.pressure_error = attr("/results", "pressure_error");
   for (const auto& sp : r.species) {
     const auto g = "/results/kinetic/" + sp;
-    r.t_kin_x.push_back(number_of(attr(g.c_str(), "T_kin_x")));
-    r.t_kin_x_error.push_back(number_of(attr(g.c_str(), "T_kin_x_error")));
-    r.t_kin_3d.push_back(number_of(attr(g.c_str(), "T_kin_3d")));
+    r.t_kin_x.push_back(attr(g, "T_kin_x"));
+    r.t_kin_x_error.push_back(attr(g, "T_kin_x_error"));
+    r.t_kin_3d.push_back(attr(g, "T_kin_3d"));
   }
   return r;
 }
@@ -161,9 +150,9 @@ fdt_data rows_of(const std::vector<input_run>& runs, const std::vector<std::pair
     const auto pre = fdt_detail::trajectory_prefix(which[g].second);
     for (std::size_t k = 0; k < run.origins; ++k, ++row) {
       const auto at = fmt::format("origin_{}", k);
-      const auto& b = run.get(run.twin ? pre + "twin_msd_" + at : pre + fmt::format("f{}_msd_", j) + at);
+      const auto& b = run.get(run.twin() ? pre + "twin_msd_" + at : pre + fmt::format("f{}_msd_", j) + at);
       const auto& chi = run.get(pre + fmt::format("f{}_response_", j) + at);
-      const series* chi0 = run.twin ? &run.get(pre + fmt::format("f{}_unperturbed_response_", j) + at) : nullptr;
+      const series* chi0 = run.twin() ? &run.get(pre + fmt::format("f{}_unperturbed_response_", j) + at) : nullptr;
       for (std::size_t s = 0; s < ref.species.size(); ++s) {
         const auto c = static_cast<Eigen::Index>(s);
         data.components[s].correlation.row(row) = b.values.col(c).head(cols).transpose();
@@ -173,7 +162,7 @@ fdt_data rows_of(const std::vector<input_run>& runs, const std::vector<std::pair
       data.group.push_back(g);
     }
   }
-  if (ref.twin) fdt_detail::subtract_twin(data, unperturbed, ref.control_variate);
+  if (ref.twin()) fdt_detail::subtract_twin(data, unperturbed, ref.control_variate());
   return data;
 }
 
@@ -206,7 +195,7 @@ fdt_summary pool_fdt(const fdt_pool_parameters& p, io::run_metadata meta) {
 
   meta.subcommand = "pool";
   meta.seed = static_cast<std::uint64_t>(ref.seed);
-  for (const auto& [key, v] : ref.recorded) meta.set(key, v);
+  for (const auto* key : protocol_keys) meta.set(key, io::read_attribute(ref.path, "/parameters", key));  // as recorded
   meta.set("fit_t_min", t_min);
   for (std::size_t j = 0; j < ref.forces.size(); ++j) meta.set(fmt::format("force_{}", j), ref.forces[j]);
   std::size_t total = 0;
@@ -252,7 +241,10 @@ fdt_summary pool_fdt(const fdt_pool_parameters& p, io::run_metadata meta) {
     return std::sqrt(v) / static_cast<double>(total);
   };
   sum.energy_mean = weighted([](const input_run& r) { return r.energy; });
-  sum.energy_sd = weighted([](const input_run& r) { return r.energy_sd; });
+  // The sd over every sample of every run: the runs' own spread and the spread of their means.
+  sum.energy_sd = std::sqrt(weighted([&](const input_run& r) {
+    return r.energy_sd * r.energy_sd + (r.energy - sum.energy_mean) * (r.energy - sum.energy_mean);
+  }));
   sum.energy_error = weighted_error([](const input_run& r) { return r.energy_error; });
   sum.pressure = weighted([](const input_run& r) { return r.pressure; });
   sum.pressure_error = weighted_error([](const input_run& r) { return r.pressure_error; });

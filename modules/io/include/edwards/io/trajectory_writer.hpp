@@ -66,5 +66,7 @@ series read_series(const std::string& path, const std::string& name);
 Eigen::MatrixXd read_dataset(const std::string& path, const std::string& path_in_file);
 // An attribute written by set_attribute or write_dataset.
 parameter_value read_attribute(const std::string& path, const std::string& object_path, const std::string& name);
+// The same for a numeric attribute (float or integer), as a double; io_error if it is text.
+double read_number(const std::string& path, const std::string& object_path, const std::string& name);
 
 }  // namespace edwards::io
