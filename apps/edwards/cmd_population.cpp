@@ -81,10 +81,17 @@ const edwards::cli::registrar population{{"population", 45, [](CLI::App& app) ->
                   "replica exchange: > 0 confines x0 within this rms distance (smaller radii) of its own blocked state, "
                   "where FIRE's map is smooth; the chains start on their blocked states (0: x0 anywhere)")
       ->capture_default_str();
+  sub->add_option("--exchange-move", p.exchange_move,
+                  "replica exchange: walk (a Gaussian step of x0) or ball (x0 uniform in the --exchange-radius ball about "
+                  "its blocked state: one trial crosses the ball; needs --exchange-radius > 0)")
+      ->capture_default_str();
   sub->add_option("--quench-temperature", p.quench_temperature, "T* = T_aux of the final quench")->capture_default_str();
-  sub->add_option("--t-dyn", p.t_dyn, "centre of the T* curve (0: T_dyn of the reference file)")->capture_default_str();
-  sub->add_option("--curve-points", p.curve_points, "endpoints T_dyn x span^u, u evenly in [-1, 1]")->capture_default_str();
-  sub->add_option("--curve-span", p.curve_span, "largest curve endpoint / T_dyn")->capture_default_str();
+  sub->add_option("--t-dyn", p.t_dyn, "T_dyn: the T* curve is laid out around it (0: T_dyn of the reference file)")->capture_default_str();
+  sub->add_option("--curve-points", p.curve_points, "endpoints T_dyn x centre x span^u, u evenly in [-1, 1]")->capture_default_str();
+  sub->add_option("--curve-span", p.curve_span, "largest curve endpoint / its centre")->capture_default_str();
+  sub->add_option("--curve-centre", p.curve_centre,
+                  "the curve's geometric centre / T_dyn: endpoints T_dyn x centre x span^u (1: centred on T_dyn)")
+      ->capture_default_str();
   sub->add_option("--curve-from", p.curve_from,
                   "A: the curve's branches leave from A (T* set, then T_aux -> 0 at fixed T*); B: from B, like the paper's paths; "
                   "melt: from the melt (A = T* = T_aux = t_melt, both starts melted; needs --no-paper-paths)")

@@ -3,12 +3,17 @@
 // circle, its energy that of the minimum its basin leads to, a move a uniform step along the
 // circle. Every level must sample P(i) ~ width_i exp(-E_i / T) (the basin-volume measure over
 // minima), pass the fluctuation check, and do so identically on 1 and 2 threads and across a
-// restart. A ladder that cannot move fails the check.
+// restart. A ladder that cannot move fails the check. The ball move (analysis/ball_move.hpp) on the
+// same circle must sample its own measure, P(i) ~ V_R(i) exp(-E_i / T), and fails without its
+// reverse-move test.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
+#include "edwards/analysis/ball_move.hpp"
 #include "edwards/analysis/replica_exchange.hpp"
 #include "edwards/analysis/thermodynamics.hpp"
 #include "edwards/core/rng.hpp"
@@ -59,7 +64,8 @@ replica_exchange<basin_point> make(double step, unsigned threads, std::size_t la
 }
 
 // Mean and variance per level over sweeps [from, to), with the error of the mean over ladders.
-std::vector<energy_level> measure(replica_exchange<basin_point>& rx, int from, int to) {
+template <class M>
+std::vector<energy_level> measure(replica_exchange<M>& rx, int from, int to) {
   const auto levels = rx.temperatures().size(), ladders = rx.ladders().size();
   std::vector<std::vector<double>> sum(levels, std::vector<double>(ladders, 0.0)), sum2 = sum;
   for (int s = 0; s < to; ++s) {
@@ -93,7 +99,79 @@ std::vector<energy_level> measure(replica_exchange<basin_point>& rx, int from, i
   return out;
 }
 
+// The ball move on a circle of basins whose minima sit off-centre, so that the R-ball about a
+// minimum overlaps its neighbour's basin (the chain can move) and, for the wide last basin, is
+// not all inside its own (V_R differs from the basin's width: 0.35 against 0.55).
+const std::vector<double> ball_edges{0.0, 0.05, 0.25, 0.45, 1.0};
+const std::vector<double> ball_minima_at{0.025, 0.15, 0.35, 0.6};
+constexpr double ball_radius = 0.2;
+
+double circle_distance(double a, double b) {
+  const double d = std::abs(a - b) - std::floor(std::abs(a - b));
+  return std::min(d, 1.0 - d);
+}
+
+struct ball_point {
+  double x = 0.6;
+  bool reverse_test = true;
+  bool refused = false;
+  [[nodiscard]] std::size_t basin() const {
+    std::size_t b = 0;
+    while (b + 1 < minima.size() && x >= ball_edges[b + 1]) ++b;
+    return b;
+  }
+  [[nodiscard]] double minimum_at() const { return ball_minima_at[basin()]; }
+  [[nodiscard]] double energy() const { return refused ? std::numeric_limits<double>::infinity() : minima[basin()]; }
+  [[nodiscard]] ball_point propose(std::uint64_t seed, std::size_t /*level*/) const {
+    ball_point p = *this;
+    p.x = minimum_at() + ball_radius * ball_move::unit_ball_point(seed, 0, 1)[0];
+    p.x -= std::floor(p.x);
+    const double back = reverse_test ? circle_distance(x, p.minimum_at()) : 0.0;
+    p.refused = !ball_move::admissible(circle_distance(p.x, p.minimum_at()), back, ball_radius);
+    return p;
+  }
+};
+static_assert(exchange_member<ball_point>);
+
+double ball_exact_mean(double t) {
+  double z = 0.0, e = 0.0;
+  for (std::size_t i = 0; i < minima.size(); ++i) {
+    const double lo = std::max(ball_edges[i], ball_minima_at[i] - ball_radius);
+    const double hi = std::min(ball_edges[i + 1], ball_minima_at[i] + ball_radius);
+    const double w = (hi - lo) * std::exp(-minima[i] / t);
+    z += w;
+    e += w * minima[i];
+  }
+  return e / z;
+}
+
+replica_exchange<ball_point> make_ball(bool reverse_test, unsigned threads) {
+  const std::vector<double> t{0.15, 0.3, 0.6, 1.2};
+  std::vector<std::vector<ball_point>> l(8, std::vector<ball_point>(t.size(), ball_point{0.6, reverse_test}));
+  return {t, std::move(l), 11, threads};
+}
+
 }  // namespace
+
+TEST_CASE("the ball move samples V_R(J) exp(-E / T) exactly, and not without its reverse-move test") {
+  auto rx = make_ball(true, 2);
+  const auto levels = measure(rx, 1000, 21000);
+  for (const auto& lv : levels) {
+    INFO("T = " << lv.temperature << ": <E> = " << lv.mean.value << " +- " << lv.mean.error << ", exact "
+                << ball_exact_mean(lv.temperature) << "; the basin-volume measure " << exact_mean(lv.temperature, 1));
+    CHECK(std::abs(lv.mean.value - ball_exact_mean(lv.temperature)) < 4.0 * lv.mean.error + 1e-3);
+    CHECK(lv.mean.error < 0.02);
+  }
+  for (const auto& c : check_fluctuations(levels)) CHECK(std::abs(c.ratio.value - 1.0) < 0.25);
+  // The hottest level tells the two measures apart (V_R = 0.35 against the basin's 0.55).
+  CHECK(std::abs(levels.back().mean.value - exact_mean(levels.back().temperature, 1)) > 8.0 * levels.back().mean.error);
+  // Without the reverse test the chain leaves the wide basin too often: its weight comes out low.
+  auto biased = make_ball(false, 2);
+  const auto wrong = measure(biased, 1000, 21000);
+  double worst = 0.0;
+  for (const auto& lv : wrong) worst = std::max(worst, std::abs(lv.mean.value - ball_exact_mean(lv.temperature)) / lv.mean.error);
+  CHECK(worst > 8.0);
+}
 
 TEST_CASE("replica exchange samples the basin-volume measure over minima") {
   auto rx = make(0.2, 1);

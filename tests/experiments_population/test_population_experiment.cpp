@@ -3,6 +3,7 @@
 // from its checkpoint gives the uninterrupted run's numbers bit for bit.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -258,6 +259,9 @@ TEST_CASE("Population parameters: bad values are named with their accepted range
   p = {};
   p.curve_from = "melt";  // with the paper's paths, which leave from B
   CHECK_THROWS_WITH_AS(p.validate(), doctest::Contains("paper_paths = true with curve_from = 'melt'"), std::invalid_argument);
+  p = {};
+  p.curve_centre = 0.0;
+  CHECK_THROWS_WITH_AS(p.validate(), doctest::Contains("curve_centre = 0"), std::invalid_argument);
 }
 
 namespace {
@@ -395,4 +399,65 @@ TEST_CASE("Replica exchange confined near blocked states (exchange_radius): refu
   auto bad = exchange_protocol(f, "bad.h5");
   bad.exchange_radius = 2.0;
   CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("exchange_radius = 2"), std::invalid_argument);
+}
+
+TEST_CASE("Replica exchange with ball moves: the chain moves, reverse refusals counted, 1 and 2 threads, restart") {
+  const auto& f = shared();
+  const auto ball = [&](const std::string& name) {
+    auto p = exchange_protocol(f, name);
+    p.exchange_radius = 0.2;
+    p.exchange_move = "ball";
+    return p;
+  };
+  auto p = ball("b1.h5");
+  set_thread_count(1);
+  const auto one = f.run(p);
+  REQUIRE(one.exchange.size() == 2);
+  for (const auto& d : one.exchange) {
+    INFO(d.start);
+    CHECK(d.trials == 2 * 3 + 12 * 12);
+    CHECK(d.refused_far + d.refused_reverse < d.trials);
+    // A ball move has no step to adapt: every level keeps the initial one.
+    for (const auto& lv : d.levels) CHECK(lv.step == doctest::Approx(p.exchange_step));
+    // One trial reaches across the ball: some level changed its blocked state.
+    double moved = 0.0;
+    for (const auto& lv : d.levels) moved = std::max(moved, lv.new_state_fraction);
+    CHECK(moved > 0.0);
+  }
+  for (const auto& r : one.starts)
+    for (std::size_t q = 1; q < r.points.size(); ++q) CHECK(r.points[q].blocked_fraction == 1.0);
+  const auto j = nlohmann::json::parse(std::ifstream(population_summary_path(p.output)));
+  CHECK(j["exchange"]["move"] == "ball");
+  CHECK(j["exchange"]["starts"][0]["refused"]["no_reverse_move"] == one.exchange[0].refused_reverse);
+  p.output = f.dir.file("b2.h5");
+  set_thread_count(2);
+  const auto two = f.run(p);
+  check_same_exchange(one, two);
+  for (std::size_t s = 0; s < 2; ++s) CHECK(one.exchange[s].refused_reverse == two.exchange[s].refused_reverse);
+  const auto resumed = f.stopped_and_resumed(ball("bpart.h5"), 9);
+  check_same_exchange(two, resumed);
+  for (std::size_t s = 0; s < 2; ++s) CHECK(resumed.exchange[s].refused_reverse == two.exchange[s].refused_reverse);
+  auto bad = ball("bad.h5");
+  bad.exchange_radius = 0.0;
+  CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("exchange_move = ball with exchange_radius = 0"),
+                       std::invalid_argument);
+  bad = ball("bad.h5");
+  bad.exchange_move = "hop";
+  CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("exchange_move = 'hop'"), std::invalid_argument);
+}
+
+TEST_CASE("The curve's centre moves every level by the same factor and leaves T_dyn alone") {
+  const auto& f = shared();
+  auto p = exchange_protocol(f, "centre1.h5");
+  p.exchange_sweeps = 2;
+  p.start = "random";
+  const auto centred = f.run(p);
+  p.output = f.dir.file("centre20.h5");
+  p.curve_centre = 20.0;
+  const auto shifted = f.run(p);
+  CHECK(shifted.t_dyn.value == centred.t_dyn.value);
+  REQUIRE(shifted.exchange.size() == 1);
+  REQUIRE(shifted.exchange[0].levels.size() == centred.exchange[0].levels.size());
+  for (std::size_t k = 0; k < shifted.exchange[0].levels.size(); ++k)
+    CHECK(shifted.exchange[0].levels[k].t_star == doctest::Approx(20.0 * centred.exchange[0].levels[k].t_star));
 }

@@ -112,6 +112,7 @@ restart_parameters restart_key(const population_parameters& p, double t_dyn) {
   r.push_back({"t_dyn", "--t-dyn, or the T_dyn of --reference", t_dyn});
   r.push_back({"curve_points", "--curve-points", static_cast<std::int64_t>(p.curve_points)});
   r.push_back({"curve_span", "--curve-span", p.curve_span});
+  r.push_back({"curve_centre", "--curve-centre", p.curve_centre});
   r.push_back({"curve_from", "--curve-from", p.curve_from});
   r.push_back({"t_aux_ramp_steps", "--t-aux-ramp-steps", static_cast<std::int64_t>(p.t_aux_ramp_steps)});
   r.push_back({"paper_paths", "--paper-paths", static_cast<std::int64_t>(p.paper_paths)});
@@ -139,6 +140,7 @@ restart_parameters restart_key(const population_parameters& p, double t_dyn) {
   r.push_back({"exchange_sweeps", "--exchange-sweeps", static_cast<std::int64_t>(p.exchange_sweeps)});
   r.push_back({"exchange_step", "--exchange-step", p.exchange_step});
   r.push_back({"exchange_radius", "--exchange-radius", p.exchange_radius});
+  r.push_back({"exchange_move", "--exchange-move", p.exchange_move});
   r.push_back({"exchange_burn_in", "--exchange-burn-in", p.exchange_burn_in});
   return r;
 }

@@ -51,7 +51,7 @@ class exchange_machine {
         const auto before = ch.rx->record().moves;
         ch.rx->sweep();
         if (static_cast<double>(ch.rx->sweeps()) > burn) measure_sweep(ch, p_);
-        else adapt_steps(ch, before);
+        else if (!ch.setup->ball) adapt_steps(ch, before);  // a ball move has no step
         const auto done = sweeps_done();
         control_.report_now(done, std::nan(""));  // sweeps, no strain
         if (run_control::stop_requested() || control_.stop_due(done)) {

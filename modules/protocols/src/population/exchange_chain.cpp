@@ -76,6 +76,7 @@ std::unique_ptr<chain_setup> make_setup(const population_parameters& p, const io
   c->fire.force_tolerance = 0.5 * p.blocked_tolerance;
   c->step.assign(levels, p.exchange_step * packing.state.radius.minCoeff());
   c->radius = p.exchange_radius * packing.state.radius.minCoeff();
+  c->ball = p.exchange_move == "ball";
   return c;
 }
 
@@ -127,6 +128,7 @@ exchange_start_diagnostics diagnose_chain(const chain_run& ch, const std::string
   d.refused_fire = ch.setup->refused_fire;
   d.refused_unjammed = ch.setup->refused_unjammed;
   d.refused_far = ch.setup->refused_far;
+  d.refused_reverse = ch.setup->refused_reverse;
   d.fire_steps = ch.setup->fire_steps;
   for (auto t : rec.traversals) d.traversals += t;
   // Measured sweeps so far; the halves split the run's measured sweeps as planned (the first

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "detail.hpp"
+#include "edwards/analysis/ball_move.hpp"
 #include "edwards/analysis/replica_exchange.hpp"
 #include "edwards/ensembles/fire_minimizer.hpp"
 
@@ -38,10 +39,11 @@ struct chain_setup {
   fire_parameters fire;
   std::vector<double> step;  // per level, per coordinate, a length (adapted during the burn-in)
   double radius = 0.0;       // > 0: x0 within this rms distance per coordinate of J(x0), a length
+  bool ball = false;         // moves: x0' uniform in the radius-ball about J(x0) (else a Gaussian step of x0)
   // Refused: x0 overlapping beyond the cap, FIRE not converged, a stress-free end, or x0 too far
   // from its J.
   mutable std::atomic<std::uint64_t> trials{0}, refused_overlap{0}, refused_fire{0}, refused_unjammed{0}, fire_steps{0};
-  mutable std::atomic<std::uint64_t> refused_far{0};
+  mutable std::atomic<std::uint64_t> refused_far{0}, refused_reverse{0};
 };
 
 // The rms distance per coordinate between two configurations of the cell (nearest images).
@@ -106,23 +108,50 @@ class blocked_member {
   // FIRE ended in a jammed force balance (blocked() exists), though x0 may be refused as too far.
   [[nodiscard]] bool mapped() const { return j_ != nullptr; }
 
-  // x0 + the level's step * (a standard normal per coordinate), wrapped into the cell.
   [[nodiscard]] blocked_member propose(std::uint64_t seed, std::size_t level) const {
+    if (!setup_->ball) return {*setup_, ladder_, walk_step(seed, level)};
+    blocked_member trial(*setup_, ladder_, ball_point(seed));
+    // The reverse move exists only when the current x0 lies in the ball about the trial's J
+    // (analysis/ball_move.hpp); the trial's own confinement was tested when it was mapped.
+    if (std::isfinite(trial.e_) &&
+        !ball_move::admissible(0.0, rms_distance(setup_->box[ladder_], x0_, trial.j_->state().x), setup_->radius)) {
+      ++setup_->refused_reverse;
+      trial.e_ = refused_energy;
+    }
+    return trial;
+  }
+
+ private:
+  // x0 + the level's step * (a standard normal per coordinate), wrapped into the cell.
+  [[nodiscard]] Eigen::Matrix3Xd walk_step(std::uint64_t seed, std::size_t level) const {
     const double step = setup_->step[level];
     const counter_rng rng(seed);
     Eigen::Matrix3Xd x = x0_;
     for (Eigen::Index i = 0; i < x.cols(); ++i) {
       const auto z = rng.normal4(0, static_cast<std::uint64_t>(i), move_stream);
-      Eigen::Vector3d v = Eigen::Vector3d::Zero();
+      x.col(i) += step * Eigen::Vector3d(z.z[0], z.z[1], z.z[2]);
+    }
+    return wrapped(std::move(x));
+  }
+  // J(x0) + a point uniform in the ball of rms radius `radius` per coordinate (Euclidean radius
+  // radius * sqrt(3N)), wrapped into the cell.
+  [[nodiscard]] Eigen::Matrix3Xd ball_point(std::uint64_t seed) const {
+    Eigen::Matrix3Xd x = j_->state().x;
+    const auto u = ball_move::unit_ball_point(seed, move_stream, static_cast<std::size_t>(x.size()));
+    const double r = setup_->radius * std::sqrt(static_cast<double>(x.size()));
+    for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] += r * u[static_cast<std::size_t>(i)];
+    return wrapped(std::move(x));
+  }
+  [[nodiscard]] Eigen::Matrix3Xd wrapped(Eigen::Matrix3Xd x) const {
+    for (Eigen::Index i = 0; i < x.cols(); ++i) {
+      Eigen::Vector3d v = Eigen::Vector3d::Zero(), xi = x.col(i);
       Eigen::Vector3i image = Eigen::Vector3i::Zero();
-      Eigen::Vector3d xi = x.col(i) + step * Eigen::Vector3d(z.z[0], z.z[1], z.z[2]);
       setup_->box[ladder_].wrap(xi, v, image);
       x.col(i) = xi;
     }
-    return {*setup_, ladder_, std::move(x)};
+    return x;
   }
 
- private:
   const chain_setup* setup_ = nullptr;
   std::size_t ladder_ = 0;
   Eigen::Matrix3Xd x0_;

@@ -43,7 +43,8 @@ void save_chain(const chain_run& ch, archive& a) {
                                    static_cast<std::int64_t>(ch.setup->refused_fire.load()),
                                    static_cast<std::int64_t>(ch.setup->refused_unjammed.load()),
                                    static_cast<std::int64_t>(ch.setup->fire_steps.load()),
-                                   static_cast<std::int64_t>(ch.setup->refused_far.load())});
+                                   static_cast<std::int64_t>(ch.setup->refused_far.load()),
+                                   static_cast<std::int64_t>(ch.setup->refused_reverse.load())});
   a.put("exchange.step", row_of(ch.setup->step));
   a.put("exchange.initial", ch.initial);
   for (std::size_t k = 0; k < levels; ++k) {
@@ -71,7 +72,7 @@ chain_run restore_chain(const archive& a, const population_parameters& p, const 
   const auto counts = a.get_integers("exchange.counts"), trav = a.get_integers("exchange.traversals");
   const auto work = a.get_integers("exchange.work");
   if (walker.size() != ladders * levels || last_end.size() != ladders * levels || counts.size() != 4 * levels - 2 ||
-      trav.size() != ladders || work.size() != 7)
+      trav.size() != ladders || work.size() != 8)
     throw std::invalid_argument("checkpoint: the exchange record does not have this run's ladders and levels");
   exchange_record rec;
   rec.sweeps = static_cast<std::uint64_t>(work[0]);
@@ -93,6 +94,7 @@ chain_run restore_chain(const archive& a, const population_parameters& p, const 
   ch.setup->refused_unjammed = static_cast<std::uint64_t>(work[4]);
   ch.setup->fire_steps = static_cast<std::uint64_t>(work[5]);
   ch.setup->refused_far = static_cast<std::uint64_t>(work[6]);
+  ch.setup->refused_reverse = static_cast<std::uint64_t>(work[7]);
   ch.rx.emplace(temps, std::move(l), chain_seed(p, start_index), std::move(rec));
   ch.initial = a.matrix("exchange.initial", static_cast<Eigen::Index>(ladders), population_columns);
   for (std::size_t k = 0; k < levels; ++k) {
@@ -118,7 +120,8 @@ void save_diagnostics(const std::vector<exchange_start_diagnostics>& ds, archive
                    {static_cast<std::int64_t>(d.sweeps), static_cast<std::int64_t>(d.trials),
                     static_cast<std::int64_t>(d.refused_overlap), static_cast<std::int64_t>(d.refused_fire),
                     static_cast<std::int64_t>(d.refused_unjammed), static_cast<std::int64_t>(d.fire_steps),
-                    static_cast<std::int64_t>(d.traversals), static_cast<std::int64_t>(d.refused_far)});
+                    static_cast<std::int64_t>(d.traversals), static_cast<std::int64_t>(d.refused_far),
+                    static_cast<std::int64_t>(d.refused_reverse)});
   }
 }
 
@@ -128,11 +131,12 @@ std::vector<exchange_start_diagnostics> restore_diagnostics(const archive& a, st
     exchange_start_diagnostics d;
     d.start = a.string(fmt::format("exchange.diagnostics.{}.start", s));
     const auto c = a.get_integers(fmt::format("exchange.diagnostics.{}.counts", s));
-    if (c.size() != 8) throw std::invalid_argument("checkpoint: exchange diagnostics of another shape");
+    if (c.size() != 9) throw std::invalid_argument("checkpoint: exchange diagnostics of another shape");
     d.sweeps = static_cast<std::uint64_t>(c[0]), d.trials = static_cast<std::uint64_t>(c[1]);
     d.refused_overlap = static_cast<std::uint64_t>(c[2]), d.refused_fire = static_cast<std::uint64_t>(c[3]);
     d.refused_unjammed = static_cast<std::uint64_t>(c[4]), d.fire_steps = static_cast<std::uint64_t>(c[5]);
     d.traversals = static_cast<std::uint64_t>(c[6]), d.refused_far = static_cast<std::uint64_t>(c[7]);
+    d.refused_reverse = static_cast<std::uint64_t>(c[8]);
     const auto& m = a.matrix(fmt::format("exchange.diagnostics.{}", s), -1, 10);
     for (Eigen::Index k = 0; k < m.rows(); ++k)
       d.levels.push_back({m(k, 0), m(k, 9), m(k, 1), m(k, 2), m(k, 3), {m(k, 4), m(k, 5)}, {m(k, 6), m(k, 7)}, m(k, 8)});

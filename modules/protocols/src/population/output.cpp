@@ -137,7 +137,8 @@ void write_results(io::trajectory_writer& out, const population_summary& s) {
     for (const auto& [name, v] : {std::pair{"sweeps", d.sweeps}, std::pair{"trials", d.trials},
                                   std::pair{"fire_steps", d.fire_steps}, std::pair{"traversals", d.traversals},
                                   std::pair{"refused_overlap", d.refused_overlap}, std::pair{"refused_fire", d.refused_fire},
-                                  std::pair{"refused_stress_free", d.refused_unjammed}, std::pair{"refused_far", d.refused_far}})
+                                  std::pair{"refused_stress_free", d.refused_unjammed}, std::pair{"refused_far", d.refused_far},
+                                  std::pair{"refused_reverse", d.refused_reverse}})
       out.set_attribute(g, name, static_cast<std::int64_t>(v));
   }
 }
@@ -280,11 +281,12 @@ void write_summary_json(const std::string& path, const population_summary& s, co
                           {"stationarity_z", number(lv.stationarity_z)}});
       ex.push_back({{"start", d.start}, {"sweeps", d.sweeps}, {"trials", d.trials},
                     {"refused", {{"overlap", d.refused_overlap}, {"fire_unconverged", d.refused_fire},
-                                 {"stress_free", d.refused_unjammed}, {"far_from_blocked", d.refused_far}}},
+                                 {"stress_free", d.refused_unjammed}, {"far_from_blocked", d.refused_far},
+                                 {"no_reverse_move", d.refused_reverse}}},
                     {"fire_steps", d.fire_steps}, {"traversals", d.traversals}, {"levels", levels}});
     }
     j["exchange"] = {{"step_smaller_radii", p.exchange_step}, {"burn_in", p.exchange_burn_in},
-                     {"radius_smaller_radii", p.exchange_radius}, {"starts", ex}};
+                     {"radius_smaller_radii", p.exchange_radius}, {"move", p.exchange_move}, {"starts", ex}};
   }
   j["replica_steps"] = s.replica_steps;
   j["seconds"] = s.seconds;

@@ -33,8 +33,10 @@ std::vector<endpoint_plan> make_endpoints(const population_parameters& p, double
   std::vector<endpoint_plan> e;
   for (std::size_t k = 0; k < p.curve_points; ++k) {
     const double u = -1.0 + 2.0 * static_cast<double>(k) / static_cast<double>(p.curve_points - 1);
-    e.push_back({fmt::format("curve{}", k + 1), fmt::format("T* -> T_dyn x {:g}^{:+.2f}", p.curve_span, u),
-                 t_dyn * std::pow(p.curve_span, u), true, p.curve_from != "B"});  // from A (or the melt, A there)
+    const std::string centre = p.curve_centre == 1.0 ? "" : fmt::format("{:g} x ", p.curve_centre);
+    e.push_back({fmt::format("curve{}", k + 1), fmt::format("T* -> T_dyn x {}{:g}^{:+.2f}", centre, p.curve_span, u),
+                 t_dyn * p.curve_centre * std::pow(p.curve_span, u), true,
+                 p.curve_from != "B"});  // from A (or the melt, A there)
   }
   if (p.paper_paths) {
     e.push_back({"path2", fmt::format("T* -> T_dyn / {:g} (paper path 2)", p.path2_factor), t_dyn / p.path2_factor, false, false});

@@ -297,6 +297,8 @@ void population_parameters::validate() const {
         "that ends in the melt does not reach; accepted: paper_paths = false (--no-paper-paths) or curve_from A or B");
   require(curve_points >= 2, "curve_points", static_cast<double>(curve_points), ">= 2");
   require(positive(curve_span) && curve_span > 1.0, "curve_span", curve_span, "finite, > 1");
+  require(positive(curve_centre) && curve_centre >= 1e-6 && curve_centre <= 1e6, "curve_centre", curve_centre,
+          "[1e-6, 1e6] (the curve's centre over T_dyn)");
   require(positive(path2_factor), "path2_factor", path2_factor, "finite, > 0");
   require(replicas >= 2 && replicas <= 100'000, "replicas", static_cast<double>(replicas), "[2, 100000]");
   require(steps_per_level >= 1, "steps_per_level", static_cast<double>(steps_per_level), ">= 1");
@@ -324,6 +326,12 @@ void population_parameters::validate() const {
   require(exchange_burn_in >= 0.0 && exchange_burn_in < 1.0, "exchange_burn_in", exchange_burn_in, "[0, 1)");
   require(exchange_radius >= 0.0 && exchange_radius <= 1.0, "exchange_radius", exchange_radius,
           "[0, 1] smaller radii, rms per coordinate (0: x0 anywhere)");
+  if (exchange_move != "walk" && exchange_move != "ball")
+    throw std::invalid_argument("population: exchange_move = '" + exchange_move + "'; accepted: walk, ball");
+  if (exchange_move == "ball" && !(exchange_radius > 0.0))
+    throw std::invalid_argument(fmt::format("population: exchange_move = ball with exchange_radius = {}: the ball is the "
+                                            "one of that radius about the blocked state; accepted: exchange_radius in (0, 1]",
+                                            exchange_radius));
   if (exchange_sweeps > 0 && paper_paths)
     throw std::invalid_argument(
         "population: paper_paths = true with exchange_sweeps > 0: the replica exchange samples the curve's levels, "
@@ -414,8 +422,10 @@ std::string format_summary(const population_summary& s) {
   }
   for (const auto& d : s.exchange) {
     o += fmt::format("  replica exchange, {} start: {} sweeps, {} trials (refused: {} overlapping, {} FIRE unconverged, {} "
-                     "stress-free, {} far from their blocked state), {:.0f} FIRE steps per trial, {} traversals of the ladder\n",
+                     "stress-free, {} far from their blocked state, {} without a reverse move), {:.0f} FIRE steps per trial, {} "
+                     "traversals of the ladder\n",
                      d.start, d.sweeps, d.trials, d.refused_overlap, d.refused_fire, d.refused_unjammed, d.refused_far,
+                     d.refused_reverse,
                      d.trials > 0 ? static_cast<double>(d.fire_steps) / static_cast<double>(d.trials) : 0.0, d.traversals);
     for (const auto& lv : d.levels)
       o += fmt::format("    T* {:9.3e}: step {:.3g}, moves accepted {:.2f}, new state {:.2f}, swap up {:.2f}; <E> first half "

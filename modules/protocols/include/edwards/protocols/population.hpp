@@ -43,7 +43,7 @@ namespace edwards {
 // (T*_k, t_aux_end) geometric. Every branch ends with a hold and a per-replica quench at T* = T_aux =
 // quench_temperature (damped descent of E + E_block to the nearest blocked state, where
 // E_block ~ 0; not reweighted: it is a map from the sampled states to blocked ones, as in the
-// paper). Endpoints: `curve_points` values T_dyn x curve_span^u, u evenly in [-1, 1] (the
+// paper). Endpoints: `curve_points` values T_dyn x curve_centre x curve_span^u, u evenly in [-1, 1] (the
 // E_blocked(T*) curve), plus the paper's path 2 (T_dyn / path2_factor) and path 3 (T* held at
 // T*_B) when paper_paths is on; path 1 (T* -> T_dyn) is the curve's centre.
 //
@@ -89,6 +89,10 @@ struct population_parameters {
   double t_dyn = 0.0;                         // centre of the curve; 0: from the shear reference
   std::size_t curve_points = 7;
   double curve_span = 30.0;
+  // The curve's geometric centre over T_dyn (1: centred on T_dyn). A centre of 20 with a span of 10
+  // puts the levels from 2 to 200 T_dyn, where a sampler may be in equilibrium when it is not at
+  // the cold end, without changing T_dyn (the ratios are still over T_dyn).
+  double curve_centre = 1.0;
   // A, B or melt: where the curve's branches leave the trunk. melt: A is the melt itself (T* =
   // T_aux = t_melt, equilibrate_steps, both starts, the sheared one melted too: the ergodicity
   // test is then whether the melt forgets its start), no B, no paper paths. Why: at the paper's A
@@ -140,10 +144,15 @@ struct population_parameters {
   // start from x0 = J(x0) of their first x0. `replicas` independent ladders per start:
   // random (x0 a random configuration: T* = infinity's distribution) and shear (x0 the shear's
   // frames). Measured every sweep after the first exchange_burn_in of them; errors over ladders.
+  // exchange_move = "ball" (needs exchange_radius > 0) draws x0' uniformly in the ball of that
+  // radius about J(x0) instead of a Gaussian step of x0 (analysis/ball_move.hpp): the same measure,
+  // explored by one trial instead of tens of steps; a trial whose reverse move does not exist (x0
+  // farther than the radius from J(x0')) is refused, which keeps the chain exact.
   std::uint64_t exchange_sweeps = 0;
   double exchange_step = 0.005;
   double exchange_burn_in = 0.5;
   double exchange_radius = 0.0;  // 0: x0 anywhere in the cell (the V(J) measure)
+  std::string exchange_move = "walk";  // "walk" (Gaussian step of x0) or "ball"
 
   std::string output = "population.h5";
   std::string checkpoint;             // "": <output> with .ckpt.h5
@@ -238,6 +247,7 @@ struct exchange_start_diagnostics {
   std::uint64_t sweeps = 0, trials = 0, fire_steps = 0, traversals = 0;
   std::uint64_t refused_overlap = 0, refused_fire = 0, refused_unjammed = 0;  // trials refused, by reason
   std::uint64_t refused_far = 0;  // x0 farther than exchange_radius from its J
+  std::uint64_t refused_reverse = 0;  // ball moves: the current x0 farther than exchange_radius from the trial's J
   std::vector<exchange_level_diagnostics> levels;
 };
 
