@@ -3,6 +3,8 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstring>
+#include <vector>
 
 #include <Eigen/Eigenvalues>
 
@@ -172,4 +174,60 @@ TEST_CASE("The curvature bound covers the largest eigenvalue of the mass-weighte
           ") bound ", field.curvature_bound(0, 1));
   CHECK(lam_e <= field.curvature_bound(1.0, 0.0) * (1 + 1e-6));
   CHECK(lam_gn <= field.curvature_bound(0.0, 1.0) * (1 + 1e-6));
+}
+
+namespace {
+
+// One listed pair at a time in list order with the law's own evaluate(): what the blocked,
+// vectorised contact pass must reproduce bit for bit.
+struct reference_pass {
+  double energy = 0.0;
+  Eigen::Matrix3d virial = Eigen::Matrix3d::Zero();
+  coords force;
+  std::vector<int> z;
+  std::size_t contacts = 0;
+};
+
+reference_pass one_at_a_time(const auxiliary_field& field, const particle_state& s, const lees_edwards_box& box) {
+  reference_pass r;
+  r.force = coords::Zero(3, s.n());
+  r.z.assign(static_cast<std::size_t>(s.n()), 0);
+  const auto& list = field.list();
+  for (Eigen::Index i = 0; i < s.n(); ++i)
+    for (auto k = list.row_start()[static_cast<std::size_t>(i)]; k < list.row_start()[static_cast<std::size_t>(i) + 1]; ++k) {
+      const auto j = static_cast<Eigen::Index>(list.neighbors()[static_cast<std::size_t>(k)]);
+      const vec3 d = box.minimum_image(vec3(s.x.col(i) - s.x.col(j)));
+      const double sum = s.radius[i] + s.radius[j];
+      if (d.squaredNorm() >= sum * sum) continue;
+      const double dist = std::sqrt(d.squaredNorm());
+      const auto nr = field.law().evaluate(sum - dist, s.radius[i] * s.radius[j] / sum);
+      const vec3 f = nr.force * vec3(d / dist);
+      r.force.col(i) += f;
+      r.force.col(j) -= f;
+      r.energy += nr.energy;
+      r.virial.noalias() += d * f.transpose();
+      ++r.z[static_cast<std::size_t>(i)];
+      ++r.z[static_cast<std::size_t>(j)];
+      ++r.contacts;
+    }
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("The blocked contact pass gives the bits of one contact at a time, on two and on four lanes") {
+  auto p = testing::random_packing(400, 0.65, 9, 0.37);
+  for (const bool wide : {false, true}) {
+    auto field = auxiliary_field::from_material(1.0, 0.2);
+    field.set_wide_lanes(wide);
+    INFO("four lanes: " << field.wide_lanes());
+    field.evaluate(p.state, p.box);
+    REQUIRE(field.contacts().size() > 3 * 64);  // several full blocks and a partial one
+    const auto ref = one_at_a_time(field, p.state, p.box);
+    CHECK(field.contacts().size() == ref.contacts);
+    CHECK(std::memcmp(&field.totals().energy, &ref.energy, sizeof(double)) == 0);
+    CHECK(field.totals().virial == ref.virial);
+    CHECK(field.grain_forces() == ref.force);
+    CHECK(field.contact_numbers() == ref.z);
+  }
 }

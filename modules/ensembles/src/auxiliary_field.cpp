@@ -6,6 +6,7 @@
 #include <string>
 
 #include "edwards/ensembles/pair_jacobian.hpp"
+#include "edwards/forces/contact_block.hpp"
 
 namespace edwards {
 
@@ -15,10 +16,50 @@ void require(bool ok, const std::string& field, double value, const std::string&
     throw std::invalid_argument("auxiliary_field: " + field + " = " + std::to_string(value) +
                                 " is out of range; accepted: " + range);
 }
+
+// Pass 1 in blocks, as the sheared engine's contact loop (forces/contact_block.hpp): the listed
+// pairs' separations are found one by one and the touching ones written to a block; the block's
+// Hertz law runs as one loop on plain doubles, which GCC vectorises (the divisions and square
+// roots of neighbouring contacts overlap instead of waiting on each other); the results are then
+// added to the grains in list order. Per contact the same operations in the same order as one
+// contact at a time, and the same summation order, so the same bits on every lane width.
+constexpr int block_size = 64;
+
+struct touching_block {
+  int count = 0;
+  std::int32_t i[block_size], j[block_size];
+  double rx[block_size], ry[block_size], rz[block_size], d2[block_size], sum[block_size], rr[block_size];  // in
+  double ux[block_size], uy[block_size], uz[block_size], force[block_size], stiffness[block_size],        // out
+      energy[block_size], f_over_d[block_size];
+};
+
+[[gnu::always_inline]] inline void hertz_lanes(double k_n, touching_block& b) {
+  for (int c = 0; c < b.count; ++c) {
+    const double d = std::sqrt(b.d2[c]);
+    b.ux[c] = b.rx[c] / d;
+    b.uy[c] = b.ry[c] / d;
+    b.uz[c] = b.rz[c] / d;
+    // hertz_normal::evaluate(sum - d, r_i r_j / sum), written out on plain doubles.
+    const double delta = b.sum[c] - d;
+    const double a = std::sqrt(b.rr[c] / b.sum[c] * delta);
+    const double force = k_n * a * delta;
+    b.force[c] = force;
+    b.stiffness[c] = 1.5 * k_n * a;
+    b.energy[c] = 0.4 * force * delta;
+    b.f_over_d[c] = force / d;
+  }
+}
+
+void hertz_baseline(double k_n, touching_block& b) { hertz_lanes(k_n, b); }
+#if defined(__x86_64__) && defined(__GNUC__)
+[[gnu::target("avx2")]] void hertz_avx2(double k_n, touching_block& b) { hertz_lanes(k_n, b); }
+#else
+void hertz_avx2(double k_n, touching_block& b) { hertz_lanes(k_n, b); }
+#endif
 }  // namespace
 
 auxiliary_field::auxiliary_field(hertz_normal law, double skin, double unbalanced_tolerance)
-    : law_(law), list_(skin), tolerance_(unbalanced_tolerance) {
+    : law_(law), list_(skin), tolerance_(unbalanced_tolerance), wide_(avx2_available()) {
   require(law.k_n > 0.0 && std::isfinite(law.k_n), "k_n", law.k_n, "finite, > 0");
   require(skin > 0.0 && std::isfinite(skin), "skin", skin, "finite, > 0");
   set_unbalanced_tolerance(unbalanced_tolerance);
@@ -41,6 +82,8 @@ void auxiliary_field::set_unbalanced_tolerance(double tolerance) {
   require(tolerance > 0.0 && std::isfinite(tolerance), "unbalanced_tolerance", tolerance, "finite, > 0");
   tolerance_ = tolerance;
 }
+
+void auxiliary_field::set_wide_lanes(bool wide) { wide_ = wide && avx2_available(); }
 
 double auxiliary_field::max_force_ratio() const {
   return mean_force_ > 0.0 ? max_grain_force_ / mean_force_ : 0.0;
@@ -91,6 +134,31 @@ void auxiliary_field::compute(const particle_state& s, const lees_edwards_box& b
   const auto& nbr = list_.neighbors();
   const auto& start = list_.row_start();
   double force_sum = 0.0;
+  touching_block b;
+  const auto add_block = [&] {
+    (wide_ ? hertz_avx2 : hertz_baseline)(law_.k_n, b);
+    for (int c = 0; c < b.count; ++c) {
+      const Eigen::Index i = b.i[c], j = b.j[c];
+      const vec3 r(b.rx[c], b.ry[c], b.rz[c]), unit(b.ux[c], b.uy[c], b.uz[c]);
+      const vec3 fij = b.force[c] * unit;
+      grain_force_.col(i) += fij;
+      grain_force_.col(j) -= fij;
+      totals_.energy += b.energy[c];
+      totals_.virial.noalias() += r * fij.transpose();
+      force_sum += b.force[c];
+      contacts_.push_back({b.i[c], b.j[c], unit, b.force[c], b.stiffness[c], b.f_over_d[c]});
+      // Curvature bounds (header): s = |pair block| enters the diagonal blocks of i and j and
+      // the off-diagonal block (i, j) of K.
+      const double block = std::max(b.stiffness[c], b.f_over_d[c]);
+      stiffness_sum_[i] += block;
+      stiffness_sum_[j] += block;
+      column_bound_[i] += block * inv_sqrt_mass_[j];
+      column_bound_[j] += block * inv_sqrt_mass_[i];
+      ++z_[static_cast<std::size_t>(i)];
+      ++z_[static_cast<std::size_t>(j)];
+    }
+    b.count = 0;
+  };
   for (Eigen::Index i = 0; i < n; ++i) {
     const vec3 xi = s.x.col(i);
     const double ri = s.radius[i];
@@ -102,29 +170,19 @@ void auxiliary_field::compute(const particle_state& s, const lees_edwards_box& b
       const double sum = ri + rj;
       const double d2 = r.squaredNorm();
       if (d2 >= sum * sum) continue;
-      const double d = std::sqrt(d2);
-      const vec3 unit = r / d;
-      const normal_response nr = law_.evaluate(sum - d, ri * rj / sum);
-      const vec3 fij = nr.force * unit;
-      grain_force_.col(i) += fij;
-      grain_force_.col(j) -= fij;
-      totals_.energy += nr.energy;
-      totals_.virial.noalias() += r * fij.transpose();
-      force_sum += nr.force;
-      const double f_over_d = nr.force / d;
-      contacts_.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j), unit, nr.force,
-                           nr.stiffness, f_over_d});
-      // Curvature bounds (header): s = |pair block| enters the diagonal blocks of i and j and
-      // the off-diagonal block (i, j) of K.
-      const double block = std::max(nr.stiffness, f_over_d);
-      stiffness_sum_[i] += block;
-      stiffness_sum_[j] += block;
-      column_bound_[i] += block * inv_sqrt_mass_[j];
-      column_bound_[j] += block * inv_sqrt_mass_[i];
-      ++z_[static_cast<std::size_t>(i)];
-      ++z_[static_cast<std::size_t>(j)];
+      const int c = b.count++;
+      b.i[c] = static_cast<std::int32_t>(i);
+      b.j[c] = static_cast<std::int32_t>(j);
+      b.rx[c] = r.x();
+      b.ry[c] = r.y();
+      b.rz[c] = r.z();
+      b.d2[c] = d2;
+      b.sum[c] = sum;
+      b.rr[c] = ri * rj;
+      if (b.count == block_size) add_block();
     }
   }
+  add_block();
   totals_.contacts = contacts_.size();
   // kappa: Gershgorin on M^-1/2 K M^-1/2, rows S_a / m_a + sum_b s_ab / sqrt(m_a m_b).
   // B = M^-1/2 K: ||B||_inf = max_a 2 S_a / sqrt(m_a), ||B||_1 = max_a (S_a / sqrt(m_a) + sum_b s_ab / sqrt(m_b)).
