@@ -7,3 +7,6 @@ edwards_test(test_population_experiment test_population_experiment.cpp LIBS edwa
 # near a blocked state: why its cold levels age (~15 s; uses the population internals).
 edwards_test(test_fire_basins test_fire_basins.cpp LIBS edwards::protocols edwards::io LABEL integration TIMEOUT 300)
 target_include_directories(test_fire_basins PRIVATE ${PROJECT_SOURCE_DIR}/modules/protocols/src/population)
+# The crossing of a curve with the shear's inherent-structure energy and its error (internals).
+edwards_test(test_population_crossings test_population_crossings.cpp LIBS edwards::protocols)
+target_include_directories(test_population_crossings PRIVATE ${PROJECT_SOURCE_DIR}/modules/protocols/src/population)

@@ -221,6 +221,7 @@ void write_summary_json(const std::string& path, const population_summary& s, co
     js["t_edw_flat_measure_found"] = r.flat_crossing.found;
     js["t_edw_flat_measure_note"] = r.flat_crossing.note;
     js["t_star_inherent"] = value_error_if(r.inherent_crossing.found, r.t_inherent);
+    js["t_star_inherent_over_t_dyn"] = value_error_if(r.inherent_crossing.found, ratio(r.t_inherent, s.t_dyn));
     js["t_star_inherent_note"] = s.shear_inherent ? r.inherent_crossing.note : "no inherent structures (shear_frames = 0)";
     starts.push_back(js);
   }

@@ -414,9 +414,10 @@ std::string format_summary(const population_summary& s) {
                                : fmt::format("    T_Edw, flat measure, not found: {}\n", r.flat_crossing.note);
     if (s.shear_inherent)
       o += r.inherent_crossing.found
-               ? fmt::format("    T* at the shear's inherent-structure energy {:.5g}: {:.4g} +- {:.2g} ({:.3g} T_dyn)\n",
-                             s.shear_inherent->energy.mean.value, r.t_inherent.value, r.t_inherent.error,
-                             r.t_inherent.value / s.t_dyn.value)
+               ? fmt::format("    T* at the shear's inherent-structure energy {:.5g} +- {:.2g}: {:.4g} +- {:.2g} ({:.3g} +- "
+                             "{:.2g} T_dyn)\n",
+                             s.shear_inherent->energy.mean.value, s.shear_inherent->energy.mean.error, r.t_inherent.value,
+                             r.t_inherent.error, ratio(r.t_inherent, s.t_dyn).value, ratio(r.t_inherent, s.t_dyn).error)
                : fmt::format("    T* at the shear's inherent-structure energy {:.5g}: not found: {}\n",
                              s.shear_inherent->energy.mean.value, r.inherent_crossing.note);
   }

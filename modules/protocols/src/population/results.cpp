@@ -87,9 +87,12 @@ void analyse_start(population_start_result& r, const std::vector<endpoint_plan>&
 
 namespace {
 
-// The crossing of a curve (t, value +- error) with a target, its error from the crossings of the
-// curve shifted by +- one error (a monotonic curve's band).
-std::pair<crossing, estimate> band_crossing(const std::vector<double>& t, const std::vector<estimate>& e, double target) {
+// The crossing of a curve (t, value +- error) with a target (value +- error), its error from the
+// crossings of the curve shifted by +- one error (a monotonic curve's band) and, in quadrature,
+// from those of the target shifted by +- its own error (NaN when one of those leaves the curve).
+std::pair<crossing, estimate> band_crossing(const std::vector<double>& t, const std::vector<estimate>& e,
+                                            estimate target_estimate) {
+  const double target = target_estimate.value;
   std::vector<double> mid, lo, hi;
   for (const auto& x : e) {
     const double err = std::isfinite(x.error) ? x.error : 0.0;
@@ -100,7 +103,12 @@ std::pair<crossing, estimate> band_crossing(const std::vector<double>& t, const 
   const auto c = find_crossing(t, mid, target);
   if (!c.found) return {c, {}};
   const auto a = find_crossing(t, lo, target), b = find_crossing(t, hi, target);
-  const double err = a.found && b.found ? 0.5 * std::abs(a.temperature - b.temperature) : std::nan("");
+  double err = a.found && b.found ? 0.5 * std::abs(a.temperature - b.temperature) : std::nan("");
+  if (std::isfinite(target_estimate.error) && target_estimate.error > 0.0) {
+    const auto up = find_crossing(t, mid, target + target_estimate.error);
+    const auto down = find_crossing(t, mid, target - target_estimate.error);
+    err = up.found && down.found ? std::hypot(err, 0.5 * std::abs(up.temperature - down.temperature)) : std::nan("");
+  }
   return {c, {c.temperature, err}};
 }
 
@@ -120,7 +128,7 @@ void analyse_flat(population_start_result& r, double energy_shear) {
     t.push_back(pt.t_star);
     e.push_back(pt.energy_flat);
   }
-  std::tie(r.flat_crossing, r.t_edw_flat) = band_crossing(t, e, energy_shear);
+  std::tie(r.flat_crossing, r.t_edw_flat) = band_crossing(t, e, {energy_shear, 0.0});
 }
 
 void compare_starts(population_summary& s) {
@@ -176,7 +184,8 @@ void compare_inherent(population_summary& s) {
     std::vector<double> t;
     std::vector<estimate> e;
     for (auto k : r.curve) t.push_back(r.points[k].t_star), e.push_back(r.points[k].energy.mean);
-    std::tie(r.inherent_crossing, r.t_inherent) = band_crossing(t, e, is.energy.mean.value);
+    // The inherent structures' energy is a mean over a few frames: its error enters the crossing's.
+    std::tie(r.inherent_crossing, r.t_inherent) = band_crossing(t, e, is.energy.mean);
     // The curve point nearest T_dyn in ln T* (T_Edw when the curve crosses there).
     std::size_t best = r.curve.front();
     for (auto k : r.curve)
