@@ -82,7 +82,7 @@ const edwards::cli::registrar population{{"population", 45, [](CLI::App& app) ->
                   "where FIRE's map is smooth; the chains start on their blocked states (0: x0 anywhere)")
       ->capture_default_str();
   sub->add_option("--exchange-move", p.exchange_move,
-                  "replica exchange: walk (a Gaussian step of x0) or ball (x0 uniform in the --exchange-radius ball about "
+                  "replica exchange: walk (a Gaussian step of every grain of x0), grain (of one grain, chosen uniformly) or ball (x0 uniform in the --exchange-radius ball about "
                   "its blocked state: one trial crosses the ball; needs --exchange-radius > 0)")
       ->capture_default_str();
   sub->add_option("--quench-temperature", p.quench_temperature, "T* = T_aux of the final quench")->capture_default_str();

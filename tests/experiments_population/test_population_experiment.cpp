@@ -443,7 +443,8 @@ TEST_CASE("Replica exchange with ball moves: the chain moves, reverse refusals c
                        std::invalid_argument);
   bad = ball("bad.h5");
   bad.exchange_move = "hop";
-  CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("exchange_move = 'hop'"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("exchange_move = 'hop'; accepted: walk, grain, ball"),
+                       std::invalid_argument);
 }
 
 TEST_CASE("The curve's centre moves every level by the same factor and leaves T_dyn alone") {
@@ -460,4 +461,37 @@ TEST_CASE("The curve's centre moves every level by the same factor and leaves T_
   REQUIRE(shifted.exchange[0].levels.size() == centred.exchange[0].levels.size());
   for (std::size_t k = 0; k < shifted.exchange[0].levels.size(); ++k)
     CHECK(shifted.exchange[0].levels[k].t_star == doctest::Approx(20.0 * centred.exchange[0].levels[k].t_star));
+}
+
+TEST_CASE("Replica exchange with single-grain moves: states change, steps adapt, 1 and 2 threads, restart") {
+  const auto& f = shared();
+  const auto grain = [&](const std::string& name) {
+    auto p = exchange_protocol(f, name);
+    p.exchange_move = "grain";
+    p.exchange_step = 0.3;
+    return p;
+  };
+  auto p = grain("g1.h5");
+  set_thread_count(1);
+  const auto one = f.run(p);
+  REQUIRE(one.exchange.size() == 2);
+  for (const auto& d : one.exchange) {
+    INFO(d.start);
+    CHECK(d.trials == 3 + 12 * 12);
+    double moved = 0.0, accepted = 0.0;
+    for (const auto& lv : d.levels) moved = std::max(moved, lv.new_state_fraction), accepted += lv.move_acceptance;
+    CHECK(moved > 0.0);
+    CHECK(accepted > 0.0);
+    // The steps adapted during the burn-in (a grain move has a step, unlike a ball move).
+    bool adapted = false;
+    for (const auto& lv : d.levels) adapted = adapted || lv.step != doctest::Approx(p.exchange_step);
+    CHECK(adapted);
+  }
+  const auto j = nlohmann::json::parse(std::ifstream(population_summary_path(p.output)));
+  CHECK(j["exchange"]["move"] == "grain");
+  p.output = f.dir.file("g2.h5");
+  set_thread_count(2);
+  const auto two = f.run(p);
+  check_same_exchange(one, two);
+  check_same_exchange(two, f.stopped_and_resumed(grain("gpart.h5"), 9));
 }

@@ -51,7 +51,7 @@ class exchange_machine {
         const auto before = ch.rx->record().moves;
         ch.rx->sweep();
         if (static_cast<double>(ch.rx->sweeps()) > burn) measure_sweep(ch, p_);
-        else if (!ch.setup->ball) adapt_steps(ch, before);  // a ball move has no step
+        else if (ch.setup->move != "ball") adapt_steps(ch, before);  // a ball move has no step
         const auto done = sweeps_done();
         control_.report_now(done, std::nan(""));  // sweeps, no strain
         if (run_control::stop_requested() || control_.stop_due(done)) {
@@ -81,7 +81,8 @@ class exchange_machine {
 
   // During the burn-in only: each level's step grows by 20 % when more than half of its moves in
   // the sweep were accepted and shrinks by 20 % when fewer than a fifth were, within [1e-4, 0.5]
-  // smaller radii. Measured sweeps keep the steps fixed (detailed balance).
+  // smaller radii ([1e-4, 2] for single-grain moves: one grain may move past its neighbours).
+  // Measured sweeps keep the steps fixed (detailed balance).
   void adapt_steps(chain_run& ch, const std::vector<exchange_counts>& before) {
     const double r = packing_.state.radius.minCoeff();
     const auto& now = ch.rx->record().moves;
@@ -91,7 +92,7 @@ class exchange_machine {
       double& step = ch.setup->step[k];
       if (rate > 0.5) step *= 1.2;
       if (rate < 0.2) step /= 1.2;
-      step = std::clamp(step, 1e-4 * r, 0.5 * r);
+      step = std::clamp(step, 1e-4 * r, (ch.setup->move == "grain" ? 2.0 : 0.5) * r);
     }
   }
 

@@ -39,7 +39,7 @@ struct chain_setup {
   fire_parameters fire;
   std::vector<double> step;  // per level, per coordinate, a length (adapted during the burn-in)
   double radius = 0.0;       // > 0: x0 within this rms distance per coordinate of J(x0), a length
-  bool ball = false;         // moves: x0' uniform in the radius-ball about J(x0) (else a Gaussian step of x0)
+  std::string move = "walk";  // walk: a Gaussian step of every grain of x0; grain: of one grain; ball: analysis/ball_move.hpp
   // Refused: x0 overlapping beyond the cap, FIRE not converged, a stress-free end, or x0 too far
   // from its J.
   mutable std::atomic<std::uint64_t> trials{0}, refused_overlap{0}, refused_fire{0}, refused_unjammed{0}, fire_steps{0};
@@ -109,7 +109,8 @@ class blocked_member {
   [[nodiscard]] bool mapped() const { return j_ != nullptr; }
 
   [[nodiscard]] blocked_member propose(std::uint64_t seed, std::size_t level) const {
-    if (!setup_->ball) return {*setup_, ladder_, walk_step(seed, level)};
+    if (setup_->move == "walk") return {*setup_, ladder_, walk_step(seed, level)};
+    if (setup_->move == "grain") return {*setup_, ladder_, grain_step(seed, level)};
     blocked_member trial(*setup_, ladder_, ball_point(seed));
     // The reverse move exists only when the current x0 lies in the ball about the trial's J
     // (analysis/ball_move.hpp); the trial's own confinement was tested when it was mapped.
@@ -131,6 +132,20 @@ class blocked_member {
       const auto z = rng.normal4(0, static_cast<std::uint64_t>(i), move_stream);
       x.col(i) += step * Eigen::Vector3d(z.z[0], z.z[1], z.z[2]);
     }
+    return wrapped(std::move(x));
+  }
+  // One grain of x0, chosen uniformly, moved by the level's step * (a standard normal per
+  // coordinate): symmetric in (x0, x0'), so Metropolis stays exact. x0 forgets where it began
+  // with far fewer accepted moves than with small steps of every grain, because one grain can
+  // move a radius where 3N coordinates together cannot without overlapping.
+  [[nodiscard]] Eigen::Matrix3Xd grain_step(std::uint64_t seed, std::size_t level) const {
+    const double step = setup_->step[level];
+    const counter_rng rng(seed);
+    Eigen::Matrix3Xd x = x0_;
+    const auto n = static_cast<double>(x.cols());
+    const auto g = std::min<Eigen::Index>(x.cols() - 1, static_cast<Eigen::Index>(rng.uniform4(1, 0, move_stream).u[0] * n));
+    const auto z = rng.normal4(0, static_cast<std::uint64_t>(g), move_stream);
+    x.col(g) += step * Eigen::Vector3d(z.z[0], z.z[1], z.z[2]);
     return wrapped(std::move(x));
   }
   // J(x0) + a point uniform in the ball of rms radius `radius` per coordinate (Euclidean radius

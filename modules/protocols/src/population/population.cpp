@@ -326,8 +326,8 @@ void population_parameters::validate() const {
   require(exchange_burn_in >= 0.0 && exchange_burn_in < 1.0, "exchange_burn_in", exchange_burn_in, "[0, 1)");
   require(exchange_radius >= 0.0 && exchange_radius <= 1.0, "exchange_radius", exchange_radius,
           "[0, 1] smaller radii, rms per coordinate (0: x0 anywhere)");
-  if (exchange_move != "walk" && exchange_move != "ball")
-    throw std::invalid_argument("population: exchange_move = '" + exchange_move + "'; accepted: walk, ball");
+  if (exchange_move != "walk" && exchange_move != "grain" && exchange_move != "ball")
+    throw std::invalid_argument("population: exchange_move = '" + exchange_move + "'; accepted: walk, grain, ball");
   if (exchange_move == "ball" && !(exchange_radius > 0.0))
     throw std::invalid_argument(fmt::format("population: exchange_move = ball with exchange_radius = {}: the ball is the "
                                             "one of that radius about the blocked state; accepted: exchange_radius in (0, 1]",

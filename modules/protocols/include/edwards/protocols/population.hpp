@@ -144,6 +144,9 @@ struct population_parameters {
   // start from x0 = J(x0) of their first x0. `replicas` independent ladders per start:
   // random (x0 a random configuration: T* = infinity's distribution) and shear (x0 the shear's
   // frames). Measured every sweep after the first exchange_burn_in of them; errors over ladders.
+  // exchange_move = "grain" moves one grain of x0 (chosen uniformly) by a Gaussian of
+  // exchange_step smaller radii per coordinate instead of every grain: symmetric, the same
+  // measure, and x0 forgets its start with far fewer accepted moves (one grain can move a radius).
   // exchange_move = "ball" (needs exchange_radius > 0) draws x0' uniformly in the ball of that
   // radius about J(x0) instead of a Gaussian step of x0 (analysis/ball_move.hpp): the same measure,
   // explored by one trial instead of tens of steps; a trial whose reverse move does not exist (x0
@@ -152,7 +155,7 @@ struct population_parameters {
   double exchange_step = 0.005;
   double exchange_burn_in = 0.5;
   double exchange_radius = 0.0;  // 0: x0 anywhere in the cell (the V(J) measure)
-  std::string exchange_move = "walk";  // "walk" (Gaussian step of x0) or "ball"
+  std::string exchange_move = "walk";  // "walk" (Gaussian step of every grain of x0), "grain" (of one grain) or "ball"
 
   std::string output = "population.h5";
   std::string checkpoint;             // "": <output> with .ckpt.h5
