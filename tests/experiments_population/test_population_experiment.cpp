@@ -285,11 +285,22 @@ void check_same_exchange(const population_summary& a, const population_summary& 
     CHECK(a.exchange[s].fire_steps == b.exchange[s].fire_steps);
     CHECK(a.exchange[s].traversals == b.exchange[s].traversals);
     CHECK(a.exchange[s].refused_far == b.exchange[s].refused_far);
+    CHECK(a.exchange[s].refused_reverse == b.exchange[s].refused_reverse);
     for (std::size_t k = 0; k < a.exchange[s].levels.size(); ++k) {
       CHECK(same_bits(a.exchange[s].levels[k].move_acceptance, b.exchange[s].levels[k].move_acceptance));
       CHECK(same_bits(a.exchange[s].levels[k].step, b.exchange[s].levels[k].step));
     }
   }
+}
+
+// The run `one` (one thread) again on two threads, and stopped after 9 sweeps and continued: all
+// three the same bit for bit.
+template <class Make>
+void check_threads_and_restart(const fixture& f, const std::string& tag, const Make& make, const population_summary& one) {
+  set_thread_count(2);
+  const auto two = f.run(make(tag + "2.h5"));
+  check_same_exchange(one, two);
+  check_same_exchange(two, f.stopped_and_resumed(make(tag + "part.h5"), 9));
 }
 
 }  // namespace
@@ -419,24 +430,19 @@ TEST_CASE("Replica exchange with ball moves: the chain moves, reverse refusals c
     CHECK(d.refused_far + d.refused_reverse < d.trials);
     // A ball move has no step to adapt: every level keeps the initial one.
     for (const auto& lv : d.levels) CHECK(lv.step == doctest::Approx(p.exchange_step));
-    // One trial reaches across the ball: some level changed its blocked state.
-    double moved = 0.0;
-    for (const auto& lv : d.levels) moved = std::max(moved, lv.new_state_fraction);
+    // One trial reaches across the ball: some level accepted moves and changed its blocked state
+    // (new states alone could be swaps).
+    double moved = 0.0, accepted = 0.0;
+    for (const auto& lv : d.levels) moved = std::max(moved, lv.new_state_fraction), accepted += lv.move_acceptance;
     CHECK(moved > 0.0);
+    CHECK(accepted > 0.0);
   }
   for (const auto& r : one.starts)
     for (std::size_t q = 1; q < r.points.size(); ++q) CHECK(r.points[q].blocked_fraction == 1.0);
   const auto j = nlohmann::json::parse(std::ifstream(population_summary_path(p.output)));
   CHECK(j["exchange"]["move"] == "ball");
   CHECK(j["exchange"]["starts"][0]["refused"]["no_reverse_move"] == one.exchange[0].refused_reverse);
-  p.output = f.dir.file("b2.h5");
-  set_thread_count(2);
-  const auto two = f.run(p);
-  check_same_exchange(one, two);
-  for (std::size_t s = 0; s < 2; ++s) CHECK(one.exchange[s].refused_reverse == two.exchange[s].refused_reverse);
-  const auto resumed = f.stopped_and_resumed(ball("bpart.h5"), 9);
-  check_same_exchange(two, resumed);
-  for (std::size_t s = 0; s < 2; ++s) CHECK(resumed.exchange[s].refused_reverse == two.exchange[s].refused_reverse);
+  check_threads_and_restart(f, "b", ball, one);
   auto bad = ball("bad.h5");
   bad.exchange_radius = 0.0;
   CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("exchange_move = ball with exchange_radius = 0"),
@@ -489,9 +495,5 @@ TEST_CASE("Replica exchange with single-grain moves: states change, steps adapt,
   }
   const auto j = nlohmann::json::parse(std::ifstream(population_summary_path(p.output)));
   CHECK(j["exchange"]["move"] == "grain");
-  p.output = f.dir.file("g2.h5");
-  set_thread_count(2);
-  const auto two = f.run(p);
-  check_same_exchange(one, two);
-  check_same_exchange(two, f.stopped_and_resumed(grain("gpart.h5"), 9));
+  check_threads_and_restart(f, "g", grain, one);
 }

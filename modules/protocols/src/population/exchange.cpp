@@ -51,7 +51,7 @@ class exchange_machine {
         const auto before = ch.rx->record().moves;
         ch.rx->sweep();
         if (static_cast<double>(ch.rx->sweeps()) > burn) measure_sweep(ch, p_);
-        else if (ch.setup->move != "ball") adapt_steps(ch, before);  // a ball move has no step
+        else if (adapts_step(ch.setup->move)) adapt_steps(ch, before);
         const auto done = sweeps_done();
         control_.report_now(done, std::nan(""));  // sweeps, no strain
         if (run_control::stop_requested() || control_.stop_due(done)) {
@@ -80,9 +80,9 @@ class exchange_machine {
   [[nodiscard]] const std::string& start_name() const { return run_.base.starts[run_.base.start_index]; }
 
   // During the burn-in only: each level's step grows by 20 % when more than half of its moves in
-  // the sweep were accepted and shrinks by 20 % when fewer than a fifth were, within [1e-4, 0.5]
-  // smaller radii ([1e-4, 2] for single-grain moves: one grain may move past its neighbours).
-  // Measured sweeps keep the steps fixed (detailed balance).
+  // the sweep were accepted and shrinks by 20 % when fewer than a fifth were, within [1e-4,
+  // max_step] smaller radii (exchange_chain.hpp). Measured sweeps keep the steps fixed (detailed
+  // balance).
   void adapt_steps(chain_run& ch, const std::vector<exchange_counts>& before) {
     const double r = packing_.state.radius.minCoeff();
     const auto& now = ch.rx->record().moves;
@@ -92,7 +92,7 @@ class exchange_machine {
       double& step = ch.setup->step[k];
       if (rate > 0.5) step *= 1.2;
       if (rate < 0.2) step /= 1.2;
-      step = std::clamp(step, 1e-4 * r, (ch.setup->move == "grain" ? 2.0 : 0.5) * r);
+      step = std::clamp(step, 1e-4 * r, max_step(ch.setup->move) * r);
     }
   }
 

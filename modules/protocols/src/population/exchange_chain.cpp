@@ -76,7 +76,7 @@ std::unique_ptr<chain_setup> make_setup(const population_parameters& p, const io
   c->fire.force_tolerance = 0.5 * p.blocked_tolerance;
   c->step.assign(levels, p.exchange_step * packing.state.radius.minCoeff());
   c->radius = p.exchange_radius * packing.state.radius.minCoeff();
-  c->move = p.exchange_move;
+  c->move = move_kind_of(p.exchange_move);
   return c;
 }
 

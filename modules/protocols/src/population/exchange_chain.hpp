@@ -26,6 +26,17 @@ inline constexpr double overlap_cap = 0.9;
 // The stream of the moves' normals (their seeds are already mixed per sweep, ladder and level).
 inline constexpr std::uint64_t move_stream = 0x6d6f7665ULL;
 
+// How a member proposes its trial (population_parameters::exchange_move): a Gaussian step of every
+// grain of x0, of one grain, or a point of the radius-ball about J(x0). The step of the first two
+// adapts during the burn-in, up to max_step smaller radii (one grain may move past its
+// neighbours; all of them together cannot); a ball move has no step.
+enum class move_kind { walk, grain, ball };
+inline move_kind move_kind_of(const std::string& name) {
+  return name == "grain" ? move_kind::grain : name == "ball" ? move_kind::ball : move_kind::walk;
+}
+inline bool adapts_step(move_kind m) { return m != move_kind::ball; }
+inline double max_step(move_kind m) { return m == move_kind::grain ? 2.0 : 0.5; }
+
 // What every member of a start shares, and counters of the work (integer sums: the same
 // whatever the thread count).
 struct chain_setup {
@@ -39,7 +50,7 @@ struct chain_setup {
   fire_parameters fire;
   std::vector<double> step;  // per level, per coordinate, a length (adapted during the burn-in)
   double radius = 0.0;       // > 0: x0 within this rms distance per coordinate of J(x0), a length
-  std::string move = "walk";  // walk: a Gaussian step of every grain of x0; grain: of one grain; ball: analysis/ball_move.hpp
+  move_kind move = move_kind::walk;
   // Refused: x0 overlapping beyond the cap, FIRE not converged, a stress-free end, or x0 too far
   // from its J.
   mutable std::atomic<std::uint64_t> trials{0}, refused_overlap{0}, refused_fire{0}, refused_unjammed{0}, fire_steps{0};
@@ -109,13 +120,13 @@ class blocked_member {
   [[nodiscard]] bool mapped() const { return j_ != nullptr; }
 
   [[nodiscard]] blocked_member propose(std::uint64_t seed, std::size_t level) const {
-    if (setup_->move == "walk") return {*setup_, ladder_, walk_step(seed, level)};
-    if (setup_->move == "grain") return {*setup_, ladder_, grain_step(seed, level)};
+    if (setup_->move == move_kind::walk) return {*setup_, ladder_, walk_step(seed, level)};
+    if (setup_->move == move_kind::grain) return {*setup_, ladder_, grain_step(seed, level)};
     blocked_member trial(*setup_, ladder_, ball_point(seed));
-    // The reverse move exists only when the current x0 lies in the ball about the trial's J
-    // (analysis/ball_move.hpp); the trial's own confinement was tested when it was mapped.
+    // The trial's own confinement was tested when it was mapped (refused_far); the reverse move
+    // must exist too (analysis/ball_move.hpp).
     if (std::isfinite(trial.e_) &&
-        !ball_move::admissible(0.0, rms_distance(setup_->box[ladder_], x0_, trial.j_->state().x), setup_->radius)) {
+        !ball_move::reverse_move_exists(rms_distance(setup_->box[ladder_], x0_, trial.j_->state().x), setup_->radius)) {
       ++setup_->refused_reverse;
       trial.e_ = refused_energy;
     }

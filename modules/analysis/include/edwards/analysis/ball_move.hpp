@@ -47,10 +47,15 @@ namespace edwards::ball_move {
   return p;
 }
 
-// The trial is admissible: x' within R of its own minimum J(x'), and the current x within R of
-// J(x') (the reverse move exists). Distances in the caller's metric, the one R is measured in.
+// The reverse move exists: the current x lies within R of the trial's minimum J(x'). Distances in
+// the caller's metric, the one R is measured in.
+[[nodiscard]] inline bool reverse_move_exists(double current_to_trial_minimum, double radius) {
+  return current_to_trial_minimum <= radius;
+}
+// The trial is admissible: x' within R of its own minimum J(x') (the confinement), and the reverse
+// move exists.
 [[nodiscard]] inline bool admissible(double trial_to_its_minimum, double current_to_trial_minimum, double radius) {
-  return trial_to_its_minimum <= radius && current_to_trial_minimum <= radius;
+  return trial_to_its_minimum <= radius && reverse_move_exists(current_to_trial_minimum, radius);
 }
 
 }  // namespace edwards::ball_move

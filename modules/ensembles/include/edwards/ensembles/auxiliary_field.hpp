@@ -48,12 +48,12 @@ class auxiliary_field {
   [[nodiscard]] double block_weight() const { return w_b_; }
 
   void set_unbalanced_tolerance(double tolerance);  // > 0
+  [[nodiscard]] double unbalanced_tolerance() const { return tolerance_; }
 
   // The contact pass's Hertz loop on four lanes (AVX2, where the processor has it) or two (SSE2):
   // the same bits either way (auxiliary_field.cpp); false forces two, for the test that says so.
   void set_wide_lanes(bool wide);
   [[nodiscard]] bool wide_lanes() const { return wide_; }
-  [[nodiscard]] double unbalanced_tolerance() const { return tolerance_; }
 
   // force_field concept. dt and step are unused (the field is conservative and memoryless).
   force_totals accumulate(particle_state& s, const lees_edwards_box& box, double dt, std::uint64_t step);
@@ -100,7 +100,7 @@ class auxiliary_field {
   neighbor_list list_;
   double tolerance_;
   double w_e_ = 1.0, w_b_ = 0.0;
-  bool wide_;
+  bool wide_ = false;
 
   force_totals totals_;
   double e_block_ = 0.0, mean_force_ = 0.0, max_grain_force_ = 0.0, unbalanced_fraction_ = 0.0;
