@@ -32,6 +32,8 @@ const edwards::cli::registrar shear{{"shear", 20, [](CLI::App& app) -> std::func
       ->capture_default_str()->check(edwards::cli::whole_number);
   sub->add_option("--frame-every", opt->p.frame_every, "steps between trajectory frames (0: first and last)")
       ->capture_default_str()->check(edwards::cli::whole_number);
+  sub->add_option("--frame-strain", opt->p.frame_strain, "strain between trajectory frames (instead of --frame-every)")
+      ->capture_default_str();
   sub->add_option("--profile-bins", opt->p.profile_bins, "bins of the velocity profile v_y(z)")
       ->capture_default_str()->check(edwards::cli::whole_number);
   sub->add_flag("--keep-velocities", opt->p.keep_velocities, "start from the file's velocities, not the linear profile");

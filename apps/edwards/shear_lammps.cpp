@@ -89,19 +89,20 @@ int shear_with_lammps(const std::string& input, const shear_parameters& p, const
   run_control::options copt = p.control;
   copt.label = "shear";
   const std::uint64_t first = d.step_count(), last = first + steps;
+  const std::uint64_t frame_every = frame_interval(p, dt);
   run_control control(copt, first, last);
 
   // Steps are run in batches up to the next sample or frame: the state is gathered only there.
   while (d.step_count() < last) {
     const auto now = d.step_count();
     std::uint64_t next = std::min(last, (now / every + 1) * every);
-    if (p.frame_every > 0) next = std::min(next, (now / p.frame_every + 1) * p.frame_every);
+    if (frame_every > 0) next = std::min(next, (now / frame_every + 1) * frame_every);
     d.advance(next - now);
     if (d.step_count() % every == 0) {
       health.full_check(d.state(), d.box(), d.totals(), d.step_count());
       obs.sample(observe(d));
     }
-    if (out && p.frame_every > 0 && d.step_count() % p.frame_every == 0)
+    if (out && frame_every > 0 && d.step_count() % frame_every == 0)
       out->append(d.state(), d.box(), d.step_count(), d.time());
     if (root) control.report(d.step_count(), d.box().strain());
   }

@@ -36,9 +36,22 @@ void shear_parameters::validate() const {
                 "[0, 1)");
   if (steps == 0 && shear_rate == 0.0)
     throw std::invalid_argument("shear: with shear_rate = 0 the run length must be given as steps (accepted: steps > 0)");
+  require_range("frame_strain", frame_strain, frame_strain >= 0.0 && std::isfinite(frame_strain),
+                ">= 0, finite (0: frames by frame_every)");
+  if (frame_strain > 0.0 && frame_every > 0)
+    throw std::invalid_argument(fmt::format("shear: frame_every = {} and frame_strain = {} both given; accepted: one of "
+                                            "them", frame_every, frame_strain));
+  if (frame_strain > 0.0 && shear_rate == 0.0)
+    throw std::invalid_argument("shear: frame_strain > 0 with shear_rate = 0 never reaches a frame; accepted: "
+                                "frame_every in steps");
   if (output.empty()) throw std::invalid_argument("output: empty file name; accepted: a path");
   control.validate();
   health.validate();
+}
+
+std::uint64_t frame_interval(const shear_parameters& p, double dt) {
+  if (p.frame_strain <= 0.0) return p.frame_every;
+  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(p.frame_strain / (p.shear_rate * dt))));
 }
 
 std::uint64_t shear_steps(const shear_parameters& p, double dt) {
@@ -80,6 +93,7 @@ restart_parameters restart_key(const shear_parameters& p) {
   r.push_back({"dt", "--dt", p.dt});
   r.push_back({"sample_every", "--sample-every", static_cast<std::int64_t>(p.sample_every)});
   r.push_back({"frame_every", "--frame-every", static_cast<std::int64_t>(p.frame_every)});
+  r.push_back({"frame_strain", "--frame-strain", p.frame_strain});
   r.push_back({"profile_bins", "--profile-bins", static_cast<std::int64_t>(p.profile_bins)});
   r.push_back({"transient_fraction", "transient_fraction", p.transient_fraction});
   r.push_back({"keep_velocities", "--keep-velocities", static_cast<std::int64_t>(p.keep_velocities)});
@@ -210,13 +224,14 @@ shear_summary shear_loop(sheared_dynamics<Law>& md, observable_set& obs, run_out
   };
 
   shear_summary sum;
+  const std::uint64_t frame_every = frame_interval(p, plan.dt);
   const std::uint64_t first_step = md.step_count();
   checkpoint_now();
   while (md.step_count() < plan.last) {
     md.step();
     health.after_step(md.state(), md.box(), md.totals(), md.step_count());
     if (md.step_count() % plan.every == 0) obs.sample(observe(md));
-    if (p.frame_every > 0 && md.step_count() % p.frame_every == 0)
+    if (frame_every > 0 && md.step_count() % frame_every == 0)
       out.append(md.state(), md.box(), md.step_count(), md.time());
     control.report(md.step_count(), md.box().strain());
     if (run_control::stop_requested() || control.stop_due(md.step_count())) {
@@ -263,6 +278,7 @@ shear_summary run_shear(const io::loaded_packing& start, const shear_parameters&
   record_contact(meta, p.contact);
   meta.set("shear_rate", p.shear_rate).set("dt", plan.dt).set("steps", static_cast<std::int64_t>(plan.steps));
   meta.set("sample_every", static_cast<std::int64_t>(plan.every)).set("strain_start", start.box.strain());
+  meta.set("frame_interval", static_cast<std::int64_t>(frame_interval(p, plan.dt)));
 
   return with_contact_law(p.contact, [&](auto law) {
     lees_edwards_box box = start.box;

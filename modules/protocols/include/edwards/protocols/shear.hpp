@@ -22,6 +22,7 @@ struct shear_parameters {
   double dt = 0.0;                    // 0: t_c / 50 at the packing's pressure
   std::uint64_t sample_every = 0;     // 0: about 2000 samples over the run
   std::uint64_t frame_every = 0;      // trajectory frames; 0: first and last only
+  double frame_strain = 0.0;          // or a frame every this much strain (0: by frame_every)
   std::size_t profile_bins = 10;
   double transient_fraction = 0.5;    // averages in the summary skip this fraction of the run
   bool keep_velocities = false;       // else start from the linear profile v_y = rate (z - L/2)
@@ -32,6 +33,9 @@ struct shear_parameters {
 
   void validate() const;
 };
+
+// Steps between trajectory frames at time step dt (frame_every, or frame_strain in steps; 0: none).
+std::uint64_t frame_interval(const shear_parameters& p, double dt);
 
 struct species_value {
   std::string species;
