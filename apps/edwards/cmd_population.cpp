@@ -17,6 +17,7 @@ struct population_cli {
   edwards::population_parameters p;
   std::string input = "fdt.h5";
   std::string reference;
+  std::string shear_trajectory;
   int force_index = 0;
   double scale = 1.0;
   std::string restart;
@@ -36,6 +37,8 @@ void to_reduced_units(population_cli& o) {
   for (double* t : {&p.t_aux_a, &p.t_aux_b, &p.t_aux_end, &p.t_aux_reweight}) *t *= force * force;
   // t_melt is both T* and T_aux of the melt: an energy scale of the melted packing.
   p.t_melt *= energy;
+  // The stress field multiplies a force moment (an energy).
+  p.exchange_stress_field /= energy;
 }
 
 const edwards::cli::registrar population{{"population", 45, [](CLI::App& app) -> std::function<int()> {
@@ -85,6 +88,10 @@ const edwards::cli::registrar population{{"population", 45, [](CLI::App& app) ->
                   "replica exchange: walk (a Gaussian step of every grain of x0), grain (of one grain, chosen uniformly) or ball (x0 uniform in the --exchange-radius ball about "
                   "its blocked state: one trial crosses the ball; needs --exchange-radius > 0)")
       ->capture_default_str();
+  sub->add_option("--exchange-stress-field", p.exchange_stress_field,
+                  "replica exchange: h of the prior exp(h tau), tau = -sigma_yz V the blocked state's yz force moment "
+                  "(1 / energy; > 0 favours states stressed as the shear's; 0: off)")
+      ->capture_default_str();
   sub->add_option("--quench-temperature", p.quench_temperature, "T* = T_aux of the final quench")->capture_default_str();
   sub->add_option("--t-dyn", p.t_dyn, "T_dyn: the T* curve is laid out around it (0: T_dyn of the reference file)")->capture_default_str();
   sub->add_option("--curve-points", p.curve_points, "endpoints T_dyn x centre x span^u, u evenly in [-1, 1]")->capture_default_str();
@@ -128,6 +135,13 @@ const edwards::cli::registrar population{{"population", 45, [](CLI::App& app) ->
                   "frames of the input quenched to the shear's inherent structures (E, pressure, z, P(f) against the "
                   "endpoints; 0: none)")
       ->capture_default_str();
+  sub->add_option("--shear-trajectory", opt->shear_trajectory,
+                  "trajectory whose frames give the shear's inherent structures and the sheared start's x0 (default: "
+                  "the input; an `edwards shear` run with --frame-strain gives many independent frames)")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--shear-after-strain", p.shear_after_strain,
+                  "leave out the frames within this strain of the trajectory's first (the shear's transient)")
+      ->capture_default_str();
   edwards::cli::add_run_options(sub, p.checkpoint, opt->restart, p.control, p.health);
   return [opt, modulus, poisson] {
     if (!(opt->scale > 0.0 && std::isfinite(opt->scale)))
@@ -138,7 +152,7 @@ const edwards::cli::registrar population{{"population", 45, [](CLI::App& app) ->
                         &q.path_steps, &q.hold_end_steps, &q.quench_steps, &q.t_aux_ramp_steps})
       *steps = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(opt->scale * double(*steps))));
     const auto start = edwards::io::read_packing(opt->input);
-    if (q.shear_frames > 0) q.shear_trajectory = opt->input;
+    q.shear_trajectory = !opt->shear_trajectory.empty() ? opt->shear_trajectory : q.shear_frames > 0 ? opt->input : "";
     const auto recorded = [&](const char* name, double& into, const CLI::Option* given) {
       if (given->count() > 0) return;
       if (const auto* v = start.meta.find(name))

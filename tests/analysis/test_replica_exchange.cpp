@@ -45,21 +45,38 @@ struct basin_point {
 };
 static_assert(exchange_member<basin_point>);
 
-double exact_mean(double t, int moment) {
+// A T-independent prior exp(h s_i) on the basins (the exchange's stress field, with s the
+// basin's shear stress): every level must sample width_i exp(-E_i / T + h s_i).
+const std::vector<double> stress{0.0, 1.0, -1.0, 0.5};
+constexpr double field = 1.5;
+
+struct tilted_point : basin_point {
+  [[nodiscard]] double log_prior() const { return field * stress[static_cast<std::size_t>(basin())]; }
+  [[nodiscard]] tilted_point propose(std::uint64_t seed, std::size_t level) const {
+    return {basin_point::propose(seed, level)};
+  }
+};
+static_assert(exchange_member<tilted_point>);
+
+double exact_mean(double t, int moment, double h = 0.0) {
   double z = 0.0, e = 0.0;
   for (std::size_t i = 0; i < minima.size(); ++i) {
-    const double w = (edges[i + 1] - edges[i]) * std::exp(-minima[i] / t);
+    const double w = (edges[i + 1] - edges[i]) * std::exp(-minima[i] / t + h * stress[i]);
     z += w;
     e += w * std::pow(minima[i], moment);
   }
   return e / z;
 }
 
-replica_exchange<basin_point> make(double step, unsigned threads, std::size_t ladders = 8) {
+template <class P = basin_point>
+replica_exchange<P> make(double step, unsigned threads, std::size_t ladders = 8) {
   const std::vector<double> t{0.15, 0.3, 0.6, 1.2};
-  std::vector<std::vector<basin_point>> l(ladders, std::vector<basin_point>(t.size()));
+  std::vector<std::vector<P>> l(ladders, std::vector<P>(t.size()));
   for (std::size_t a = 0; a < ladders; ++a)
-    for (auto& m : l[a]) m = {0.6 + 0.04 * static_cast<double>(a), step};  // every walker starts in basin 3
+    for (auto& m : l[a]) {
+      m.x = 0.6 + 0.04 * static_cast<double>(a);  // every walker starts in basin 3
+      m.step = step;
+    }
   return {t, std::move(l), 7, threads};
 }
 
@@ -198,6 +215,22 @@ TEST_CASE("replica exchange samples the basin-volume measure over minima") {
   CHECK(traversals > 100);
   CHECK(r.moves[0].rate() > 0.0);
   CHECK(r.moves[0].rate() < r.moves[3].rate());
+}
+
+TEST_CASE("replica exchange with a T-independent prior samples prior x exp(-E / T), and the swaps stay exact") {
+  auto rx = make<tilted_point>(0.2, 2);
+  const auto levels = measure(rx, 1000, 21000);
+  for (const auto& lv : levels) {
+    INFO("T = " << lv.temperature << ": <E> = " << lv.mean.value << " +- " << lv.mean.error << ", exact "
+                << exact_mean(lv.temperature, 1, field) << ", without the prior " << exact_mean(lv.temperature, 1));
+    CHECK(std::abs(lv.mean.value - exact_mean(lv.temperature, 1, field)) < 4.0 * lv.mean.error + 1e-3);
+    CHECK(lv.mean.error < 0.02);
+  }
+  // The prior changes the measure (an exchange that ignored it would sample the flat one) ...
+  const auto& hot = levels.back();
+  CHECK(std::abs(hot.mean.value - exact_mean(hot.temperature, 1)) > 8.0 * hot.mean.error);
+  // ... and, being independent of T, leaves the fluctuation relation d<E>/dT = Var / T^2 exact.
+  for (const auto& c : check_fluctuations(levels)) CHECK(std::abs(c.ratio.value - 1.0) < 0.25);
 }
 
 TEST_CASE("replica exchange that cannot move fails the fluctuation check") {

@@ -10,3 +10,6 @@ target_include_directories(test_fire_basins PRIVATE ${PROJECT_SOURCE_DIR}/module
 # The crossing of a curve with the shear's inherent-structure energy and its error (internals).
 edwards_test(test_population_crossings test_population_crossings.cpp LIBS edwards::protocols)
 target_include_directories(test_population_crossings PRIVATE ${PROJECT_SOURCE_DIR}/modules/protocols/src/population)
+# The shear's frames: `shear --frame-strain` and the frames the inherent structures take (internals).
+edwards_test(test_shear_frames test_shear_frames.cpp LIBS edwards::protocols edwards::io LABEL integration TIMEOUT 300)
+target_include_directories(test_shear_frames PRIVATE ${PROJECT_SOURCE_DIR}/modules/protocols/src/population)

@@ -497,3 +497,46 @@ TEST_CASE("Replica exchange with single-grain moves: states change, steps adapt,
   CHECK(j["exchange"]["move"] == "grain");
   check_threads_and_restart(f, "g", grain, one);
 }
+
+TEST_CASE("Replica exchange with a stress field: the field favours states that resist the shear, 1 and 2 threads, restart") {
+  const auto& f = shared();
+  const auto field = [&](const std::string& name, double h) {
+    auto p = exchange_protocol(f, name);
+    p.exchange_move = "grain";
+    p.exchange_step = 0.3;
+    p.start = "random";
+    p.exchange_stress_field = h;
+    return p;
+  };
+  // tau = -sigma_yz V over every measured row of every level, and its spread.
+  const auto tau = [&](const population_summary& s) {
+    std::vector<double> t;
+    for (std::size_t q = 1; q < s.starts[0].points.size(); ++q) {
+      const auto& rows = s.starts[0].points[q].samples;
+      for (Eigen::Index i = 0; i < rows.rows(); ++i) t.push_back(-rows(i, col_shear_stress) * f.start.box.volume());
+    }
+    return t;
+  };
+  set_thread_count(2);
+  const auto flat = tau(f.run(field("h0.h5", 0.0)));
+  REQUIRE(flat.size() > 10);
+  double m0 = 0.0, v0 = 0.0;
+  for (double t : flat) m0 += t / static_cast<double>(flat.size());
+  for (double t : flat) v0 += (t - m0) * (t - m0) / static_cast<double>(flat.size());
+  REQUIRE(v0 > 0.0);
+  // A field of 5 / sd(tau): the prior exp(h tau) outweighs the states' spread in tau.
+  const double h = 5.0 / std::sqrt(v0);
+  set_thread_count(1);
+  auto p = field("h1.h5", h);
+  const auto one = f.run(p);
+  const auto tilted = tau(one);
+  double m1 = 0.0;
+  for (double t : tilted) m1 += t / static_cast<double>(tilted.size());
+  INFO("<tau> without the field " << m0 << ", with h = " << h << ": " << m1 << " (sd " << std::sqrt(v0) << ")");
+  CHECK(m1 > m0 + std::sqrt(v0));
+  const auto j = nlohmann::json::parse(std::ifstream(population_summary_path(p.output)));
+  CHECK(j["exchange"]["stress_field"].get<double>() == doctest::Approx(h));
+  check_threads_and_restart(f, "s", [&](const std::string& name) { return field(name, h); }, one);
+  auto bad = field("bad.h5", std::numeric_limits<double>::infinity());
+  CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("exchange_stress_field"), std::invalid_argument);
+}

@@ -142,6 +142,9 @@ restart_parameters restart_key(const population_parameters& p, double t_dyn) {
   r.push_back({"exchange_radius", "--exchange-radius", p.exchange_radius});
   r.push_back({"exchange_move", "--exchange-move", p.exchange_move});
   r.push_back({"exchange_burn_in", "--exchange-burn-in", p.exchange_burn_in});
+  r.push_back({"exchange_stress_field", "--exchange-stress-field", p.exchange_stress_field});
+  r.push_back({"shear_frames", "--shear-frames", static_cast<std::int64_t>(p.shear_frames)});
+  r.push_back({"shear_after_strain", "--shear-after-strain", p.shear_after_strain});
   return r;
 }
 

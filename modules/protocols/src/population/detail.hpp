@@ -72,6 +72,11 @@ log_density_fn make_log_density(const population_parameters& p);
 
 // measure.cpp ---------------------------------------------------------------------------------
 
+// The symmetric yz component of the contacts' virial, sum of (r_y f_z + r_z f_y) / 2: over the
+// volume the shear stress sigma_yz (measure_rows), negated the force moment tau = -sigma_yz V that
+// the exchange's stress field weights (exchange_chain.hpp).
+inline double yz_virial(const force_totals& t) { return 0.5 * (t.virial(1, 2) + t.virial(2, 1)); }
+
 // One row per replica (population_column); `before` are the states before a quench (or the same
 // states when there is none).
 Eigen::MatrixXd measure_rows(const std::vector<sampler>& states, const std::vector<std::uint64_t>& families,
@@ -82,6 +87,9 @@ population_point make_point(std::string name, double t_star, double t_aux, Eigen
 // Quenches copies of the replicas (in parallel) and measures the blocked states.
 population_point measure_quenched(const annealer& pop, const std::string& name, const population_parameters& p);
 population_point measure_population(const annealer& pop, const std::string& name, const population_parameters& p);
+// Up to `count` frames of p.shear_trajectory spread evenly over those past its transient (frame 0,
+// where the shear started, and frames within p.shear_after_strain of it left out), in order.
+std::vector<int> shear_frame_picks(const population_parameters& p, std::size_t count);
 // The inherent structures of the shear: frames of p.shear_trajectory quenched and measured like
 // the endpoints (each frame its own family).
 population_point measure_shear_inherent(const population_parameters& p);

@@ -22,10 +22,9 @@ void starting_points(chain_setup& c, const population_parameters& p, const std::
   c.box.assign(p.replicas, cell);
   c.first_x0.assign(p.replicas, packing.state.x);
   if (start != "shear" || p.shear_trajectory.empty()) return;
-  const int usable = io::snapshot_frames(p.shear_trajectory) - 1;  // frame 0 is where the shear started
-  for (std::size_t l = 0; l < p.replicas && usable > 0; ++l) {
-    auto frame = io::read_snapshot(p.shear_trajectory, 1 + static_cast<int>((static_cast<long>(l) * usable) /
-                                                                             static_cast<long>(p.replicas)));
+  const auto pick = shear_frame_picks(p, p.replicas);
+  for (std::size_t l = 0; l < p.replicas && !pick.empty(); ++l) {
+    auto frame = io::read_snapshot(p.shear_trajectory, pick[(l * pick.size()) / p.replicas]);
     frame.box.set_shear_rate(0.0);
     c.box[l] = frame.box;
     c.first_x0[l] = frame.state.x;
@@ -76,6 +75,7 @@ std::unique_ptr<chain_setup> make_setup(const population_parameters& p, const io
   c->fire.force_tolerance = 0.5 * p.blocked_tolerance;
   c->step.assign(levels, p.exchange_step * packing.state.radius.minCoeff());
   c->radius = p.exchange_radius * packing.state.radius.minCoeff();
+  c->stress_field = p.exchange_stress_field;
   c->move = move_kind_of(p.exchange_move);
   return c;
 }

@@ -50,6 +50,7 @@ struct chain_setup {
   fire_parameters fire;
   std::vector<double> step;  // per level, per coordinate, a length (adapted during the burn-in)
   double radius = 0.0;       // > 0: x0 within this rms distance per coordinate of J(x0), a length
+  double stress_field = 0.0; // h of the prior exp(h tau_J), 1 / energy
   move_kind move = move_kind::walk;
   // Refused: x0 overlapping beyond the cap, FIRE not converged, a stress-free end, or x0 too far
   // from its J.
@@ -104,6 +105,7 @@ class blocked_member {
       return;
     }
     const double e = d->energy();
+    tau_ = -yz_virial(d->totals());
     const bool far = c.radius > 0.0 && rms_distance(box, x0_, d->state().x) > c.radius;
     j_ = std::move(d);  // kept even when far: the chains' first x0 is moved onto it
     if (far) {
@@ -114,6 +116,8 @@ class blocked_member {
   }
 
   [[nodiscard]] double energy() const { return e_; }
+  // The T*-independent prior of J: h tau_J, tau = -sigma_yz V its contacts' yz force moment.
+  [[nodiscard]] double log_prior() const { return setup_ != nullptr ? setup_->stress_field * tau_ : 0.0; }
   [[nodiscard]] const Eigen::Matrix3Xd& x0() const { return x0_; }
   [[nodiscard]] const sampler& blocked() const { return *j_; }
   // FIRE ended in a jammed force balance (blocked() exists), though x0 may be refused as too far.
@@ -183,6 +187,7 @@ class blocked_member {
   Eigen::Matrix3Xd x0_;
   std::shared_ptr<const sampler> j_;
   double e_ = refused_energy;
+  double tau_ = 0.0;
 };
 static_assert(exchange_member<blocked_member>);
 

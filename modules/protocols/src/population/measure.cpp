@@ -33,7 +33,7 @@ Eigen::MatrixXd measure_rows(const std::vector<sampler>& states, const std::vect
     // The configuration's pressure: the contact virial alone (the sampler's velocities are at its
     // own temperature theta, not a granular temperature).
     rows(i, col_pressure) = d.totals().virial.trace() / (3.0 * d.box().volume());
-    rows(i, col_shear_stress) = 0.5 * (d.totals().virial(1, 2) + d.totals().virial(2, 1)) / d.box().volume();
+    rows(i, col_shear_stress) = yz_virial(d.totals()) / d.box().volume();
     rows(i, col_coordination) = rep.mean_coordination;
     rows(i, col_blocked) = rep.contacts > 0 && rep.max_force_ratio <= blocked_tolerance ? 1.0 : 0.0;
     rows(i, col_family) = static_cast<double>(families[r]);
@@ -182,16 +182,29 @@ population_point measure_quenched(const annealer& pop, const std::string& name, 
                     measure_rows(quenched, pop.families(), pop.replicas(), p.blocked_tolerance, p.hessian), p);
 }
 
-population_point measure_shear_inherent(const population_parameters& p) {
+std::vector<int> shear_frame_picks(const population_parameters& p, std::size_t count) {
   const int frames = io::snapshot_frames(p.shear_trajectory);
+  std::vector<int> usable;
+  if (frames > 0) {
+    const double first = io::read_snapshot(p.shear_trajectory, 0).box.strain();
+    for (int k = 1; k < frames; ++k)
+      if (io::read_snapshot(p.shear_trajectory, k).box.strain() - first >= p.shear_after_strain) usable.push_back(k);
+  }
+  const auto n = usable.size();
   std::vector<int> pick;
-  const int usable = frames - 1;  // frame 0 is where the shear started
-  const int k = static_cast<int>(std::min<std::size_t>(p.shear_frames, static_cast<std::size_t>(std::max(0, usable))));
-  for (int j = 0; j < k; ++j) pick.push_back(1 + static_cast<int>((static_cast<long>(j) * usable) / k));
+  const std::size_t k = std::min(count, n);
+  for (std::size_t j = 0; j < k; ++j) pick.push_back(usable[(j * n) / k]);
+  return pick;
+}
+
+population_point measure_shear_inherent(const population_parameters& p) {
+  const auto pick = shear_frame_picks(p, p.shear_frames);
   if (pick.size() < 2)
-    throw std::invalid_argument(fmt::format("population: shear_trajectory '{}' has {} frames; the inherent structures need "
-                                            "at least 3 (frame 0 is left out); accepted: an fdt or shear file, or "
-                                            "shear_frames = 0", p.shear_trajectory, frames));
+    throw std::invalid_argument(fmt::format(
+        "population: shear_trajectory '{}' has {} frames past its transient (shear_after_strain = {}); the inherent "
+        "structures need at least 2 (frame 0 is left out); accepted: an fdt or shear file with more frames, a smaller "
+        "shear_after_strain, or shear_frames = 0",
+        p.shear_trajectory, pick.size(), p.shear_after_strain));
   std::vector<sampler> reps;
   std::vector<std::uint64_t> family;
   for (std::size_t j = 0; j < pick.size(); ++j) {

@@ -287,7 +287,8 @@ void write_summary_json(const std::string& path, const population_summary& s, co
                     {"fire_steps", d.fire_steps}, {"traversals", d.traversals}, {"levels", levels}});
     }
     j["exchange"] = {{"step_smaller_radii", p.exchange_step}, {"burn_in", p.exchange_burn_in},
-                     {"radius_smaller_radii", p.exchange_radius}, {"move", p.exchange_move}, {"starts", ex}};
+                     {"radius_smaller_radii", p.exchange_radius}, {"move", p.exchange_move},
+                     {"stress_field", p.exchange_stress_field}, {"starts", ex}};
   }
   j["replica_steps"] = s.replica_steps;
   j["seconds"] = s.seconds;

@@ -268,6 +268,7 @@ io::run_metadata describe(const population_parameters& p, const population_summa
   meta.subcommand = "population";
   meta.seed = p.seed;
   for (const auto& r : restart_key(p, s.t_dyn.value)) meta.set(r.name, r.value);
+  meta.set("shear_trajectory", p.shear_trajectory);
   meta.set("t_dyn_error", s.t_dyn.error).set("t_dyn_source", p.t_dyn > 0.0 ? "option" : "reference");
   meta.set("reference", s.reference.source).set("bootstrap_resamples", static_cast<std::int64_t>(p.bootstrap_resamples));
   // The paper's length unit in this file's: the mean diameter R1 + R2 (docs/units.md).
@@ -319,6 +320,8 @@ void population_parameters::validate() const {
   require(positive(blocked_tolerance) && blocked_tolerance < 1.0, "blocked_tolerance", blocked_tolerance, "(0, 1)");
   require(reference_batches >= 2, "reference_batches", static_cast<double>(reference_batches), ">= 2");
   require(reference_skip >= 0.0 && reference_skip < 1.0, "reference_skip", reference_skip, "[0, 1)");
+  require(shear_after_strain >= 0.0 && std::isfinite(shear_after_strain), "shear_after_strain", shear_after_strain,
+          "finite, >= 0 (strain after the trajectory's first frame)");
   require(static_cast<double>(exchange_sweeps) <= 1e9, "exchange_sweeps", static_cast<double>(exchange_sweeps),
           "[0, 1e9] (0: the annealing schedule; > 0: replica exchange over blocked states)");
   require(positive(exchange_step) && exchange_step <= 0.5, "exchange_step", exchange_step,
@@ -326,6 +329,8 @@ void population_parameters::validate() const {
   require(exchange_burn_in >= 0.0 && exchange_burn_in < 1.0, "exchange_burn_in", exchange_burn_in, "[0, 1)");
   require(exchange_radius >= 0.0 && exchange_radius <= 1.0, "exchange_radius", exchange_radius,
           "[0, 1] smaller radii, rms per coordinate (0: x0 anywhere)");
+  require(std::isfinite(exchange_stress_field), "exchange_stress_field", exchange_stress_field,
+          "finite (1 / energy; 0: no stress field)");
   if (exchange_move != "walk" && exchange_move != "grain" && exchange_move != "ball")
     throw std::invalid_argument("population: exchange_move = '" + exchange_move + "'; accepted: walk, grain, ball");
   if (exchange_move == "ball" && !(exchange_radius > 0.0))

@@ -31,6 +31,11 @@ namespace edwards {
 // exchange between ladders): their spread is the error bar, and ladders from different starts
 // are the test that the chain forgot its start.
 //
+// A member may also carry a prior that does not depend on T: log_prior(), a log weight of its
+// configuration. The move is then accepted with min(1, exp(-(E_trial - E) / T_k + log_prior_trial
+// - log_prior)), so every level samples prior(x) exp(-E(x) / T_k); the swaps are unchanged (the
+// prior travels with the configuration). Members without log_prior() have a flat prior.
+//
 // Determinism. Every uniform and every trial's seed is a pure function of (seed, sweep, ladder,
 // level) (counter_rng), moves run in parallel over all members (parallel_for, each writing its
 // own slot) and swaps run in order: results are identical whatever the thread count, and a run
@@ -45,6 +50,15 @@ concept exchange_member = std::copy_constructible<M> && requires(const M& m, std
   { m.energy() } -> std::convertible_to<double>;
   { m.propose(seed, level) } -> std::same_as<M>;
 };
+
+// The member's T-independent log prior, 0 for members without one.
+template <exchange_member M>
+[[nodiscard]] double log_prior_of(const M& m) {
+  if constexpr (requires { { m.log_prior() } -> std::convertible_to<double>; })
+    return static_cast<double>(m.log_prior());
+  else
+    return 0.0;
+}
 
 struct exchange_counts {
   std::uint64_t attempted = 0, accepted = 0;
@@ -124,7 +138,8 @@ class replica_exchange {
       M trial = m.propose(exchange::trial_seed(seed_, rec_.sweeps, l, k), k);
       const double de = static_cast<double>(trial.energy()) - static_cast<double>(m.energy());
       const double u = uniform(l, k, 0);
-      if (std::isfinite(static_cast<double>(trial.energy())) && exchange::accept(-de / t_[k], u)) {
+      const double log_ratio = -de / t_[k] + (log_prior_of(trial) - log_prior_of(m));
+      if (std::isfinite(static_cast<double>(trial.energy())) && exchange::accept(log_ratio, u)) {
         m = std::move(trial);
         took[i] = 1;
       }

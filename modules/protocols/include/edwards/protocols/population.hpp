@@ -123,6 +123,9 @@ struct population_parameters {
   // measured the same way, the stronger ergodicity test (E, pressure, coordination, P(f)).
   std::string shear_trajectory;               // "": none
   std::size_t shear_frames = 16;
+  // Frames less than this strain after the trajectory's first are the shear's transient, left out
+  // (a trajectory from `edwards shear` starts at rest; an fdt file's frames follow its transient).
+  double shear_after_strain = 0.0;
   std::size_t reference_batches = 10;
   double reference_skip = 0.0;
   int bootstrap_resamples = 400;
@@ -156,6 +159,11 @@ struct population_parameters {
   double exchange_burn_in = 0.5;
   double exchange_radius = 0.0;  // 0: x0 anywhere in the cell (the V(J) measure)
   std::string exchange_move = "walk";  // "walk" (Gaussian step of every grain of x0), "grain" (of one grain) or "ball"
+  // A field conjugate to the shear stress of the blocked states (an angoricity-like ensemble,
+  // docs/tutorial.md 4c): every level samples V(J) exp(-E_J / T* + h tau_J), tau = -sigma_yz V the
+  // yz force moment of J's contacts (positive for states that resist the shear as the sheared
+  // packing's do). h is independent of T*, so the fluctuation check holds as before; 0: off.
+  double exchange_stress_field = 0.0;  // h, 1 / energy
 
   std::string output = "population.h5";
   std::string checkpoint;             // "": <output> with .ckpt.h5
