@@ -3,7 +3,7 @@
 # adding a file.
 file(GLOB edwards_commands CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/edwards/cmd_*.cpp)
 add_executable(edwards edwards/main.cpp edwards/registry.cpp edwards/figures.cpp edwards/subprocess.cpp
-  edwards/ranks_setup.cpp edwards/shear_lammps.cpp ${edwards_commands})
+  edwards/ranks_setup.cpp edwards/shear_lammps.cpp edwards/reproduce_plan.cpp ${edwards_commands})
 target_compile_definitions(edwards PRIVATE EDWARDS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_include_directories(edwards PRIVATE edwards)
 target_link_libraries(edwards PRIVATE edwards_warnings CLI11::CLI11 fmt::fmt spdlog::spdlog

@@ -91,13 +91,14 @@ def fdt_rows(s, label, paper):
             rows.append((f"{label}: T_dyn over the automatic window (from t = "
                          f"{float(a['t_dyn_auto_window']['t_min'] or 0):.0f}), {sp} grains, f = {f:.2g}", num(ta),
                          num(ea, 1) + unresolved(ta, ea), same))
-            sc = a.get("trajectory_scatter")
-            if sc:
-                scatter, rms = sc.get("scatter"), sc.get("rms_error")
-                rows.append((f"{label}: error test, {sp} grains, f = {f:.2g}: scatter of T_dyn over "
-                             f"{sc['count']} trajectories / their rms jackknife error",
-                             f"{scatter / rms:.2f}" if scatter is not None and rms else "nan", "",
-                             "1 (within 1.5: errors trusted)"))
+            for key, what in (("trajectory_scatter", "trajectories"), ("run_scatter", "independent runs (packings)")):
+                sc = a.get(key)
+                if sc:
+                    scatter, rms = sc.get("scatter"), sc.get("rms_error")
+                    rows.append((f"{label}: error test, {sp} grains, f = {f:.2g}: scatter of T_dyn over "
+                                 f"{sc['count']} {what} / their rms jackknife error",
+                                 f"{scatter / rms:.2f}" if scatter is not None and rms else "nan", "",
+                                 "1 (within 1.5: errors trusted)"))
         if "species_ratio" in fr:
             r = fr["species_ratio"]
             rows.append((f"{label}: T_dyn(large) / T_dyn(small), f = {f:.2g}", fix(value(r)), fix(value(r, "error")),
@@ -117,7 +118,7 @@ def fdt_rows(s, label, paper):
         rows.append((f"{label}: <E> during shear", num(value(e)),
                      f"{num(value(e, 'error'), 1)} (sd {num(s.get('energy_shear_sd'), 1)}); paper units "
                      f"{num(value(s['energy_shear_paper_units']))}",
-                     PAPER["E_shear"] + " (paper units)" if label == "frictionless" else "(given for frictionless grains only)"))
+                     PAPER["E_shear"] + " (paper units)" if label.startswith("frictionless") else "(given for frictionless grains only)"))
         p = s["pressure_during_shear_mpa"]
         rows.append((f"{label}: pressure during shear (MPa)", fix(value(p), 2), fix(value(p, "error"), 2),
                      "about 10 MPa (within a factor 2)"))
@@ -249,8 +250,8 @@ def rate_intro(summary):
 
 
 STAGES = [("packing", "packing.h5"), ("packing_frictional", "packing_frictional.h5"), ("fdt_frictionless", "fdt_frictionless.h5"), ("fdt_frictional", "fdt_frictional.h5"),
-          ("anneal", "anneal.h5"), ("population", "population.h5"), ("exchange", "exchange.h5"),
-          ("rate_sweep", "rate_sweep/sweep.h5")]
+          ("pooled", "pooled.h5"), ("anneal", "anneal.h5"), ("shear_frames", "shear_frames.h5"),
+          ("population", "population.h5"), ("exchange", "exchange.h5"), ("rate_sweep", "rate_sweep/sweep.h5")]
 
 
 def main(out):
@@ -276,6 +277,10 @@ def main(out):
                      f"{fpk['coordination']:.2f} / {fpk['coordination_no_rattlers']:.2f}", "", ""))
     rows += fdt_rows(stage(summary, "fdt_frictionless"), "frictionless", PAPER["T_dyn_frictionless"])
     rows += fdt_rows(stage(summary, "fdt_frictional"), "frictional (mu = 0.3)", PAPER["T_dyn_frictional"])
+    pooled = stage(summary, "pooled")
+    if pooled:
+        runs = (pooled.get("parameters") or {}).get("inputs", "independent")
+        rows += fdt_rows(pooled, f"frictionless, {runs} packings pooled", PAPER["T_dyn_frictionless"])
     rows += anneal_rows(stage(summary, "anneal"))
     paths = anneal_paths(stage(summary, "anneal"))
     rows += population_rows(out)

@@ -70,7 +70,9 @@ def exchange_lines(s):
           f"{ex.get('burn_in')} of the sweeps, then fixed). New state: the fraction of sweeps whose state at the level "
           "changed. Stationarity: <E> over the first and second half of the measured sweeps."
           + (f" x0 confined within {ex['radius_smaller_radii']} smaller radii (rms) of its blocked state: the weight is "
-             "that ball's part of the basin, V_D(J)." if ex.get("radius_smaller_radii") else ""), ""]
+             "that ball's part of the basin, V_D(J)." if ex.get("radius_smaller_radii") else "")
+          + (f" With a stress field h = {ex['stress_field']:.4g} (1 / energy): the weight is V(J) exp(-E/T* + h tau), "
+             "tau = -sigma_yz V." if ex.get("stress_field") else ""), ""]
     for st in ex.get("starts", []):
         r = st.get("refused", {})
         md += [f"{st['start']} start: {st['sweeps']} sweeps, {st['trials']} trials (refused: {r.get('overlap')} overlapping, "

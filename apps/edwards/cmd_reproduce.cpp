@@ -1,6 +1,8 @@
-// `edwards reproduce`: the whole of Makse & Kurchan (2002) from built-in defaults: packing,
-// frictionless shear with four forces, frictional shear with two, Edwards annealing, the rate
-// sweep (the quasi-static plateau), figures, report.
+// `edwards reproduce`: the whole of Makse & Kurchan (2002) from built-in defaults: packings,
+// frictionless shear with three forces, frictional shear with two, independent packings pooled,
+// Edwards annealing beside a long shear for the inherent structures, Edwards' measure by
+// population annealing and by replica exchange, the rate sweep (the quasi-static plateau),
+// figures, report. The stages' lengths: reproduce_plan.cpp.
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -17,9 +19,14 @@
 #include "edwards/protocols/summary.hpp"
 #include "figures.hpp"
 #include "registry.hpp"
+#include "reproduce_plan.hpp"
 #include "subprocess.hpp"
 
 namespace {
+
+using edwards::cli::stage_plan;
+using edwards::cli::fdt_stage;
+using edwards::cli::sweep_stage;
 
 struct reproduce_options {
   bool quick = false;
@@ -29,93 +36,14 @@ struct reproduce_options {
   int grains = 200;
 };
 
-// Stage lengths. The frictionless fdt stage carries the question of the paper (one T_dyn for both
-// species), so it gets independent trajectories run on both cores (pooled, errors over
-// trajectories; docs/tutorial.md, "Statistics"), each with a transient of one strain: the error
-// test (tests/experiments_fdt/test_fdt_errors.cpp) found trajectories from one packing still
-// correlated after 0.3 strain. The frictional stage runs beside it as one trajectory.
-struct fdt_stage {
-  int origins, lags, trajectories;
-  double window, transient;
-  std::vector<std::string> forces;
-};
-
-// The quasi-static plateau (issue 11, item 5): T_dyn and T_kin against the shear rate, one
-// `edwards sweep` of frictionless fdt points on the run's packing, rates given in the paper's units.
-struct sweep_stage {
-  std::vector<double> rates_paper;  // the paper's rate is 1e-4 (5.8e-5 in R1 units)
-  int origins, lags, trajectories;
-  double window, transient;
-  std::string force;                // reduced units
-};
-
-struct stage_plan {
-  fdt_stage frictionless, frictional;
-  sweep_stage rate_sweep;
-  std::string anneal_scale;
-  std::vector<std::string> population;  // options of the population stage
-  std::vector<std::string> exchange;    // options of the replica-exchange stage (an `edwards population` too)
-  double frictional_servo_strain = 2.0;   // strain of the frictional packing's sheared servo
-};
-
-// Forces (reduced units, R_u = R1). The paper's 1.7e-5 and 2.6e-5 are in its own units, which
-// docs/units.md infers to be R_u = R1 + R2: they are 5.0e-5 and 7.6e-5 here, 5-8 % of the mean
-// contact force (9.5e-4). Their twin response is resolved only with many origins; the first
-// force, 1e-4 (10 %, still inside linear response: the drift f sqrt(B) over a window stays below
-// T_dyn / 3), is the best resolved and is the anneal's T_dyn (it reads f0). Quick: 1e-4 alone,
-// 4 trajectories x 8 origins of 0.3 strain (~1.5 M steps, ~50-60 s on 2 cores). Full: three
-// forces, 8 trajectories x 16 origins of 0.5 strain (~17 M steps). The frictional stage runs
-// beside it: 20 origins of one strain (3.9 M frictional steps; with 30 it took 14 min and held
-// the fdt part of the full run beyond 12 minutes on 2 cores), on the frictional packing (10 MPa
-// during shear), at 2e-4 and 1e-4: they agree (12 origins: 1.34e-4 +- 0.39e-4 and 1.44e-4 +-
-// 0.66e-4, large grains), while 6e-4 (chosen for the 140 MPa packing of before) gave twice that,
-// out of linear response.
-stage_plan plan(bool quick) {
-  // Population: the curve's branches leave from the melt (T* = T_aux = 1e-3, both starts melted),
-  // T* from T_dyn / 100 to 100 T_dyn, as independent annealing runs (no reweighting): at the
-  // paper's A the structure is frozen and T* selects nothing, and population annealing's weights
-  // degenerate to one family across the freeze-out, which leaves no error bar (docs/tutorial.md
-  // 4b, "From the melt"). The paper's protocol itself runs in stage 4 (anneal). Full: 16
-  // replicas per start, 7 points (1.2e7 replica-steps; 24 took 13.8 min of a full run on a shared
-  // machine: 16 leave time for the replica exchange, stage 6); quick: 8 replicas, every stage at
-  // 0.05 of its default length (4.9e5 replica-steps: a smoke run).
-  const std::vector<std::string> population_common{"--curve-from", "melt", "--no-reweight", "--no-paper-paths",
-                                                   "--curve-span", "100"};
-  std::vector<std::string> population_quick{"--replicas", "8", "--scale", "0.05", "--curve-points", "6",
-                                            "--bootstrap", "100"};
-  std::vector<std::string> population_full{"--replicas", "16", "--equilibrate-steps", "20000", "--path-steps", "10000",
-                                           "--t-aux-ramp-steps", "40000", "--hold-end-steps", "2000",
-                                           "--quench-steps", "5000", "--curve-points", "7"};
-  population_quick.insert(population_quick.end(), population_common.begin(), population_common.end());
-  population_full.insert(population_full.end(), population_common.begin(), population_common.end());
-  // Rate sweep (paper units 3e-5 to 1e-3 around its 1e-4): the cost of a point is proportional to
-  // 1 / rate (windows are in strain), so the slowest rate is 70 % of it; the sweep runs its points
-  // one at a time, each point's trajectories on both cores. f = 1e-4 as the frictionless stage's
-  // first force (linear response: the drift f sqrt(B) per window stays below T_dyn / 3 at every
-  // rate, B per strain being about the same). Quick: a smoke run (3 rates, one trajectory of 3
-  // origins of 0.05 strain, ~0.1 M steps, 18 s at load 10): the pipeline and T_kin, not T_dyn.
-  // Full: 4 trajectories x 4 origins of 0.4 strain (7.8 M steps, 46 % of the frictionless stage's
-  // 17 M on twice its threads: ~3 min at that stage's speed; measured 126 s of CPU, 5.6 min wall
-  // at load 9). Errors 20-30 % on the small grains' T_dyn, more on the large (docs/tutorial.md 3b).
-  const sweep_stage sweep_quick{{1e-4, 3e-4, 1e-3}, 3, 20, 1, 0.05, 0.05, "1e-4"};
-  const sweep_stage sweep_full{{3e-5, 1e-4, 3e-4, 1e-3}, 4, 50, 4, 0.4, 0.5, "1e-4"};
-  // Replica exchange over blocked states (docs/tutorial.md 4c): the same levels T_dyn / 100 ..
-  // 100 T_dyn, ladders of random configurations and of the shear's frames; its cost is FIRE from
-  // every trial x0 (6,000-11,000 steps each at 10 MPa). Quick: 3 ladders of 3 levels, 6 sweeps (a
-  // smoke run of ~110 trials, ~10 s). Full: 8 ladders of 6 levels, 60 sweeps (5,800 trials, ~4.6e7
-  // FIRE steps; 6 ladders x 40 sweeps took 243 s of a 999-s full run on the idle machine).
-  const std::vector<std::string> exchange_common{"--no-paper-paths", "--curve-span", "100", "--no-hessian",
-                                                 "--exchange-step", "0.02"};
-  std::vector<std::string> exchange_quick{"--replicas", "3", "--curve-points", "3", "--exchange-sweeps", "6",
-                                          "--shear-frames", "8", "--bootstrap", "100"};
-  std::vector<std::string> exchange_full{"--replicas", "8", "--curve-points", "6", "--exchange-sweeps", "60"};
-  exchange_quick.insert(exchange_quick.end(), exchange_common.begin(), exchange_common.end());
-  exchange_full.insert(exchange_full.end(), exchange_common.begin(), exchange_common.end());
-  if (quick)
-    return {{8, 50, 4, 0.3, 1.0, {"1e-4"}}, {6, 50, 1, 0.3, 0.2, {"2e-4", "1e-4"}}, sweep_quick, "0.15",
-            population_quick, exchange_quick};
-  return {{16, 100, 8, 0.5, 1.0, {"1e-4", "5e-5", "7.6e-5"}}, {20, 100, 1, 1.0, 1.0, {"2e-4", "1e-4"}}, sweep_full,
-          "1", population_full, exchange_full};
+// Runs a stage's children (at most `jobs` at a time); a failure stops the run, naming the
+// command and its log.
+void run_stage(std::vector<edwards::cli::child>& children, int jobs) {
+  const auto codes = edwards::cli::run_all(children, jobs);
+  for (std::size_t k = 0; k < codes.size(); ++k)
+    if (codes[k] != 0)
+      throw std::runtime_error(fmt::format("stage `edwards {}` failed with exit code {}; see {}",
+                                           fmt::join(children[k].args, " "), codes[k], children[k].log));
 }
 
 // Runs the rate sweep as a child (`edwards sweep`, its points one at a time with all threads:
@@ -191,7 +119,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     namespace fs = std::filesystem;
     fs::create_directories(opt->dir);
     const auto at = [&](const std::string& name) { return (fs::path(opt->dir) / name).string(); };
-    const auto p = plan(opt->quick);
+    const auto p = edwards::cli::reproduce_plan(opt->quick);
     const auto total0 = std::chrono::steady_clock::now();
     std::vector<std::pair<std::string, double>> timings;
 
@@ -205,7 +133,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
       const auto pk = edwards::prepare_packing(pp);
       auto meta = edwards::io::run_metadata::from_command_line(edwards::cli::command_line().argc,
                                                               edwards::cli::command_line().argv, "pack");
-      meta.seed = opt->seed;
+      meta.seed = pp.seed;
       edwards::record_packing(meta, pp, pk.report);
       edwards::io::write_snapshot(at(file), pk.state, pk.box, 0, 0.0, meta);
       edwards::write_packing_summary(at(file), pk.report, meta);
@@ -225,59 +153,82 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     timings.emplace_back("packings", seconds_since(t0));
 
     // 2 and 3. The two shear experiments, in parallel.
-    const auto fdt_args = [&](const std::string& in, const std::string& out, const fdt_stage& st, const char* mu) {
+    const auto fdt_args = [&](const std::string& in, const std::string& out, const fdt_stage& st, const char* mu,
+                              std::uint64_t seed) {
       std::vector<std::string> a{"fdt", "-i", at(in), "-o", at(out), "--origins", std::to_string(st.origins),
                                  "--lags", std::to_string(st.lags), "--window-strain", fmt::format("{}", st.window),
                                  "--transient-strain", fmt::format("{}", st.transient), "--twin", "--control-variate",
-                                 "--trajectories", std::to_string(st.trajectories), "--seed", std::to_string(opt->seed),
+                                 "--trajectories", std::to_string(st.trajectories), "--seed", std::to_string(seed),
                                  "--progress-seconds", "30", "--mu", mu, "-f"};
       a.insert(a.end(), st.forces.begin(), st.forces.end());
       return a;
     };
     std::vector<edwards::cli::child> shear(2);
-    // Forces: plan() above; docs/tutorial.md, "Choosing f".
-    shear[0].args = fdt_args("packing.h5", "fdt_frictionless.h5", p.frictionless, "0");
+    // Forces: reproduce_plan.cpp; docs/tutorial.md, "Choosing f".
+    shear[0].args = fdt_args("packing.h5", "fdt_frictionless.h5", p.frictionless, "0", opt->seed);
     shear[0].log = at("fdt_frictionless.log");
-    shear[1].args = fdt_args("packing_frictional.h5", "fdt_frictional.h5", p.frictional, "0.3");
+    shear[1].args = fdt_args("packing_frictional.h5", "fdt_frictional.h5", p.frictional, "0.3", opt->seed);
     shear[1].log = at("fdt_frictional.log");
     fmt::print(stderr,
                "reproduce: 2-3/7 frictionless shear ({} trajectories x {} origins, window {} strain) and frictional "
                "shear ({} origins), logs in {}\n",
                p.frictionless.trajectories, p.frictionless.origins, p.frictionless.window, p.frictional.origins, opt->dir);
     t0 = std::chrono::steady_clock::now();
-    std::vector<double> shear_seconds(2, 0.0);
-    {
-      const auto codes = edwards::cli::run_all(shear, opt->jobs);
-      for (std::size_t k = 0; k < codes.size(); ++k)
-        if (codes[k] != 0)
-          throw std::runtime_error(fmt::format("stage `edwards {}` failed with exit code {}; see {}",
-                                               fmt::join(shear[k].args, " "), codes[k], shear[k].log));
-    }
+    run_stage(shear, opt->jobs);
     timings.emplace_back("shear (frictionless and frictional, in parallel)", seconds_since(t0));
 
-    // 4. Edwards annealing at the frictionless packing's volume, T* endpoints from its T_dyn.
+    // 3b. The species ratio from independent packings pooled: each packing made in-process, its
+    // fdt run on both cores, then `edwards pool` (every trajectory a jackknife group, each run
+    // alone beside it as the error test across packings).
     t0 = std::chrono::steady_clock::now();
-    fmt::print(stderr, "reproduce: 4/7 Edwards annealing (one trajectory, the paper's protocol)\n");
-    std::vector<edwards::cli::child> anneal(1);
+    fmt::print(stderr, "reproduce: 3b/7 {} independent packings ({} trajectories x {} origins each), pooled\n",
+               p.pooled.packings, p.pooled.fdt.trajectories, p.pooled.fdt.origins);
+    {
+      std::vector<edwards::cli::child> runs(static_cast<std::size_t>(p.pooled.packings));
+      std::vector<edwards::cli::child> pool(1);
+      pool[0].args = {"pool", "-o", at("pooled.h5")};
+      for (int k = 0; k < p.pooled.packings; ++k) {
+        const auto seed = opt->seed + 10 + static_cast<std::uint64_t>(k);
+        const auto name = fmt::format("pooled_{}", seed);
+        edwards::packing_parameters pk = pp;
+        pk.seed = seed;
+        make_packing(name + "_packing.h5", pk);
+        auto& c = runs[static_cast<std::size_t>(k)];
+        c.args = fdt_args(name + "_packing.h5", name + ".h5", p.pooled.fdt, "0", seed);
+        c.log = at(name + ".log");
+        pool[0].args.push_back(at(name + ".h5"));
+      }
+      pool[0].log = at("pooled.log");
+      run_stage(runs, 1);  // one at a time, each on every core
+      run_stage(pool, 1);
+    }
+    timings.emplace_back("independent packings, pooled", seconds_since(t0));
+
+    // 4. Edwards annealing at the frictionless packing's volume, T* endpoints from its T_dyn, and
+    // beside it the long shear whose frames are the shear's inherent structures for stages 5-6.
+    t0 = std::chrono::steady_clock::now();
+    fmt::print(stderr, "reproduce: 4/7 Edwards annealing (one trajectory, the paper's protocol), and a shear of {} "
+               "strain for the inherent structures\n", p.frames_strain);
+    std::vector<edwards::cli::child> anneal(2);
     anneal[0].args = {"anneal", "-i", at("fdt_frictionless.h5"), "-o", at("anneal.h5"), "--scale", p.anneal_scale,
                       "--seed", std::to_string(opt->seed)};
     anneal[0].log = at("anneal.log");
-    if (const int rc = edwards::cli::run_all(anneal, 1)[0]; rc != 0)
-      throw std::runtime_error(fmt::format("stage `edwards {}` failed with exit code {}; see {}",
-                                           fmt::join(anneal[0].args, " "), rc, anneal[0].log));
-    timings.emplace_back("Edwards annealing", seconds_since(t0));
+    anneal[1].args = {"shear", "-i", at("packing.h5"), "-o", at("shear_frames.h5"), "--strain", p.frames_strain,
+                      "--frame-strain", "0.5", "--mu", "0", "--progress-seconds", "30"};
+    anneal[1].log = at("shear_frames.log");
+    run_stage(anneal, opt->jobs);
+    timings.emplace_back("Edwards annealing; shear for inherent structures", seconds_since(t0));
 
     // 5. Edwards' measure by population annealing, from a random and from the sheared start.
     t0 = std::chrono::steady_clock::now();
     fmt::print(stderr, "reproduce: 5/7 population annealing of the auxiliary model (random and sheared starts)\n");
     std::vector<edwards::cli::child> population(1);
     population[0].args = {"population", "-i", at("fdt_frictionless.h5"), "-o", at("population.h5"), "--seed",
-                          std::to_string(opt->seed), "--progress-seconds", "30"};
+                          std::to_string(opt->seed), "--progress-seconds", "30",
+                          "--shear-trajectory", at("shear_frames.h5")};
     population[0].args.insert(population[0].args.end(), p.population.begin(), p.population.end());
     population[0].log = at("population.log");
-    if (const int rc = edwards::cli::run_all(population, 1)[0]; rc != 0)
-      throw std::runtime_error(fmt::format("stage `edwards {}` failed with exit code {}; see {}",
-                                           fmt::join(population[0].args, " "), rc, population[0].log));
+    run_stage(population, 1);
     timings.emplace_back("Edwards measure (population annealing)", seconds_since(t0));
 
     // 6. Edwards' measure by replica exchange over blocked states, the second sampler.
@@ -285,12 +236,11 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     fmt::print(stderr, "reproduce: 6/7 replica exchange over blocked states (random and sheared starts)\n");
     std::vector<edwards::cli::child> exchange(1);
     exchange[0].args = {"population", "-i", at("fdt_frictionless.h5"), "-o", at("exchange.h5"), "--seed",
-                        std::to_string(opt->seed), "--progress-seconds", "30"};
+                        std::to_string(opt->seed), "--progress-seconds", "30",
+                        "--shear-trajectory", at("shear_frames.h5")};
     exchange[0].args.insert(exchange[0].args.end(), p.exchange.begin(), p.exchange.end());
     exchange[0].log = at("exchange.log");
-    if (const int rc = edwards::cli::run_all(exchange, 1)[0]; rc != 0)
-      throw std::runtime_error(fmt::format("stage `edwards {}` failed with exit code {}; see {}",
-                                           fmt::join(exchange[0].args, " "), rc, exchange[0].log));
+    run_stage(exchange, 1);
     timings.emplace_back("Edwards measure (replica exchange)", seconds_since(t0));
 
     // 7. The quasi-static plateau: T_dyn and T_kin against the shear rate.
@@ -332,7 +282,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
       for (const auto& [stage, file] : std::vector<std::pair<std::string, std::string>>{
                {"packing", "packing.h5"}, {"packing_frictional", "packing_frictional.h5"}, {"fdt_frictionless", "fdt_frictionless.h5"},
                {"fdt_frictional", "fdt_frictional.h5"}, {"anneal", "anneal.h5"}, {"population", "population.h5"},
-               {"exchange", "exchange.h5"}}) {
+               {"shear_frames", "shear_frames.h5"}, {"exchange", "exchange.h5"}, {"pooled", "pooled.h5"}}) {
         w.embed("/stages/" + stage, edwards::summary_path(at(file)));
         w.text("/stages/" + stage + "/output", file);
       }

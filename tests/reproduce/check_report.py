@@ -46,9 +46,13 @@ def same(a, b, what):
         failures.append(f"{what}: summary.json {a}, HDF5 {b}")
 
 
-for st in ("packing", "anneal", "population", "exchange"):
+for st in ("packing", "anneal", "shear_frames", "population", "exchange"):
     stage(st)
-for name, label in (("fdt_frictionless.h5", "frictionless"), ("fdt_frictional.h5", "frictional (mu = 0.3)")):
+pooled_runs = (stage("pooled").get("parameters") or {}).get("inputs")
+if not pooled_runs or int(pooled_runs) < 2:
+    failures.append(f"pooled stage: {pooled_runs} independent runs (expected >= 2)")
+for name, label in (("fdt_frictionless.h5", "frictionless"), ("fdt_frictional.h5", "frictional (mu = 0.3)"),
+                    ("pooled.h5", f"frictionless, {pooled_runs} packings pooled")):
     js = stage(name[:-3])
     with h5py.File(os.path.join(out, name), "r") as f:
         r = f["results"].attrs

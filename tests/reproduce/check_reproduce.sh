@@ -11,7 +11,8 @@ for f in packing.h5 fdt_frictionless.h5 fdt_frictional.h5 anneal.h5 timings.json
   fdt_frictionless.summary.json fdt_frictional.summary.json anneal.summary.json report.md report.html \
   fdt_frictionless_fig1.png fdt_frictionless_fig2.png fdt_frictional_fig1.png fdt_frictional_fig2.png \
   anneal_fig3.png anneal_scan.png population.h5 population.summary.json population_fig3.png \
-  exchange.h5 exchange.summary.json exchange_fig3.png \
+  exchange.h5 exchange.summary.json exchange_fig3.png shear_frames.h5 shear_frames.summary.json pooled.h5 \
+  pooled.summary.json \
   rate_sweep/sweep.h5 rate_sweep/sweep.summary.json rate_sweep.png; do
   [ -s "$out/$f" ] || { echo "check_reproduce: $out/$f missing or empty" >&2; exit 1; }
 done

@@ -1,0 +1,82 @@
+// The lengths of `edwards reproduce`'s stages, and why (reproduce_plan.hpp).
+#include "reproduce_plan.hpp"
+
+namespace edwards::cli {
+
+// Forces (reduced units, R_u = R1). The paper's 1.7e-5 and 2.6e-5 are in its own units, which
+// docs/units.md infers to be R_u = R1 + R2: they are 5.0e-5 and 7.6e-5 here, 5-8 % of the mean
+// contact force (9.5e-4). Their twin response is resolved only with many origins; the first
+// force, 1e-4 (10 %, still inside linear response: the drift f sqrt(B) over a window stays below
+// T_dyn / 3), is the best resolved and is the anneal's T_dyn (it reads f0). Quick: 1e-4 alone,
+// 4 trajectories x 8 origins of 0.3 strain (~1.5 M steps, ~50-60 s on 2 cores). Full: three
+// forces, 8 trajectories x 16 origins of 0.5 strain (~17 M steps). The frictional stage runs
+// beside it: 20 origins of one strain (3.9 M frictional steps; with 30 it took 14 min and held
+// the fdt part of the full run beyond 12 minutes on 2 cores), on the frictional packing (10 MPa
+// during shear), at 2e-4 and 1e-4: they agree (12 origins: 1.34e-4 +- 0.39e-4 and 1.44e-4 +-
+// 0.66e-4, large grains), while 6e-4 (chosen for the 140 MPa packing of before) gave twice that,
+// out of linear response.
+stage_plan reproduce_plan(bool quick) {
+  // Population: the curve's branches leave from the melt (T* = T_aux = 1e-3, both starts melted),
+  // T* from T_dyn / 100 to 100 T_dyn, as independent annealing runs (no reweighting): at the
+  // paper's A the structure is frozen and T* selects nothing, and population annealing's weights
+  // degenerate to one family across the freeze-out, which leaves no error bar (docs/tutorial.md
+  // 4b, "From the melt"). The paper's protocol itself runs in stage 4 (anneal). Full: 16
+  // replicas per start, 7 points (1.2e7 replica-steps; 24 took 13.8 min of a full run on a shared
+  // machine: 16 leave time for the replica exchange, stage 6); quick: 8 replicas, every stage at
+  // 0.05 of its default length (4.9e5 replica-steps: a smoke run).
+  const std::vector<std::string> population_common{"--curve-from", "melt", "--no-reweight", "--no-paper-paths",
+                                                   "--curve-span", "100", "--shear-after-strain", "1"};
+  std::vector<std::string> population_quick{"--replicas", "8", "--scale", "0.05", "--curve-points", "6",
+                                            "--bootstrap", "100"};
+  std::vector<std::string> population_full{"--replicas", "16", "--equilibrate-steps", "20000", "--path-steps", "10000",
+                                           "--t-aux-ramp-steps", "40000", "--hold-end-steps", "2000",
+                                           "--quench-steps", "5000", "--curve-points", "7", "--shear-frames", "128"};
+  population_quick.insert(population_quick.end(), population_common.begin(), population_common.end());
+  population_full.insert(population_full.end(), population_common.begin(), population_common.end());
+  // Rate sweep (paper units 3e-5 to 1e-3 around its 1e-4): the cost of a point is proportional to
+  // 1 / rate (windows are in strain), so the slowest rate is 70 % of it; the sweep runs its points
+  // one at a time, each point's trajectories on both cores. f = 1e-4 as the frictionless stage's
+  // first force (linear response: the drift f sqrt(B) per window stays below T_dyn / 3 at every
+  // rate, B per strain being about the same). Quick: a smoke run (3 rates, one trajectory of 3
+  // origins of 0.05 strain, ~0.1 M steps, 18 s at load 10): the pipeline and T_kin, not T_dyn.
+  // Full: 4 trajectories x 4 origins of 0.4 strain (7.8 M steps, 46 % of the frictionless stage's
+  // 17 M on twice its threads: ~3 min at that stage's speed; measured 126 s of CPU, 5.6 min wall
+  // at load 9). Errors 20-30 % on the small grains' T_dyn, more on the large (docs/tutorial.md 3b).
+  const sweep_stage sweep_quick{{1e-4, 3e-4, 1e-3}, 3, 20, 1, 0.05, 0.05, "1e-4"};
+  const sweep_stage sweep_full{{3e-5, 1e-4, 3e-4, 1e-3}, 4, 50, 4, 0.4, 0.5, "1e-4"};
+  // Replica exchange over blocked states (docs/tutorial.md 4c) with single-grain moves, the move
+  // with which the random and sheared starts agree within 2 sigma from 2 to 54 T_dyn (4c, "The hot
+  // end"; an all-grain walk is held to steps of 0.01-0.05 smaller radii by the overlap cap and never
+  // forgets its start). Its cost is FIRE from every trial x0 (6,000-11,000 steps each at 10 MPa;
+  // 4 ladders x 8 levels x 300 sweeps, 19,208 trials, took 1,301 s on 2 threads). Quick: 3
+  // ladders of 3 levels, 6 sweeps (a smoke run of ~110 trials, ~10 s). Full: 6 ladders of 10
+  // levels from T_dyn / 30 to 120 T_dyn (the issue's T_dyn / 30 .. 30 T_dyn, and the hot end where
+  // the shear's inherent structures sit, 20-30 T_dyn), 160 sweeps: 19,200 trials.
+  const std::vector<std::string> exchange_common{"--no-paper-paths", "--no-hessian", "--exchange-move", "grain",
+                                                 "--exchange-step", "0.5", "--shear-after-strain", "1"};
+  std::vector<std::string> exchange_quick{"--replicas", "3", "--curve-points", "3", "--exchange-sweeps", "6",
+                                          "--curve-span", "100", "--shear-frames", "8", "--bootstrap", "100"};
+  std::vector<std::string> exchange_full{"--replicas", "6", "--curve-points", "10", "--curve-centre", "2",
+                                         "--curve-span", "60", "--exchange-sweeps", "160", "--shear-frames", "128"};
+  exchange_quick.insert(exchange_quick.end(), exchange_common.begin(), exchange_common.end());
+  exchange_full.insert(exchange_full.end(), exchange_common.begin(), exchange_common.end());
+  // The inherent structures of the shear (populations and exchange): the frames of a long plain
+  // shear of the packing, one every 0.5 strain after the first strain (its transient). The fdt
+  // file keeps a frame of its first trajectory only (16 in the full run), which left the
+  // inherent-structure energy, and so T* at it, with an error of 11 %. Full: 65 strain, 128
+  // frames (~4 M steps, about a minute on one core, beside the annealing); quick: 9 strain, 16.
+  // Pooled packings (seeds seed + 10 + k, the campaign of docs/tutorial.md 3 with fewer
+  // trajectories): full: 3 packings x 24 trajectories x 16 origins of 0.5 strain, the
+  // frictionless stage's three forces (48 trajectories per packing took 22-26 min each on 2
+  // cores and gave the ratio to 0.026 at f = 1e-4, 0.032 at 7.6e-5: 24 give about 0.037 and
+  // 0.045); quick: 2 packings x 2 trajectories x 3 origins of 0.1 strain (a smoke run).
+  const pooled_stage pooled_quick{2, {3, 20, 2, 0.1, 0.1, {"1e-4"}}};
+  const pooled_stage pooled_full{3, {16, 100, 24, 0.5, 1.0, {"1e-4", "5e-5", "7.6e-5"}}};
+  if (quick)
+    return {{8, 50, 4, 0.3, 1.0, {"1e-4"}}, {6, 50, 1, 0.3, 0.2, {"2e-4", "1e-4"}}, pooled_quick, sweep_quick, "0.15",
+            population_quick, exchange_quick, "9"};
+  return {{16, 100, 8, 0.5, 1.0, {"1e-4", "5e-5", "7.6e-5"}}, {20, 100, 1, 1.0, 1.0, {"2e-4", "1e-4"}}, pooled_full,
+          sweep_full, "1", population_full, exchange_full, "65"};
+}
+
+}  // namespace edwards::cli

@@ -1,0 +1,52 @@
+#pragma once
+// The stages of `edwards reproduce` and their lengths, full and quick (cmd_reproduce.cpp runs
+// them). Why each length is what it is: the comments of reproduce_plan() in reproduce_plan.cpp.
+#include <string>
+#include <vector>
+
+namespace edwards::cli {
+
+// Stage lengths. The frictionless fdt stage carries the question of the paper (one T_dyn for both
+// species), so it gets independent trajectories run on both cores (pooled, errors over
+// trajectories; docs/tutorial.md, "Statistics"), each with a transient of one strain: the error
+// test (tests/experiments_fdt/test_fdt_errors.cpp) found trajectories from one packing still
+// correlated after 0.3 strain. The frictional stage runs beside it as one trajectory.
+struct fdt_stage {
+  int origins, lags, trajectories;
+  double window, transient;
+  std::vector<std::string> forces;
+};
+
+// The quasi-static plateau (issue 11, item 5): T_dyn and T_kin against the shear rate, one
+// `edwards sweep` of frictionless fdt points on the run's packing, rates given in the paper's units.
+struct sweep_stage {
+  std::vector<double> rates_paper;  // the paper's rate is 1e-4 (5.8e-5 in R1 units)
+  int origins, lags, trajectories;
+  double window, transient;
+  std::string force;                // reduced units
+};
+
+// Independent packings pooled (issue 11, item 1): the species ratio to 0.05 needs about 20 times
+// the statistics of the frictionless stage, and the error test across packings as well as across
+// trajectories (docs/tutorial.md 3, "The species ratio resolved"). One fdt run per packing,
+// then `edwards pool`.
+struct pooled_stage {
+  int packings;
+  fdt_stage fdt;
+};
+
+struct stage_plan {
+  fdt_stage frictionless, frictional;
+  pooled_stage pooled;
+  sweep_stage rate_sweep;
+  std::string anneal_scale;
+  std::vector<std::string> population;  // options of the population stage
+  std::vector<std::string> exchange;    // options of the replica-exchange stage (an `edwards population` too)
+  std::string frames_strain;            // the long shear whose frames give the inherent structures
+  double frictional_servo_strain = 2.0;   // strain of the frictional packing's sheared servo
+};
+
+// The full run's stages, or the quick run's (a smoke run of every stage, under 2 minutes).
+stage_plan reproduce_plan(bool quick);
+
+}  // namespace edwards::cli
