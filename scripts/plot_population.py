@@ -1,11 +1,12 @@
 """Figures of `edwards population`: run as scripts/python.sh scripts/plot_population.py population.h5.
 
 Writes next to the file <stem>_fig3.png, two panels per start:
-  left:  mean E of the population against T_aux along the trunk and every branch (log x, T_aux
-         decreasing to the right), with the population's spread (mean +- sd over replicas) and the
-         band <E> +- sd during shear;
+  left:  population annealing: mean E of the population against T_aux along the trunk and every
+         branch (log x, T_aux decreasing to the right), with the population's spread (mean +- sd
+         over replicas) and the band <E> +- sd during shear; replica exchange: <E> per level over
+         the two halves of the measured sweeps, with the move, new-state and swap fractions;
   right: <E>_blocked(T*) after the quench (the curve, errors over families, the paper's paths),
-         the shear band, T_dyn and T_Edw with its error.
+         the other start's curve (faint), the shear band, T_dyn and T_Edw with its error.
 """
 import os
 import sys
@@ -55,26 +56,27 @@ def main(path):
             ax.set_xlabel("T_aux")
             ax.set_ylabel("E (population mean +- sd)")
             ax.set_title(f"{s} start: population along the schedule")
+        elif f"exchange/{s}/levels" in res:
+            plot_exchange_levels(ax, res[f"exchange/{s}/levels"], s)
         else:
-            # Replica exchange: no schedule; the two starts' curves side by side (the ergodicity test).
-            for other in starts:
-                cv = sorted((attr(res[other][n], "T_star"), attr(res[other][n], "E"), attr(res[other][n], "E_error"))
-                            for n in res[other] if n.startswith("curve"))
-                if cv:
-                    t, e, err = zip(*cv)
-                    ax.errorbar(t, e, yerr=np.nan_to_num(np.array(err, dtype=float)), fmt="o-", label=f"{other} start")
-            ax.axhline(e_shear, color="r", ls="--", lw=1, label="<E> during shear")
-            ax.set_xscale("log")
-            ax.set_xlabel("T*")
-            ax.set_ylabel("<E> of the blocked states")
-            ax.set_title("replica exchange: both starts (equal in equilibrium)")
-        ax.legend(fontsize=6, ncol=2)
+            ax.set_axis_off()
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=6, ncol=2)
         ax = axes[row][1]
         pts = [(attr(g[n], "T_star"), attr(g[n], "E"), attr(g[n], "E_error"), n) for n in g if n.startswith(("curve", "path"))]
         curve = sorted(p for p in pts if p[3].startswith("curve"))
         if curve:
             t, e, err, _ = zip(*curve)
             ax.errorbar(t, e, yerr=np.nan_to_num(np.array(err, dtype=float)), fmt="o-", label="<E> blocked, curve")
+        for other in starts:  # the other start's curve, faint: equal to this one in equilibrium
+            if other == s:
+                continue
+            cv = sorted((attr(res[other][n], "T_star"), attr(res[other][n], "E"), attr(res[other][n], "E_error"))
+                        for n in res[other] if n.startswith("curve"))
+            if cv:
+                t, e, err = zip(*cv)
+                ax.errorbar(t, e, yerr=np.nan_to_num(np.array(err, dtype=float)), fmt=".--", color="grey", alpha=0.6,
+                            label=f"{other} start's curve")
         for t, e, err, n in pts:
             if n.startswith("path"):
                 ax.errorbar([t], [e], yerr=[np.nan_to_num(err)], fmt="s", label=n)
@@ -100,6 +102,29 @@ def main(path):
     fig.savefig(out, dpi=110)
     print(f"plot_population: wrote {out}")
     plot_forces(path, res, starts, t_dyn)
+
+
+def plot_exchange_levels(ax, levels, start):
+    """Replica exchange, one start: <E> over the first and second halves of the measured sweeps per
+    level (equal when the chain is stationary), and the move acceptance and new-state fraction."""
+    cols = str(attr(levels, "columns", "")).split(",")
+    m = levels[()]
+    c = {name: i for i, name in enumerate(cols)}
+    t = m[:, c["T_star"]]
+    for half, style in (("first", "o-"), ("second", "s--")):
+        ax.errorbar(t, m[:, c[f"E_{half}_half"]], yerr=np.nan_to_num(m[:, c[f"E_{half}_half_error"]]), fmt=style,
+                    label=f"<E>, {half} half of the measured sweeps")
+    ax.set_xscale("log")
+    ax.set_xlabel("T*")
+    ax.set_ylabel("<E> of the blocked states")
+    ax.set_title(f"{start} start: stationarity and acceptance per level")
+    rates = ax.twinx()
+    for name, style in (("move_acceptance", "k:"), ("new_state_fraction", "m:"), ("swap_acceptance", "c:")):
+        if name in c:
+            rates.plot(t, m[:, c[name]], style, label=name.replace("_", " "))
+    rates.set_ylim(0, 1)
+    rates.set_ylabel("fraction")
+    rates.legend(fontsize=6, loc="lower right")
 
 
 def plot_forces(path, res, starts, t_dyn):
