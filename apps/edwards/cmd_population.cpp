@@ -85,7 +85,9 @@ const edwards::cli::registrar population{{"population", 45, [](CLI::App& app) ->
                   "where FIRE's map is smooth; the chains start on their blocked states (0: x0 anywhere)")
       ->capture_default_str();
   sub->add_option("--exchange-move", p.exchange_move,
-                  "replica exchange: walk (a Gaussian step of every grain of x0), grain (of one grain, chosen uniformly) or ball (x0 uniform in the --exchange-radius ball about "
+                  "replica exchange: walk (a Gaussian step of every grain of x0), grain (of one grain, chosen uniformly), grains "
+                  "(a trial of m single-grain moves, each kept within the overlap cap, then one FIRE; m adapts per level "
+                  "during the burn-in: many at hot levels) or ball (x0 uniform in the --exchange-radius ball about "
                   "its blocked state: one trial crosses the ball; needs --exchange-radius > 0)")
       ->capture_default_str();
   sub->add_option("--exchange-stress-field", p.exchange_stress_field,

@@ -289,6 +289,7 @@ void check_same_exchange(const population_summary& a, const population_summary& 
     for (std::size_t k = 0; k < a.exchange[s].levels.size(); ++k) {
       CHECK(same_bits(a.exchange[s].levels[k].move_acceptance, b.exchange[s].levels[k].move_acceptance));
       CHECK(same_bits(a.exchange[s].levels[k].step, b.exchange[s].levels[k].step));
+      CHECK(a.exchange[s].levels[k].grain_moves == b.exchange[s].levels[k].grain_moves);
     }
   }
 }
@@ -449,7 +450,7 @@ TEST_CASE("Replica exchange with ball moves: the chain moves, reverse refusals c
                        std::invalid_argument);
   bad = ball("bad.h5");
   bad.exchange_move = "hop";
-  CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("exchange_move = 'hop'; accepted: walk, grain, ball"),
+  CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("exchange_move = 'hop'; accepted: walk, grain, grains, ball"),
                        std::invalid_argument);
 }
 
@@ -496,6 +497,50 @@ TEST_CASE("Replica exchange with single-grain moves: states change, steps adapt,
   const auto j = nlohmann::json::parse(std::ifstream(population_summary_path(p.output)));
   CHECK(j["exchange"]["move"] == "grain");
   check_threads_and_restart(f, "g", grain, one);
+}
+
+TEST_CASE("Replica exchange with runs of single-grain moves: hot levels take many per trial, 1 and 2 threads, restart") {
+  const auto& f = shared();
+  // Hot levels (T* 100 times the curve's usual centre) and the step at its largest from the start,
+  // so that the burn-in's six sweeps can double the moves per trial where most trials are accepted.
+  const auto grains = [&](const std::string& name) {
+    auto p = exchange_protocol(f, name);
+    p.exchange_move = "grains";
+    p.exchange_step = 2.0;
+    p.curve_centre = 100.0;
+    return p;
+  };
+  auto p = grains("m1.h5");
+  set_thread_count(1);
+  const auto one = f.run(p);
+  REQUIRE(one.exchange.size() == 2);
+  for (const auto& d : one.exchange) {
+    INFO(d.start);
+    CHECK(d.trials == 3 + 12 * 12);
+    std::uint64_t most = 0;
+    double moved = 0.0;
+    for (const auto& lv : d.levels) {
+      most = std::max(most, lv.grain_moves);
+      moved = std::max(moved, lv.new_state_fraction);
+      CHECK(lv.grain_moves >= 1);
+      CHECK(lv.grain_moves <= 10 * 32);  // at most ten per grain
+    }
+    CHECK(most > 1);  // some level's trials are runs of moves
+    CHECK(moved > 0.0);
+  }
+  const auto j = nlohmann::json::parse(std::ifstream(population_summary_path(p.output)));
+  CHECK(j["exchange"]["move"] == "grains");
+  CHECK(j["exchange"]["starts"][0]["levels"][0].contains("grain_moves"));
+  check_threads_and_restart(f, "m", grains, one);
+  // A step of 2 smaller radii is a single grain's largest, not every grain's.
+  auto bad = grains("bad.h5");
+  bad.exchange_step = 2.5;
+  CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("exchange_step = 2.5 is out of range; accepted: (0, 2]"),
+                       std::invalid_argument);
+  bad.exchange_move = "walk";
+  bad.exchange_step = 1.0;
+  CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("exchange_step = 1 is out of range; accepted: (0, 0.5]"),
+                       std::invalid_argument);
 }
 
 TEST_CASE("Replica exchange with a stress field: the field favours states that resist the shear, 1 and 2 threads, restart") {

@@ -48,7 +48,7 @@ class exchange_machine {
       auto& ch = *run_.chain;
       const double burn = std::floor(p_.exchange_burn_in * static_cast<double>(p_.exchange_sweeps));
       while (ch.rx->sweeps() < p_.exchange_sweeps) {
-        const auto before = ch.rx->record().moves;
+        const auto before = counts_of(ch);
         ch.rx->sweep();
         if (static_cast<double>(ch.rx->sweeps()) > burn) measure_sweep(ch, p_);
         else if (adapts_step(ch.setup->move)) adapt_steps(ch, before);
@@ -79,20 +79,49 @@ class exchange_machine {
   }
   [[nodiscard]] const std::string& start_name() const { return run_.base.starts[run_.base.start_index]; }
 
-  // During the burn-in only: each level's step grows by 20 % when more than half of its moves in
-  // the sweep were accepted and shrinks by 20 % when fewer than a fifth were, within [1e-4,
-  // max_step] smaller radii (exchange_chain.hpp). Measured sweeps keep the steps fixed (detailed
-  // balance).
-  void adapt_steps(chain_run& ch, const std::vector<exchange_counts>& before) {
+  // What a sweep's adaptation compares: per level, the moves tried and accepted, and the trials
+  // refused within the overlap cap before FIRE (`grains` moves).
+  struct level_counts {
+    std::vector<exchange_counts> moves;
+    std::vector<std::uint64_t> capped;
+  };
+  static level_counts counts_of(const chain_run& ch) {
+    level_counts c{ch.rx->record().moves, {}};
+    for (const auto& n : ch.setup->capped) c.capped.push_back(n.load());
+    return c;
+  }
+
+  // During the burn-in only (measured sweeps keep everything fixed: detailed balance). Each level's
+  // step grows by 20 % when more than half of its moves in the sweep were accepted and shrinks by
+  // 20 % when fewer than a fifth were, within [1e-4, max_step] smaller radii (exchange_chain.hpp).
+  // `grains` moves count only the trials that reached FIRE (a trial refused within the cap cost
+  // nothing), and once the step is at its largest and still more than half are accepted the
+  // energy does not hold x0 there: the level's single-grain moves per trial double (up to
+  // max_grain_moves), and halve again before the step shrinks.
+  void adapt_steps(chain_run& ch, const level_counts& before) {
     const double r = packing_.state.radius.minCoeff();
-    const auto& now = ch.rx->record().moves;
-    for (std::size_t k = 0; k < now.size(); ++k) {
-      const double tried = static_cast<double>(now[k].attempted - before[k].attempted);
-      const double rate = tried > 0 ? static_cast<double>(now[k].accepted - before[k].accepted) / tried : 0.0;
+    const auto now = counts_of(ch);
+    const bool runs = ch.setup->move == move_kind::grains;  // trials of many single-grain moves
+    for (std::size_t k = 0; k < now.moves.size(); ++k) {
+      const auto capped = runs ? now.capped[k] - before.capped[k] : 0;
+      const double tried = static_cast<double>(now.moves[k].attempted - before.moves[k].attempted - capped);
+      const double rate = tried > 0 ? static_cast<double>(now.moves[k].accepted - before.moves[k].accepted) / tried : 0.0;
       double& step = ch.setup->step[k];
-      if (rate > 0.5) step *= 1.2;
-      if (rate < 0.2) step /= 1.2;
-      step = std::clamp(step, 1e-4 * r, max_step(ch.setup->move) * r);
+      auto& moves = ch.setup->grain_moves[k];
+      const double largest = max_step(ch.setup->move) * r;
+      if (!runs) {
+        if (rate > 0.5) step *= 1.2;
+        if (rate < 0.2) step /= 1.2;
+      } else if (tried == 0) {
+        if (capped > 0) step /= 1.2;  // every trial refused within the cap: the step is too large for it
+      } else if (rate > 0.5) {
+        if (step < largest) step *= 1.2;
+        else moves = std::min(2 * moves, max_grain_moves(packing_.state.n()));
+      } else if (rate < 0.2) {
+        if (moves > 1) moves /= 2;
+        else step /= 1.2;
+      }
+      step = std::clamp(step, 1e-4 * r, largest);
     }
   }
 

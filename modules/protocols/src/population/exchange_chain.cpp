@@ -77,6 +77,8 @@ std::unique_ptr<chain_setup> make_setup(const population_parameters& p, const io
   c->radius = p.exchange_radius * packing.state.radius.minCoeff();
   c->stress_field = p.exchange_stress_field;
   c->move = move_kind_of(p.exchange_move);
+  c->grain_moves.assign(levels, 1);
+  c->capped = std::vector<std::atomic<std::uint64_t>>(levels);
   return c;
 }
 
@@ -142,6 +144,7 @@ exchange_start_diagnostics diagnose_chain(const chain_run& ch, const std::string
     exchange_level_diagnostics lv;
     lv.t_star = rx.temperatures()[k];
     lv.step = ch.setup->step[k] / ch.setup->grains.radius.minCoeff();
+    lv.grain_moves = ch.setup->grain_moves[k];
     lv.move_acceptance = rec.moves[k].rate();
     // A new state: the level's energy in a ladder differs from the sweep before.
     std::size_t changed = 0;

@@ -27,15 +27,22 @@ inline constexpr double overlap_cap = 0.9;
 inline constexpr std::uint64_t move_stream = 0x6d6f7665ULL;
 
 // How a member proposes its trial (population_parameters::exchange_move): a Gaussian step of every
-// grain of x0, of one grain, or a point of the radius-ball about J(x0). The step of the first two
-// adapts during the burn-in, up to max_step smaller radii (one grain may move past its
-// neighbours; all of them together cannot); a ball move has no step.
-enum class move_kind { walk, grain, ball };
+// grain of x0, of one grain, of m grains one after another (each kept only within the overlap
+// cap), or a point of the radius-ball about J(x0). The step of all but the ball adapts during the
+// burn-in, up to max_step smaller radii (one grain may move past its neighbours; all of them
+// together cannot); a ball move has no step.
+enum class move_kind { walk, grain, grains, ball };
 inline move_kind move_kind_of(const std::string& name) {
-  return name == "grain" ? move_kind::grain : name == "ball" ? move_kind::ball : move_kind::walk;
+  if (name == "grain") return move_kind::grain;
+  if (name == "grains") return move_kind::grains;
+  return name == "ball" ? move_kind::ball : move_kind::walk;
 }
 inline bool adapts_step(move_kind m) { return m != move_kind::ball; }
-inline double max_step(move_kind m) { return m == move_kind::grain ? 2.0 : 0.5; }
+inline double max_step(move_kind m) { return m == move_kind::grain || m == move_kind::grains ? 2.0 : 0.5; }
+// The most single-grain moves a `grains` trial makes: ten per grain, enough for x0 to forget itself
+// in one trial where the energy does not hold it (a hot level); each costs O(N) distances against
+// the ~10^4 force evaluations of the trial's FIRE.
+inline std::uint64_t max_grain_moves(Eigen::Index grains) { return 10 * static_cast<std::uint64_t>(grains); }
 
 // What every member of a start shares, and counters of the work (integer sums: the same
 // whatever the thread count).
@@ -49,6 +56,10 @@ struct chain_setup {
   auxiliary_langevin_parameters sampler;
   fire_parameters fire;
   std::vector<double> step;  // per level, per coordinate, a length (adapted during the burn-in)
+  // `grains` moves: per level, the single-grain moves of a trial (adapted during the burn-in), and
+  // the trials that kept none of them (refused within the cap, FIRE not run), counted per level.
+  std::vector<std::uint64_t> grain_moves;
+  mutable std::vector<std::atomic<std::uint64_t>> capped;
   double radius = 0.0;       // > 0: x0 within this rms distance per coordinate of J(x0), a length
   double stress_field = 0.0; // h of the prior exp(h tau_J), 1 / energy
   move_kind move = move_kind::walk;
@@ -63,6 +74,17 @@ inline double rms_distance(const lees_edwards_box& box, const Eigen::Matrix3Xd& 
   double s = 0.0;
   for (Eigen::Index i = 0; i < a.cols(); ++i) s += box.minimum_image(vec3(a.col(i) - b.col(i))).squaredNorm();
   return std::sqrt(s / static_cast<double>(a.size()));
+}
+
+// Whether grain g of x overlaps no other grain beyond the cap.
+inline bool separable_grain(const chain_setup& c, const lees_edwards_box& box, const Eigen::Matrix3Xd& x, Eigen::Index g) {
+  const auto& r = c.grains.radius;
+  for (Eigen::Index j = 0; j < x.cols(); ++j) {
+    if (j == g) continue;
+    const double gap = box.minimum_image(vec3(x.col(g) - x.col(j))).norm() - (r[g] + r[j]);
+    if (gap < -overlap_cap * std::min(r[g], r[j])) return false;
+  }
+  return true;
 }
 
 inline bool separable(const chain_setup& c, const lees_edwards_box& box, const Eigen::Matrix3Xd& x) {
@@ -126,6 +148,16 @@ class blocked_member {
   [[nodiscard]] blocked_member propose(std::uint64_t seed, std::size_t level) const {
     if (setup_->move == move_kind::walk) return {*setup_, ladder_, walk_step(seed, level)};
     if (setup_->move == move_kind::grain) return {*setup_, ladder_, grain_step(seed, level)};
+    if (setup_->move == move_kind::grains) {
+      auto x = grain_run(seed, level);
+      if (x) return {*setup_, ladder_, std::move(*x)};
+      ++setup_->trials;  // none of the single-grain moves was kept: refused, as an overlapping x0 is
+      ++setup_->refused_overlap;
+      ++setup_->capped[level];
+      blocked_member refused = *this;
+      refused.e_ = refused_energy;
+      return refused;
+    }
     blocked_member trial(*setup_, ladder_, ball_point(seed));
     // The trial's own confinement was tested when it was mapped (refused_far); the reverse move
     // must exist too (analysis/ball_move.hpp).
@@ -162,6 +194,35 @@ class blocked_member {
     const auto z = rng.normal4(0, static_cast<std::uint64_t>(g), move_stream);
     x.col(g) += step * Eigen::Vector3d(z.z[0], z.z[1], z.z[2]);
     return wrapped(std::move(x));
+  }
+  // The level's grain_moves single-grain moves in turn, each of one grain chosen uniformly by the
+  // level's step * (a standard normal per coordinate), kept only if that grain then overlaps no
+  // other beyond the cap: each is a Metropolis step of the flat measure over capped x0, so each is
+  // a symmetric kernel and so is their product; Metropolis on E(J) after it stays exact. The energy
+  // is looked at once, after all of them, so where it does not hold x0 (hot levels) one trial
+  // carries x0 as far as many `grain` trials, for the price of one FIRE. Move i draws its grain
+  // from counter (2i + 1, 0) and its normal from (2i, grain): move 0 is exactly the `grain` move.
+  // Empty when no move was kept (x0' = x0: nothing to map).
+  [[nodiscard]] std::optional<Eigen::Matrix3Xd> grain_run(std::uint64_t seed, std::size_t level) const {
+    const double step = setup_->step[level];
+    const auto& box = setup_->box[ladder_];
+    const counter_rng rng(seed);
+    Eigen::Matrix3Xd x = x0_;
+    const auto n = static_cast<double>(x.cols());
+    bool kept = false;
+    for (std::uint64_t i = 0; i < setup_->grain_moves[level]; ++i) {
+      const auto g = std::min<Eigen::Index>(x.cols() - 1, static_cast<Eigen::Index>(rng.uniform4(2 * i + 1, 0, move_stream).u[0] * n));
+      const auto z = rng.normal4(2 * i, static_cast<std::uint64_t>(g), move_stream);
+      const vec3 before = x.col(g);
+      Eigen::Vector3d xi = before + step * Eigen::Vector3d(z.z[0], z.z[1], z.z[2]), v = Eigen::Vector3d::Zero();
+      Eigen::Vector3i image = Eigen::Vector3i::Zero();
+      box.wrap(xi, v, image);
+      x.col(g) = xi;
+      if (separable_grain(*setup_, box, x, g)) kept = true;
+      else x.col(g) = before;
+    }
+    if (!kept) return std::nullopt;
+    return x;
   }
   // J(x0) + a point uniform in the ball of rms radius `radius` per coordinate (Euclidean radius
   // radius * sqrt(3N)), wrapped into the cell.

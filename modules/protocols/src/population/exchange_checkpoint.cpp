@@ -46,6 +46,7 @@ void save_chain(const chain_run& ch, archive& a) {
                                    static_cast<std::int64_t>(ch.setup->refused_far.load()),
                                    static_cast<std::int64_t>(ch.setup->refused_reverse.load())});
   a.put("exchange.step", row_of(ch.setup->step));
+  a.put_integers("exchange.grain_moves", std::vector<std::int64_t>(ch.setup->grain_moves.begin(), ch.setup->grain_moves.end()));
   a.put("exchange.initial", ch.initial);
   for (std::size_t k = 0; k < levels; ++k) {
     a.put(fmt::format("exchange.rows.{}", k), ch.rows[k]);
@@ -58,6 +59,12 @@ chain_run restore_chain(const archive& a, const population_parameters& p, const 
   const std::size_t levels = temps.size(), ladders = p.replicas;
   ch.setup = make_setup(p, packing, start_name, levels);
   ch.setup->step = vector_of(a.matrix("exchange.step", 1, static_cast<Eigen::Index>(levels)));
+  if (a.contains("exchange.grain_moves")) {  // checkpoints before `grains` moves existed have ones
+    const auto m = a.get_integers("exchange.grain_moves");
+    if (m.size() != levels)
+      throw std::invalid_argument(fmt::format("checkpoint: exchange.grain_moves has {} levels, the run {}", m.size(), levels));
+    ch.setup->grain_moves.assign(m.begin(), m.end());
+  }
   std::vector<std::vector<blocked_member>> l(ladders, std::vector<blocked_member>(levels));
   parallel_for(ladders * levels, [&](std::size_t i) {
     l[i / levels][i % levels] =
@@ -108,11 +115,12 @@ chain_run restore_chain(const archive& a, const population_parameters& p, const 
 void save_diagnostics(const std::vector<exchange_start_diagnostics>& ds, archive& a) {
   for (std::size_t s = 0; s < ds.size(); ++s) {
     const auto& d = ds[s];
-    Eigen::MatrixXd m(static_cast<Eigen::Index>(d.levels.size()), 10);
+    Eigen::MatrixXd m(static_cast<Eigen::Index>(d.levels.size()), 11);
     for (std::size_t k = 0; k < d.levels.size(); ++k) {
       const auto& lv = d.levels[k];
       m.row(static_cast<Eigen::Index>(k)) << lv.t_star, lv.move_acceptance, lv.new_state_fraction, lv.swap_acceptance,
-          lv.first_half.value, lv.first_half.error, lv.second_half.value, lv.second_half.error, lv.stationarity_z, lv.step;
+          lv.first_half.value, lv.first_half.error, lv.second_half.value, lv.second_half.error, lv.stationarity_z, lv.step,
+          static_cast<double>(lv.grain_moves);
     }
     a.put(fmt::format("exchange.diagnostics.{}", s), std::move(m));
     a.put(fmt::format("exchange.diagnostics.{}.start", s), d.start);
@@ -137,9 +145,12 @@ std::vector<exchange_start_diagnostics> restore_diagnostics(const archive& a, st
     d.refused_unjammed = static_cast<std::uint64_t>(c[4]), d.fire_steps = static_cast<std::uint64_t>(c[5]);
     d.traversals = static_cast<std::uint64_t>(c[6]), d.refused_far = static_cast<std::uint64_t>(c[7]);
     d.refused_reverse = static_cast<std::uint64_t>(c[8]);
-    const auto& m = a.matrix(fmt::format("exchange.diagnostics.{}", s), -1, 10);
+    const auto& m = a.matrix(fmt::format("exchange.diagnostics.{}", s));
+    if (m.cols() != 10 && m.cols() != 11)  // 10: before `grains` moves, one single-grain move per trial
+      throw std::invalid_argument("checkpoint: exchange diagnostics of another shape");
     for (Eigen::Index k = 0; k < m.rows(); ++k)
-      d.levels.push_back({m(k, 0), m(k, 9), m(k, 1), m(k, 2), m(k, 3), {m(k, 4), m(k, 5)}, {m(k, 6), m(k, 7)}, m(k, 8)});
+      d.levels.push_back({m(k, 0), m(k, 9), m(k, 1), m(k, 2), m(k, 3), {m(k, 4), m(k, 5)}, {m(k, 6), m(k, 7)}, m(k, 8),
+                          m.cols() == 11 ? static_cast<std::uint64_t>(m(k, 10)) : 1});
     ds.push_back(std::move(d));
   }
   return ds;

@@ -123,17 +123,17 @@ void write_results(io::trajectory_writer& out, const population_summary& s) {
   // The replica exchange's diagnostics (summary.json's `exchange`), one table per start.
   for (const auto& d : s.exchange) {
     const std::string g = "/results/exchange/" + d.start;
-    Eigen::MatrixXd m(static_cast<Eigen::Index>(d.levels.size()), 10);
+    Eigen::MatrixXd m(static_cast<Eigen::Index>(d.levels.size()), 11);
     for (std::size_t k = 0; k < d.levels.size(); ++k) {
       const auto& lv = d.levels[k];
       m.row(static_cast<Eigen::Index>(k)) << lv.t_star, lv.step, lv.move_acceptance, lv.new_state_fraction,
           lv.swap_acceptance, lv.first_half.value, lv.first_half.error, lv.second_half.value, lv.second_half.error,
-          lv.stationarity_z;
+          lv.stationarity_z, static_cast<double>(lv.grain_moves);
     }
     out.write_dataset(g + "/levels", m);
     out.set_attribute(g + "/levels", "columns",
                       std::string("T_star,step_smaller_radii,move_acceptance,new_state_fraction,swap_acceptance,"
-                                  "E_first_half,E_first_half_error,E_second_half,E_second_half_error,stationarity_z"));
+                                  "E_first_half,E_first_half_error,E_second_half,E_second_half_error,stationarity_z,grain_moves"));
     for (const auto& [name, v] : {std::pair{"sweeps", d.sweeps}, std::pair{"trials", d.trials},
                                   std::pair{"fire_steps", d.fire_steps}, std::pair{"traversals", d.traversals},
                                   std::pair{"refused_overlap", d.refused_overlap}, std::pair{"refused_fire", d.refused_fire},
@@ -274,6 +274,7 @@ void write_summary_json(const std::string& path, const population_summary& s, co
       for (const auto& lv : d.levels)
         levels.push_back({{"t_star", lv.t_star},
                           {"step_smaller_radii", lv.step},
+                          {"grain_moves", lv.grain_moves},
                           {"move_acceptance", lv.move_acceptance},
                           {"new_state_fraction", lv.new_state_fraction},
                           {"swap_acceptance", number(lv.swap_acceptance)},

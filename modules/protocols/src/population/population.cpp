@@ -324,15 +324,19 @@ void population_parameters::validate() const {
           "finite, >= 0 (strain after the trajectory's first frame)");
   require(static_cast<double>(exchange_sweeps) <= 1e9, "exchange_sweeps", static_cast<double>(exchange_sweeps),
           "[0, 1e9] (0: the annealing schedule; > 0: replica exchange over blocked states)");
-  require(positive(exchange_step) && exchange_step <= 0.5, "exchange_step", exchange_step,
-          "(0, 0.5] smaller radii per coordinate");
+  // The largest step the burn-in may adapt to (exchange_chain.hpp's max_step): one grain may move
+  // past its neighbours, all of them together cannot.
+  const bool one_grain = exchange_move == "grain" || exchange_move == "grains";
+  require(positive(exchange_step) && exchange_step <= (one_grain ? 2.0 : 0.5), "exchange_step", exchange_step,
+          one_grain ? "(0, 2] smaller radii per coordinate (grain and grains moves)"
+                    : "(0, 0.5] smaller radii per coordinate (walk moves; 2 for grain and grains)");
   require(exchange_burn_in >= 0.0 && exchange_burn_in < 1.0, "exchange_burn_in", exchange_burn_in, "[0, 1)");
   require(exchange_radius >= 0.0 && exchange_radius <= 1.0, "exchange_radius", exchange_radius,
           "[0, 1] smaller radii, rms per coordinate (0: x0 anywhere)");
   require(std::isfinite(exchange_stress_field), "exchange_stress_field", exchange_stress_field,
           "finite (1 / energy; 0: no stress field)");
-  if (exchange_move != "walk" && exchange_move != "grain" && exchange_move != "ball")
-    throw std::invalid_argument("population: exchange_move = '" + exchange_move + "'; accepted: walk, grain, ball");
+  if (exchange_move != "walk" && exchange_move != "grain" && exchange_move != "grains" && exchange_move != "ball")
+    throw std::invalid_argument("population: exchange_move = '" + exchange_move + "'; accepted: walk, grain, grains, ball");
   if (exchange_move == "ball" && !(exchange_radius > 0.0))
     throw std::invalid_argument(fmt::format("population: exchange_move = ball with exchange_radius = {}: the ball is the "
                                             "one of that radius about the blocked state; accepted: exchange_radius in (0, 1]",
@@ -434,9 +438,9 @@ std::string format_summary(const population_summary& s) {
                      d.refused_reverse,
                      d.trials > 0 ? static_cast<double>(d.fire_steps) / static_cast<double>(d.trials) : 0.0, d.traversals);
     for (const auto& lv : d.levels)
-      o += fmt::format("    T* {:9.3e}: step {:.3g}, moves accepted {:.2f}, new state {:.2f}, swap up {:.2f}; <E> first half "
-                       "{:.5g} +- {:.2g}, second half {:.5g} +- {:.2g} (z = {:.2f})\n",
-                       lv.t_star, lv.step, lv.move_acceptance, lv.new_state_fraction, lv.swap_acceptance, lv.first_half.value,
+      o += fmt::format("    T* {:9.3e}: step {:.3g} x {} grains, moves accepted {:.2f}, new state {:.2f}, swap up {:.2f}; <E> "
+                       "first half {:.5g} +- {:.2g}, second half {:.5g} +- {:.2g} (z = {:.2f})\n",
+                       lv.t_star, lv.step, lv.grain_moves, lv.move_acceptance, lv.new_state_fraction, lv.swap_acceptance, lv.first_half.value,
                        lv.first_half.error, lv.second_half.value, lv.second_half.error, lv.stationarity_z);
   }
   for (const auto& c : s.ergodicity)

@@ -150,6 +150,11 @@ struct population_parameters {
   // exchange_move = "grain" moves one grain of x0 (chosen uniformly) by a Gaussian of
   // exchange_step smaller radii per coordinate instead of every grain: symmetric, the same
   // measure, and x0 forgets its start with far fewer accepted moves (one grain can move a radius).
+  // exchange_move = "grains" makes a trial of m such single-grain moves in turn, each kept only if
+  // its grain then overlaps no other beyond the cap (cheap: no FIRE), then one FIRE and Metropolis:
+  // a product of symmetric kernels, so the same measure; m starts at 1 and adapts per level during
+  // the burn-in (doubling where the step is at its largest and most trials are still accepted),
+  // so hot levels, where E does not hold x0, move it by many grains for the price of one FIRE.
   // exchange_move = "ball" (needs exchange_radius > 0) draws x0' uniformly in the ball of that
   // radius about J(x0) instead of a Gaussian step of x0 (analysis/ball_move.hpp): the same measure,
   // explored by one trial instead of tens of steps; a trial whose reverse move does not exist (x0
@@ -158,7 +163,7 @@ struct population_parameters {
   double exchange_step = 0.005;
   double exchange_burn_in = 0.5;
   double exchange_radius = 0.0;  // 0: x0 anywhere in the cell (the V(J) measure)
-  std::string exchange_move = "walk";  // "walk" (Gaussian step of every grain of x0), "grain" (of one grain) or "ball"
+  std::string exchange_move = "walk";  // "walk" (every grain of x0), "grain" (one grain), "grains" (m, one by one) or "ball"
   // A field conjugate to the shear stress of the blocked states (an angoricity-like ensemble,
   // docs/tutorial.md 4c): every level samples V(J) exp(-E_J / T* + h tau_J), tau = -sigma_yz V the
   // yz force moment of J's contacts (positive for states that resist the shear as the sheared
@@ -252,6 +257,7 @@ struct exchange_level_diagnostics {
   double swap_acceptance = std::nan("");  // with the next level up (NaN at the top)
   estimate first_half, second_half;       // <E> over the two halves of the measured sweeps (errors over ladders)
   double stationarity_z = std::nan("");   // their difference over its error
+  std::uint64_t grain_moves = 1;          // `grains` moves: single-grain moves per trial after the burn-in
 };
 struct exchange_start_diagnostics {
   std::string start;
