@@ -67,7 +67,8 @@ def exchange_lines(s):
         return []
     md = ["Replica exchange (docs/tutorial.md 4c): every level samples blocked states with weight V(J) exp(-E/T*), "
           "V the FIRE basin's volume; moves of x0 with the step below (smaller radii, adapted during the burn-in "
-          f"{ex.get('burn_in')} of the sweeps, then fixed). New state: the fraction of sweeps whose state at the level "
+          f"{ex.get('burn_in')} of the sweeps, then fixed; `{ex.get('move')}` moves" + (", a trial being that many single-grain "
+          "moves, each kept within the overlap cap, then one FIRE" if ex.get("move") == "grains" else "") + "). New state: the fraction of sweeps whose state at the level "
           "changed. Stationarity: <E> over the first and second half of the measured sweeps."
           + (f" x0 confined within {ex['radius_smaller_radii']} smaller radii (rms) of its blocked state: the weight is "
              "that ball's part of the basin, V_D(J)." if ex.get("radius_smaller_radii") else "")
@@ -79,9 +80,9 @@ def exchange_lines(s):
                f"{r.get('fire_unconverged')} FIRE unconverged, {r.get('stress_free')} stress-free"
                + (f", {r['far_from_blocked']} far from their blocked state" if r.get("far_from_blocked") else "") + "), "
                f"{st['fire_steps'] / max(1, st['trials']):.0f} FIRE steps per trial, {st['traversals']} traversals.", "",
-               "| T* | step | moves accepted | new state | swap up | <E> first half | <E> second half | z |",
-               "| --- | --- | --- | --- | --- | --- | --- | --- |"]
-        md += [f"| {fmt(lv['t_star'])} | {fmt(lv.get('step_smaller_radii'))} | {lv['move_acceptance']:.2f} | "
+               "| T* | step | grain moves per trial | moves accepted | new state | swap up | <E> first half | <E> second half | z |",
+               "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+        md += [f"| {fmt(lv['t_star'])} | {fmt(lv.get('step_smaller_radii'))} | {lv.get('grain_moves', 1)} | {lv['move_acceptance']:.2f} | "
                f"{lv['new_state_fraction']:.2f} | {fmt(lv.get('swap_acceptance'), 2)} | {ve(lv.get('energy_first_half'))} | "
                f"{ve(lv.get('energy_second_half'))} | {fmt(lv.get('stationarity_z'), 2)} |" for lv in st.get("levels", [])]
         md += [""]

@@ -44,15 +44,18 @@ stage_plan reproduce_plan(bool quick) {
   // at load 9). Errors 20-30 % on the small grains' T_dyn, more on the large (docs/tutorial.md 3b).
   const sweep_stage sweep_quick{{1e-4, 3e-4, 1e-3}, 3, 20, 1, 0.05, 0.05, "1e-4"};
   const sweep_stage sweep_full{{3e-5, 1e-4, 3e-4, 1e-3}, 4, 50, 4, 0.4, 0.5, "1e-4"};
-  // Replica exchange over blocked states (docs/tutorial.md 4c) with single-grain moves, the move
-  // with which the random and sheared starts agree within 2 sigma from 2 to 54 T_dyn (4c, "The hot
-  // end"; an all-grain walk is held to steps of 0.01-0.05 smaller radii by the overlap cap and never
-  // forgets its start). Its cost is FIRE from every trial x0 (6,000-11,000 steps each at 10 MPa;
-  // 4 ladders x 8 levels x 300 sweeps, 19,208 trials, took 1,301 s on 2 threads). Quick: 3
-  // ladders of 3 levels, 6 sweeps (a smoke run of ~110 trials, ~10 s). Full: 6 ladders of 10
-  // levels from T_dyn / 30 to 120 T_dyn (the issue's T_dyn / 30 .. 30 T_dyn, and the hot end where
-  // the shear's inherent structures sit, 20-30 T_dyn), 160 sweeps: 19,200 trials.
-  const std::vector<std::string> exchange_common{"--no-paper-paths", "--no-hessian", "--exchange-move", "grain",
+  // Replica exchange over blocked states (docs/tutorial.md 4c) with runs of single-grain moves
+  // (`grains`): one grain at a time is what lets x0 forget its start (an all-grain walk is held to
+  // steps of 0.01-0.05 smaller radii by the overlap cap and never does; 4c, "The hot end"), and
+  // where E does not hold x0 (the hot levels) a trial makes many such moves for the price of one
+  // FIRE, so the sheared start's hot chains forget their frames in tens of sweeps instead of the
+  // thousands one move per trial needs (4c, "Runs of single-grain moves"). The cost is FIRE from
+  // every trial x0 (6,000-11,000 steps each at 10 MPa; 4 ladders x 8 levels x 300 sweeps, 19,208
+  // trials, took 1,301 s on 2 threads). Quick: 3 ladders of 3 levels, 6 sweeps (a smoke run of
+  // ~110 trials, ~10 s). Full: 6 ladders of 10 levels from T_dyn / 30 to 120 T_dyn (the issue's
+  // T_dyn / 30 .. 30 T_dyn, and the hot end where the shear's inherent structures sit, 20-30
+  // T_dyn), 160 sweeps: 19,200 trials.
+  const std::vector<std::string> exchange_common{"--no-paper-paths", "--no-hessian", "--exchange-move", "grains",
                                                  "--exchange-step", "0.5", "--shear-after-strain", "1"};
   std::vector<std::string> exchange_quick{"--replicas", "3", "--curve-points", "3", "--exchange-sweeps", "6",
                                           "--curve-span", "100", "--shear-frames", "8", "--bootstrap", "100"};
