@@ -231,3 +231,29 @@ TEST_CASE("The blocked contact pass gives the bits of one contact at a time, on 
     CHECK(field.contact_numbers() == ref.z);
   }
 }
+
+TEST_CASE("A descent evaluation gives evaluate_energy's E and F_a bits and records nothing else") {
+  auto p = testing::random_packing(400, 0.65, 9, 0.37);
+  auto field = auxiliary_field::from_material(1.0, 0.2);
+  field.evaluate_energy(p.state, p.box);
+  const double e = field.energy(), mean = field.mean_contact_force(), max_force = field.max_grain_force();
+  const double unbalanced = field.unbalanced_fraction(), e_block = field.e_block();
+  const coords forces = field.grain_forces();
+  const auto contacts = field.contacts().size();
+  REQUIRE(contacts > 3 * 64);
+  field.evaluate_descent(p.state, p.box);
+  const auto same_bits = [](double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; };
+  CHECK(same_bits(e, field.totals().energy));
+  CHECK(same_bits(mean, field.mean_contact_force()));
+  CHECK(same_bits(max_force, field.max_grain_force()));
+  CHECK(same_bits(e_block, field.e_block()));
+  CHECK(field.unbalanced_fraction() == unbalanced);
+  CHECK(field.grain_forces() == forces);
+  CHECK(field.totals().contacts == contacts);
+  // Nothing else: no contact records, contact numbers, virial or curvature bounds.
+  CHECK(field.contacts().empty());
+  CHECK(field.contact_numbers().empty());
+  CHECK(field.totals().virial.isZero(0.0));
+  CHECK(field.hessian_bound() == 0.0);
+  CHECK(field.block_forces().isZero(0.0));
+}

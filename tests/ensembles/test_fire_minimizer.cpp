@@ -28,6 +28,11 @@ TEST_CASE("FIRE takes a compressed random packing to a jammed blocked state") {
   CHECK(rep.jammed());
   CHECK(rep.energy == doctest::Approx(r.energy).epsilon(1e-9));
   CHECK(p.state.v.isZero());
+  // The field's records are of the final state (its steps record nothing: evaluate_descent).
+  CHECK(field.contacts().size() == rep.contacts);
+  CHECK(field.totals().contacts == rep.contacts);
+  CHECK(field.hessian_bound() > 0.0);
+  CHECK(field.energy() == r.energy);
 
   // Damped dynamics (the sampler at T* = 1e-14, as relaxed_packing.hpp uses it) for as many steps
   // is still short of the criterion: the reason the quench has FIRE behind it.

@@ -111,7 +111,12 @@ force_totals auxiliary_field::evaluate_energy(const particle_state& s, const lee
   return totals_;
 }
 
-void auxiliary_field::compute(const particle_state& s, const lees_edwards_box& box, bool block_gradient) {
+force_totals auxiliary_field::evaluate_descent(const particle_state& s, const lees_edwards_box& box) {
+  compute(s, box, false, false);
+  return totals_;
+}
+
+void auxiliary_field::compute(const particle_state& s, const lees_edwards_box& box, bool block_gradient, bool records) {
   list_.update(s.x, s.radius, box);
   const auto n = s.n();
   if (grain_force_.cols() != n) {
@@ -124,9 +129,13 @@ void auxiliary_field::compute(const particle_state& s, const lees_edwards_box& b
   inv_sqrt_mass_ = s.mass.rsqrt();
   grain_force_.setZero();
   block_force_.setZero();
-  stiffness_sum_.setZero();
-  column_bound_.setZero();
-  z_.assign(static_cast<std::size_t>(n), 0);
+  if (records) {
+    stiffness_sum_.setZero();
+    column_bound_.setZero();
+    z_.assign(static_cast<std::size_t>(n), 0);
+  } else {
+    z_.clear();
+  }
   contacts_.clear();
   totals_ = force_totals{};
 
@@ -134,6 +143,7 @@ void auxiliary_field::compute(const particle_state& s, const lees_edwards_box& b
   const auto& nbr = list_.neighbors();
   const auto& start = list_.row_start();
   double force_sum = 0.0;
+  std::size_t touching = 0;
   touching_block b;
   const auto add_block = [&] {
     (wide_ ? hertz_avx2 : hertz_baseline)(law_.k_n, b);
@@ -144,8 +154,9 @@ void auxiliary_field::compute(const particle_state& s, const lees_edwards_box& b
       grain_force_.col(i) += fij;
       grain_force_.col(j) -= fij;
       totals_.energy += b.energy[c];
-      totals_.virial.noalias() += r * fij.transpose();
       force_sum += b.force[c];
+      if (!records) continue;
+      totals_.virial.noalias() += r * fij.transpose();
       contacts_.push_back({b.i[c], b.j[c], unit, b.force[c], b.stiffness[c], b.f_over_d[c]});
       // Curvature bounds (header): s = |pair block| enters the diagonal blocks of i and j and
       // the off-diagonal block (i, j) of K.
@@ -157,6 +168,7 @@ void auxiliary_field::compute(const particle_state& s, const lees_edwards_box& b
       ++z_[static_cast<std::size_t>(i)];
       ++z_[static_cast<std::size_t>(j)];
     }
+    touching += static_cast<std::size_t>(b.count);
     b.count = 0;
   };
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -183,12 +195,12 @@ void auxiliary_field::compute(const particle_state& s, const lees_edwards_box& b
     }
   }
   add_block();
-  totals_.contacts = contacts_.size();
+  totals_.contacts = touching;
   // kappa: Gershgorin on M^-1/2 K M^-1/2, rows S_a / m_a + sum_b s_ab / sqrt(m_a m_b).
   // B = M^-1/2 K: ||B||_inf = max_a 2 S_a / sqrt(m_a), ||B||_1 = max_a (S_a / sqrt(m_a) + sum_b s_ab / sqrt(m_b)).
   kappa_ = 0.0;
   double b_inf = 0.0, b_one = 0.0;
-  for (Eigen::Index a = 0; a < n; ++a) {
+  for (Eigen::Index a = 0; records && a < n; ++a) {
     kappa_ = std::max(kappa_, inv_sqrt_mass_[a] * (stiffness_sum_[a] * inv_sqrt_mass_[a] + column_bound_[a]));
     b_inf = std::max(b_inf, 2.0 * stiffness_sum_[a] * inv_sqrt_mass_[a]);
     b_one = std::max(b_one, stiffness_sum_[a] * inv_sqrt_mass_[a] + column_bound_[a]);
@@ -196,7 +208,7 @@ void auxiliary_field::compute(const particle_state& s, const lees_edwards_box& b
   gauss_newton_bound_ = 2.0 * b_inf * b_one;
 
   // Pass 2: -grad E_block = -2 sum_b J_ab (F_a - F_b), antisymmetric per pair.
-  if (block_gradient)
+  if (block_gradient && records)
     for (const auto& c : contacts_) {
       const vec3 u = grain_force_.col(c.i) - grain_force_.col(c.j);
       const vec3 ju = 2.0 * apply_pair_jacobian(c.n, c.stiffness, c.force_over_distance, u);
@@ -205,7 +217,7 @@ void auxiliary_field::compute(const particle_state& s, const lees_edwards_box& b
     }
 
   // Diagnostics of force balance (a loop, not a temporary: no allocation per step).
-  mean_force_ = contacts_.empty() ? 0.0 : force_sum / static_cast<double>(contacts_.size());
+  mean_force_ = touching == 0 ? 0.0 : force_sum / static_cast<double>(touching);
   const double limit = tolerance_ * mean_force_;
   double max2 = 0.0;
   Eigen::Index unbalanced = 0;
@@ -217,7 +229,7 @@ void auxiliary_field::compute(const particle_state& s, const lees_edwards_box& b
     if (f2 > limit * limit) ++unbalanced;
   }
   max_grain_force_ = std::sqrt(max2);
-  unbalanced_fraction_ = (n == 0 || contacts_.empty()) ? 0.0 : static_cast<double>(unbalanced) / static_cast<double>(n);
+  unbalanced_fraction_ = (n == 0 || touching == 0) ? 0.0 : static_cast<double>(unbalanced) / static_cast<double>(n);
 }
 
 }  // namespace edwards

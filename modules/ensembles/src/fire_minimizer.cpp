@@ -30,16 +30,19 @@ fire_report fire_minimize(particle_state& s, const lees_edwards_box& box, auxili
   p.validate();
   fire_report r;
   double floor = 0.0;
-  const auto evaluate = [&] {
-    field.evaluate_energy(s, box);  // FIRE descends E alone: the E_block gradient is not needed
+  // FIRE descends E alone: neither the E_block gradient nor the contacts' records are needed
+  // between the first and the last evaluation (evaluate_descent: the same E and F_a bits).
+  const auto evaluate = [&](bool records) {
+    if (records) field.evaluate_energy(s, box);
+    else field.evaluate_descent(s, box);
     const double mean = field.mean_contact_force();
-    r.stress_free = field.contacts().empty() || field.energy() < floor;
+    r.stress_free = field.totals().contacts == 0 || field.energy() < floor;
     r.max_force_ratio = mean > 0.0 ? field.max_grain_force() / mean : 0.0;
     r.energy = field.energy();
     return r.stress_free || r.max_force_ratio <= p.force_tolerance;
   };
   s.v.setZero();
-  if (evaluate()) {
+  if (evaluate(true)) {
     r.converged = true;
     return r;
   }
@@ -74,13 +77,14 @@ fire_report fire_minimize(particle_state& s, const lees_edwards_box& box, auxili
     const double h = vmax * dt > max_move ? max_move / vmax : dt;
     s.x += h * s.v;
     for (Eigen::Index i = 0; i < s.n(); ++i) box.wrap(s.x.col(i), s.v.col(i), s.image.col(i));
-    if (evaluate()) {
+    if (evaluate(false)) {
       r.converged = true;
       break;
     }
   }
   r.steps = std::min(r.steps, p.max_steps);
   s.v.setZero();
+  field.evaluate_energy(s, box);  // the final state's contacts, virial and bounds, as documented
   return r;
 }
 

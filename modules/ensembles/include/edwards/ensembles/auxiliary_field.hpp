@@ -62,6 +62,11 @@ class auxiliary_field {
   // E, F_a, E_block and the force-balance diagnostics without the E_block gradient (pass 2, about
   // a third of an evaluation): what a minimiser of E needs. block_forces() is zero after it.
   force_totals evaluate_energy(const particle_state& s, const lees_edwards_box& box);
+  // E, F_a and the force-balance diagnostics alone: what one step of a minimiser needs. Nothing
+  // else is recorded (a fifth to a quarter of evaluate_energy's cost at 200 grains): contacts() and
+  // contact_numbers() are empty, the virial and the curvature bounds zero; totals().contacts counts
+  // the contacts. E and F_a are the same bits as evaluate_energy's (the same pass, in the same order).
+  force_totals evaluate_descent(const particle_state& s, const lees_edwards_box& box);
 
   // Results of the last evaluation.
   [[nodiscard]] double energy() const { return totals_.energy; }
@@ -94,7 +99,8 @@ class auxiliary_field {
   [[nodiscard]] const neighbor_list& list() const { return list_; }
 
  private:
-  void compute(const particle_state& s, const lees_edwards_box& box, bool block_gradient = true);
+  // records: the contacts, virial, contact numbers and curvature bounds (off for evaluate_descent).
+  void compute(const particle_state& s, const lees_edwards_box& box, bool block_gradient = true, bool records = true);
 
   hertz_normal law_;
   neighbor_list list_;
