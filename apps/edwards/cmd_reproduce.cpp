@@ -3,10 +3,13 @@
 // Edwards annealing beside a long shear for the inherent structures, Edwards' measure by
 // population annealing and by replica exchange, the rate sweep (the quasi-static plateau),
 // figures, report. The stages' lengths: reproduce_plan.cpp.
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <thread>
+#include <tuple>
 
 #include <fmt/core.h>
 #include <fmt/ranges.h>
@@ -219,29 +222,35 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     run_stage(anneal, opt->jobs);
     timings.emplace_back("Edwards annealing; shear for inherent structures", seconds_since(t0));
 
-    // 5. Edwards' measure by population annealing, from a random and from the sheared start.
-    t0 = std::chrono::steady_clock::now();
-    fmt::print(stderr, "reproduce: 5/7 population annealing of the auxiliary model (random and sheared starts)\n");
-    std::vector<edwards::cli::child> population(1);
-    population[0].args = {"population", "-i", at("fdt_frictionless.h5"), "-o", at("population.h5"), "--seed",
-                          std::to_string(opt->seed), "--progress-seconds", "30",
-                          "--shear-trajectory", at("shear_frames.h5")};
-    population[0].args.insert(population[0].args.end(), p.population.begin(), p.population.end());
-    population[0].log = at("population.log");
-    run_stage(population, 1);
-    timings.emplace_back("Edwards measure (population annealing)", seconds_since(t0));
-
-    // 6. Edwards' measure by replica exchange over blocked states, the second sampler.
-    t0 = std::chrono::steady_clock::now();
-    fmt::print(stderr, "reproduce: 6/7 replica exchange over blocked states (random and sheared starts)\n");
-    std::vector<edwards::cli::child> exchange(1);
-    exchange[0].args = {"population", "-i", at("fdt_frictionless.h5"), "-o", at("exchange.h5"), "--seed",
-                        std::to_string(opt->seed), "--progress-seconds", "30",
-                        "--shear-trajectory", at("shear_frames.h5")};
-    exchange[0].args.insert(exchange[0].args.end(), p.exchange.begin(), p.exchange.end());
-    exchange[0].log = at("exchange.log");
-    run_stage(exchange, 1);
-    timings.emplace_back("Edwards measure (replica exchange)", seconds_since(t0));
+    // 5 and 6. Edwards' measure by population annealing, from a random and from the sheared start,
+    // and by replica exchange over blocked states, the second sampler; side by side in the quick
+    // run, in turn in the full one (reproduce_plan.hpp).
+    std::vector<edwards::cli::child> measures(2);
+    measures[0].args = {"population", "-i", at("fdt_frictionless.h5"), "-o", at("population.h5"), "--seed",
+                        std::to_string(opt->seed), "--progress-seconds", "30", "--shear-trajectory", at("shear_frames.h5")};
+    measures[0].args.insert(measures[0].args.end(), p.population.begin(), p.population.end());
+    measures[0].log = at("population.log");
+    measures[1].args = {"population", "-i", at("fdt_frictionless.h5"), "-o", at("exchange.h5"), "--seed",
+                        std::to_string(opt->seed), "--progress-seconds", "30", "--shear-trajectory", at("shear_frames.h5")};
+    measures[1].args.insert(measures[1].args.end(), p.exchange.begin(), p.exchange.end());
+    measures[1].log = at("exchange.log");
+    if (p.measures_side_by_side) {
+      t0 = std::chrono::steady_clock::now();
+      fmt::print(stderr, "reproduce: 5-6/7 population annealing and replica exchange over blocked states (random and "
+                         "sheared starts), side by side\n");
+      run_stage(measures, opt->jobs);
+      timings.emplace_back("Edwards measure (population annealing and replica exchange)", seconds_since(t0));
+    } else {
+      for (const auto& [k, line, label] :
+           {std::tuple{0, "5/7 population annealing of the auxiliary model", "Edwards measure (population annealing)"},
+            std::tuple{1, "6/7 replica exchange over blocked states", "Edwards measure (replica exchange)"}}) {
+        t0 = std::chrono::steady_clock::now();
+        fmt::print(stderr, "reproduce: {} (random and sheared starts)\n", line);
+        std::vector<edwards::cli::child> one{measures[static_cast<std::size_t>(k)]};
+        run_stage(one, 1);
+        timings.emplace_back(label, seconds_since(t0));
+      }
+    }
 
     // 7. The quasi-static plateau: T_dyn and T_kin against the shear rate.
     t0 = std::chrono::steady_clock::now();
@@ -254,11 +263,19 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
 
     // Figures and report, from the files alone.
     t0 = std::chrono::steady_clock::now();
-    edwards::cli::draw_figures("fdt", at("fdt_frictionless.h5"));
-    edwards::cli::draw_figures("fdt", at("fdt_frictional.h5"));
-    edwards::cli::draw_figures("anneal", at("anneal.h5"));
-    edwards::cli::draw_figures("population", at("population.h5"));
-    edwards::cli::draw_figures("population", at("exchange.h5"));
+    // One python process per file, --jobs at a time (each is mostly its interpreter's and
+    // matplotlib's start-up).
+    const std::vector<std::pair<std::string, std::string>> figures{
+        {"fdt", "fdt_frictionless.h5"}, {"fdt", "fdt_frictional.h5"}, {"anneal", "anneal.h5"},
+        {"population", "population.h5"}, {"population", "exchange.h5"}};
+    std::atomic<std::size_t> next_figure{0};
+    std::vector<std::thread> drawers;
+    for (int d = 0; d < std::min<int>(opt->jobs, static_cast<int>(figures.size())); ++d)
+      drawers.emplace_back([&] {
+        for (auto k = next_figure++; k < figures.size(); k = next_figure++)
+          edwards::cli::draw_figures(figures[k].first, at(figures[k].second));
+      });
+    for (auto& t : drawers) t.join();
     timings.emplace_back("figures", seconds_since(t0));
     timings.emplace_back("total", seconds_since(total0));
     {
