@@ -6,8 +6,10 @@
 #include <vector>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "edwards/core/parallel.hpp"
@@ -40,15 +42,40 @@ TEST_CASE("per-index results reduced in index order are bit-identical on 1 and 2
   CHECK(run(1) == run(2));
 }
 
-TEST_CASE("parallel_for rethrows the first exception by block after all threads stopped") {
-  std::atomic<int> done{0};
-  CHECK_THROWS_AS(parallel_for(10, 2u,
-                               [&](std::size_t i) {
-                                 if (i == 7) throw std::runtime_error("seven");
-                                 ++done;
-                               }),
-                  std::runtime_error);
-  CHECK(done.load() >= 5);  // the other block ran to its end
+TEST_CASE("parallel_for rethrows the smallest index's exception; every index below it ran") {
+  for (int round = 0; round < 20; ++round) {
+    std::vector<std::atomic<int>> ran(10);
+    try {
+      parallel_for(10, 2u, [&](std::size_t i) {
+        ++ran[i];
+        if (i == 3) throw std::runtime_error("three");
+        if (i == 7) throw std::runtime_error("seven");
+      });
+      FAIL("no exception");
+    } catch (const std::runtime_error& e) {
+      CHECK(std::string(e.what()) == "three");
+    }
+    for (std::size_t i = 0; i <= 3; ++i) CHECK(ran[i].load() == 1);
+    for (const auto& r : ran) CHECK(r.load() <= 1);
+  }
+}
+
+TEST_CASE("an index is handed to whichever thread is free, not fixed to a thread in advance") {
+  // Index 0 waits until 1, 2 and 3 are done. With indices fixed in contiguous blocks (0 and 1 on
+  // one thread) it would wait for its own thread; handed out one by one, the other thread takes
+  // 1, 2 and 3. The wait is bounded so that a failure fails instead of hanging.
+  std::atomic<int> others{0};
+  bool waited = false;
+  parallel_for(4, 2u, [&](std::size_t i) {
+    if (i > 0) {
+      ++others;
+      return;
+    }
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (others.load() < 3 && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+    waited = others.load() == 3;
+  });
+  CHECK(waited);
 }
 
 TEST_CASE("thread count: explicit setting, range checked") {

@@ -170,25 +170,34 @@ void parallel_for(std::size_t n, unsigned threads, const std::function<void(std:
     for (std::size_t i = 0; i < n; ++i) body(i);
     return;
   }
-  // One exception slot per index block; the first (by block) is rethrown.
+  // Indices handed out in increasing order to whichever thread is free. After a body throws, no
+  // new index is handed out; every smaller index was handed out before it and runs to its end, so
+  // the smallest index that throws is the one rethrown, whatever the timing.
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
   std::vector<std::exception_ptr> errors(t_count);
-  auto run_block = [&](std::size_t t) {
-    const std::size_t begin = t * n / t_count, end = (t + 1) * n / t_count;
-    try {
-      for (std::size_t i = begin; i < end; ++i) body(i);
-    } catch (...) {
-      errors[t] = std::current_exception();
+  std::vector<std::size_t> failed_at(t_count, n);
+  auto run_share = [&](std::size_t t) {
+    for (std::size_t i = next++; i < n && !failed.load(std::memory_order_relaxed); i = next++) {
+      try {
+        body(i);
+      } catch (...) {
+        errors[t] = std::current_exception();
+        failed_at[t] = i;
+        failed = true;
+        return;
+      }
     }
   };
-  if (!pool().run(t_count, run_block)) {
+  if (!pool().run(t_count, run_share)) {
     std::vector<std::thread> threads_here;
     threads_here.reserve(t_count - 1);
-    for (std::size_t t = 1; t < t_count; ++t) threads_here.emplace_back(run_block, t);
-    run_block(0);
+    for (std::size_t t = 1; t < t_count; ++t) threads_here.emplace_back(run_share, t);
+    run_share(0);
     for (auto& th : threads_here) th.join();
   }
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  const auto first = std::min_element(failed_at.begin(), failed_at.end());
+  if (*first < n) std::rethrow_exception(errors[static_cast<std::size_t>(first - failed_at.begin())]);
 }
 
 }  // namespace edwards

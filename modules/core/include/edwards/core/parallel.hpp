@@ -10,9 +10,11 @@ namespace edwards {
 // slots owned by its i (reductions are done afterwards by the caller, in index order), so the
 // numbers are the same whether one thread or many run it; only the wall time changes.
 //
-// Partition: fixed contiguous blocks of indices per thread (thread t takes [t n / T, (t+1) n / T)).
-// An exception thrown by a body is rethrown on the caller's thread (the first by index), after
-// every thread has stopped.
+// Partition: indices are handed out one at a time, in increasing order, to whichever thread is
+// free (an atomic counter), so bodies of unequal cost (FIRE maps of 10^3 to 10^5 steps, refused
+// trials of none) keep every thread busy; which thread runs an index changes no number, since a
+// body writes only its own slots. After a body throws no new index is handed out; the exception
+// of the smallest index that threw is rethrown on the caller's thread once every thread stopped.
 //
 // The thread count: set_thread_count(k) (k >= 1), else the environment variable EDWARDS_THREADS,
 // else std::thread::hardware_concurrency(). The CLI's --threads option sets it.
