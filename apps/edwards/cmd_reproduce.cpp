@@ -223,8 +223,9 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     timings.emplace_back("Edwards annealing; shear for inherent structures", seconds_since(t0));
 
     // 5 and 6. Edwards' measure by population annealing, from a random and from the sheared start,
-    // and by replica exchange over blocked states, the second sampler; side by side in the quick
-    // run, in turn in the full one (reproduce_plan.hpp).
+    // then by replica exchange over blocked states, the second sampler; each on every core (side by
+    // side on one core each, the quick run took 44.5 s against about 32 s in turn: the population
+    // stage's replicas share the cores well).
     std::vector<edwards::cli::child> measures(2);
     measures[0].args = {"population", "-i", at("fdt_frictionless.h5"), "-o", at("population.h5"), "--seed",
                         std::to_string(opt->seed), "--progress-seconds", "30", "--shear-trajectory", at("shear_frames.h5")};
@@ -234,22 +235,14 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
                         std::to_string(opt->seed), "--progress-seconds", "30", "--shear-trajectory", at("shear_frames.h5")};
     measures[1].args.insert(measures[1].args.end(), p.exchange.begin(), p.exchange.end());
     measures[1].log = at("exchange.log");
-    if (p.measures_side_by_side) {
+    for (const auto& [k, line, label] :
+         {std::tuple{0, "5/7 population annealing of the auxiliary model", "Edwards measure (population annealing)"},
+          std::tuple{1, "6/7 replica exchange over blocked states", "Edwards measure (replica exchange)"}}) {
       t0 = std::chrono::steady_clock::now();
-      fmt::print(stderr, "reproduce: 5-6/7 population annealing and replica exchange over blocked states (random and "
-                         "sheared starts), side by side\n");
-      run_stage(measures, opt->jobs);
-      timings.emplace_back("Edwards measure (population annealing and replica exchange)", seconds_since(t0));
-    } else {
-      for (const auto& [k, line, label] :
-           {std::tuple{0, "5/7 population annealing of the auxiliary model", "Edwards measure (population annealing)"},
-            std::tuple{1, "6/7 replica exchange over blocked states", "Edwards measure (replica exchange)"}}) {
-        t0 = std::chrono::steady_clock::now();
-        fmt::print(stderr, "reproduce: {} (random and sheared starts)\n", line);
-        std::vector<edwards::cli::child> one{measures[static_cast<std::size_t>(k)]};
-        run_stage(one, 1);
-        timings.emplace_back(label, seconds_since(t0));
-      }
+      fmt::print(stderr, "reproduce: {} (random and sheared starts)\n", line);
+      std::vector<edwards::cli::child> one{measures[static_cast<std::size_t>(k)]};
+      run_stage(one, 1);
+      timings.emplace_back(label, seconds_since(t0));
     }
 
     // 7. The quasi-static plateau: T_dyn and T_kin against the shear rate.

@@ -79,7 +79,7 @@ stage_plan reproduce_plan(bool quick) {
   // steps, a smoke run; 0.15 held the quick run's stage 4 at ~25 s against the frames' shear's ~15).
   if (quick)
     return {{8, 50, 4, 0.3, 1.0, {"1e-4"}}, {6, 50, 1, 0.3, 0.2, {"2e-4", "1e-4"}}, pooled_quick, sweep_quick, "0.1",
-            population_quick, exchange_quick, "9", true};
+            population_quick, exchange_quick, "9"};
   return {{16, 100, 8, 0.5, 1.0, {"1e-4", "5e-5", "7.6e-5"}}, {20, 100, 1, 1.0, 1.0, {"2e-4", "1e-4"}}, pooled_full,
           sweep_full, "1", population_full, exchange_full, "65"};
 }

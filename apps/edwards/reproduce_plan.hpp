@@ -43,10 +43,6 @@ struct stage_plan {
   std::vector<std::string> population;  // options of the population stage
   std::vector<std::string> exchange;    // options of the replica-exchange stage (an `edwards population` too)
   std::string frames_strain;            // the long shear whose frames give the inherent structures
-  // Population annealing and replica exchange side by side, each on cores / jobs threads: in the
-  // quick run their serial parts (set-up, the inherent structures' quench, output) are much of
-  // their time; in the full run each keeps both cores busy for its whole length, so they run in turn.
-  bool measures_side_by_side = false;
   double frictional_servo_strain = 2.0;   // strain of the frictional packing's sheared servo
 };
 
