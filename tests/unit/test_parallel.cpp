@@ -42,11 +42,28 @@ TEST_CASE("per-index results reduced in index order are bit-identical on 1 and 2
   CHECK(run(1) == run(2));
 }
 
-TEST_CASE("parallel_for rethrows the smallest index's exception; every index below it ran") {
+TEST_CASE("parallel_for rethrows the first exception by block after all threads stopped") {
+  std::atomic<int> done{0};
+  CHECK_THROWS_AS(parallel_for(10, 2u,
+                               [&](std::size_t i) {
+                                 if (i == 7) throw std::runtime_error("seven");
+                                 ++done;
+                               }),
+                  std::runtime_error);
+  CHECK(done.load() >= 5);  // the other block ran to its end
+}
+
+TEST_CASE("parallel_for_uneven: every index once, the smallest index's exception, every index below it ran") {
+  for (unsigned threads : {1u, 2u, 3u})
+    for (std::size_t n : {0u, 1u, 2u, 7u, 100u}) {
+      std::vector<int> hits(n, 0);
+      parallel_for_uneven(n, threads, [&](std::size_t i) { ++hits[i]; });
+      CHECK(std::count(hits.begin(), hits.end(), 1) == static_cast<long>(n));
+    }
   for (int round = 0; round < 20; ++round) {
     std::vector<std::atomic<int>> ran(10);
     try {
-      parallel_for(10, 2u, [&](std::size_t i) {
+      parallel_for_uneven(10, 2u, [&](std::size_t i) {
         ++ran[i];
         if (i == 3) throw std::runtime_error("three");
         if (i == 7) throw std::runtime_error("seven");
@@ -60,13 +77,13 @@ TEST_CASE("parallel_for rethrows the smallest index's exception; every index bel
   }
 }
 
-TEST_CASE("an index is handed to whichever thread is free, not fixed to a thread in advance") {
+TEST_CASE("parallel_for_uneven hands an index to whichever thread is free, not to one fixed in advance") {
   // Index 0 waits until 1, 2 and 3 are done. With indices fixed in contiguous blocks (0 and 1 on
-  // one thread) it would wait for its own thread; handed out one by one, the other thread takes
-  // 1, 2 and 3. The wait is bounded so that a failure fails instead of hanging.
+  // one thread, as parallel_for has them) it would wait for its own thread; handed out one by one,
+  // the other thread takes 1, 2 and 3. The wait is bounded so that a failure fails instead of hanging.
   std::atomic<int> others{0};
   bool waited = false;
-  parallel_for(4, 2u, [&](std::size_t i) {
+  parallel_for_uneven(4, 2u, [&](std::size_t i) {
     if (i > 0) {
       ++others;
       return;

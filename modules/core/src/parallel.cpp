@@ -164,21 +164,61 @@ unsigned thread_count() {
 
 void parallel_for(std::size_t n, const std::function<void(std::size_t)>& body) { parallel_for(n, thread_count(), body); }
 
+namespace {
+
+// Runs share(t) for t in [0, t_count) on the kept workers (or threads of its own when they are busy).
+void run_shares(std::size_t t_count, const std::function<void(std::size_t)>& share) {
+  if (pool().run(t_count, share)) return;
+  std::vector<std::thread> threads_here;
+  threads_here.reserve(t_count - 1);
+  for (std::size_t t = 1; t < t_count; ++t) threads_here.emplace_back(share, t);
+  share(0);
+  for (auto& th : threads_here) th.join();
+}
+
+}  // namespace
+
 void parallel_for(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& body) {
   const std::size_t t_count = std::min<std::size_t>(std::max(1u, threads), n);
   if (t_count <= 1) {
     for (std::size_t i = 0; i < n; ++i) body(i);
     return;
   }
-  // Indices handed out in increasing order to whichever thread is free. After a body throws, no
-  // new index is handed out; every smaller index was handed out before it and runs to its end, so
-  // the smallest index that throws is the one rethrown, whatever the timing.
-  std::atomic<std::size_t> next{0};
+  // One exception slot per index block; the first (by block) is rethrown.
+  std::vector<std::exception_ptr> errors(t_count);
+  run_shares(t_count, [&](std::size_t t) {
+    const std::size_t begin = t * n / t_count, end = (t + 1) * n / t_count;
+    try {
+      for (std::size_t i = begin; i < end; ++i) body(i);
+    } catch (...) {
+      errors[t] = std::current_exception();
+    }
+  });
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+void parallel_for_uneven(std::size_t n, const std::function<void(std::size_t)>& body) {
+  parallel_for_uneven(n, thread_count(), body);
+}
+
+void parallel_for_uneven(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& body) {
+  const std::size_t t_count = std::min<std::size_t>(std::max(1u, threads), n);
+  if (t_count <= 1) {
+    for (std::size_t i = 0; i < n; ++i) body(i);
+    return;
+  }
+  // Thread t runs index t first (always), then takes the indices from t_count up, in increasing
+  // order, one at a time. After a body throws no new index is handed out; every index below it was
+  // handed out before and runs to its end, so the smallest index that throws is the one rethrown,
+  // whatever the timing.
+  std::atomic<std::size_t> next{t_count};
   std::atomic<bool> failed{false};
   std::vector<std::exception_ptr> errors(t_count);
   std::vector<std::size_t> failed_at(t_count, n);
-  auto run_share = [&](std::size_t t) {
-    for (std::size_t i = next++; i < n && !failed.load(std::memory_order_relaxed); i = next++) {
+  run_shares(t_count, [&](std::size_t t) {
+    for (std::size_t i = t; i < n; i = next++) {
+      if (i != t && failed.load(std::memory_order_relaxed)) return;
       try {
         body(i);
       } catch (...) {
@@ -188,14 +228,7 @@ void parallel_for(std::size_t n, unsigned threads, const std::function<void(std:
         return;
       }
     }
-  };
-  if (!pool().run(t_count, run_share)) {
-    std::vector<std::thread> threads_here;
-    threads_here.reserve(t_count - 1);
-    for (std::size_t t = 1; t < t_count; ++t) threads_here.emplace_back(run_share, t);
-    run_share(0);
-    for (auto& th : threads_here) th.join();
-  }
+  });
   const auto first = std::min_element(failed_at.begin(), failed_at.end());
   if (*first < n) std::rethrow_exception(errors[static_cast<std::size_t>(first - failed_at.begin())]);
 }

@@ -93,7 +93,7 @@ std::vector<double> temperatures_of(const std::vector<endpoint_plan>& endpoints)
 std::vector<blocked_member> starting_members(const population_parameters& p, const std::string& start,
                                              const io::loaded_packing& packing, const chain_setup& c) {
   std::vector<blocked_member> first(p.replicas);
-  parallel_for(p.replicas, [&](std::size_t l) {
+  parallel_for_uneven(p.replicas, [&](std::size_t l) {
     for (std::uint64_t attempt = 0; attempt < 100; ++attempt) {
       Eigen::Matrix3Xd x0 =
           start == "random"

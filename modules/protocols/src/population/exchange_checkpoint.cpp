@@ -66,7 +66,7 @@ chain_run restore_chain(const archive& a, const population_parameters& p, const 
     ch.setup->grain_moves.assign(m.begin(), m.end());
   }
   std::vector<std::vector<blocked_member>> l(ladders, std::vector<blocked_member>(levels));
-  parallel_for(ladders * levels, [&](std::size_t i) {
+  parallel_for_uneven(ladders * levels, [&](std::size_t i) {
     l[i / levels][i % levels] =
         blocked_member(*ch.setup, i / levels,
                        Eigen::Matrix3Xd(a.matrix(fmt::format("exchange.x0.{}.{}", i / levels, i % levels), 3, -1)));

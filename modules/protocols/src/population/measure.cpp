@@ -154,7 +154,7 @@ void quench_to_blocked(std::vector<sampler>& reps, const population_parameters& 
   fire_parameters fire;
   fire.max_steps = std::max<std::uint64_t>(1, p.minimize_steps);
   fire.force_tolerance = 0.5 * p.blocked_tolerance;
-  parallel_for(reps.size(), [&](std::size_t r) {
+  parallel_for_uneven(reps.size(), [&](std::size_t r) {
     annealing_scheduler<sampler> s;
     s.run(reps[r], quench);
     if (p.minimize_steps > 0) {

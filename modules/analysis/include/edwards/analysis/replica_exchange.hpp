@@ -37,8 +37,8 @@ namespace edwards {
 // prior travels with the configuration). Members without log_prior() have a flat prior.
 //
 // Determinism. Every uniform and every trial's seed is a pure function of (seed, sweep, ladder,
-// level) (counter_rng), moves run in parallel over all members (parallel_for, each writing its
-// own slot) and swaps run in order: results are identical whatever the thread count, and a run
+// level) (counter_rng), moves run in parallel over all members (parallel_for_uneven, since
+// members' trials may cost very differently; each writes its own slot) and swaps run in order: results are identical whatever the thread count, and a run
 // restored from its members, walkers, counters and sweep count continues bit for bit.
 //
 // Diagnostics: per level the move acceptance, per neighbouring pair the swap acceptance, and per
@@ -132,7 +132,7 @@ class replica_exchange {
     const std::size_t levels = t_.size(), n = ladders_.size() * levels;
     std::vector<int> took(n, 0);
     const unsigned threads = threads_ > 0 ? threads_ : thread_count();
-    parallel_for(n, threads, [&](std::size_t i) {
+    parallel_for_uneven(n, threads, [&](std::size_t i) {
       const std::size_t l = i / levels, k = i % levels;
       M& m = ladders_[l][k];
       M trial = m.propose(exchange::trial_seed(seed_, rec_.sweeps, l, k), k);
