@@ -352,9 +352,10 @@ TEST_CASE("Replica exchange over blocked states: ladders per start, every row bl
   // The same diagnostics in the HDF5 output: one table per start, a row per level.
   const auto levels = io::read_dataset(p.output, "/results/exchange/random/levels");
   CHECK(levels.rows() == 4);
-  CHECK(levels.cols() == 10);
+  CHECK(levels.cols() == 11);
   CHECK(levels(0, 0) == doctest::Approx(s.exchange[0].levels[0].t_star));
   CHECK(levels(3, 2) == doctest::Approx(s.exchange[0].levels[3].move_acceptance));
+  CHECK(levels(3, 10) == static_cast<double>(s.exchange[0].levels[3].grain_moves));  // 1: walk moves
   CHECK(j["e_blocked_curve"].size() == 4);
 }
 
