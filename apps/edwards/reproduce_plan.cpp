@@ -52,15 +52,18 @@ stage_plan reproduce_plan(bool quick) {
   // thousands one move per trial needs (4c, "Runs of single-grain moves"). The cost is FIRE from
   // every trial x0 (6,000-11,000 steps each at 10 MPa; 4 ladders x 8 levels x 300 sweeps, 19,208
   // trials, took 1,301 s on 2 threads). Quick: 3 ladders of 3 levels, 6 sweeps (a smoke run of
-  // ~110 trials, ~10 s). Full: 6 ladders of 10 levels from T_dyn / 30 to 120 T_dyn (the issue's
+  // ~110 trials, ~10 s), the step starting at its largest, 2 smaller radii, so that the 3 sweeps
+  // of burn-in can double the hot level's moves per trial (from 0.5 it never got there). Full: 6 ladders of 10 levels from T_dyn / 30 to 120 T_dyn (the issue's
   // T_dyn / 30 .. 30 T_dyn, and the hot end where the shear's inherent structures sit, 20-30
   // T_dyn), 160 sweeps: 19,200 trials.
   const std::vector<std::string> exchange_common{"--no-paper-paths", "--no-hessian", "--exchange-move", "grains",
-                                                 "--exchange-step", "0.5", "--shear-after-strain", "1"};
+                                                 "--shear-after-strain", "1"};
   std::vector<std::string> exchange_quick{"--replicas", "3", "--curve-points", "3", "--exchange-sweeps", "6",
-                                          "--curve-span", "100", "--shear-frames", "8", "--bootstrap", "100"};
+                                          "--curve-span", "100", "--shear-frames", "8", "--bootstrap", "100",
+                                          "--exchange-step", "2"};
   std::vector<std::string> exchange_full{"--replicas", "6", "--curve-points", "10", "--curve-centre", "2",
-                                         "--curve-span", "60", "--exchange-sweeps", "160", "--shear-frames", "128"};
+                                         "--curve-span", "60", "--exchange-sweeps", "160", "--shear-frames", "128",
+                                         "--exchange-step", "0.5"};
   exchange_quick.insert(exchange_quick.end(), exchange_common.begin(), exchange_common.end());
   exchange_full.insert(exchange_full.end(), exchange_common.begin(), exchange_common.end());
   // The inherent structures of the shear (populations and exchange): the frames of a long plain
