@@ -304,6 +304,19 @@ void check_threads_and_restart(const fixture& f, const std::string& tag, const M
   check_same_exchange(two, f.stopped_and_resumed(make(tag + "part.h5"), 9));
 }
 
+// The run `make(name)` on one thread, both starts, every trial of 12 sweeps of 3 ladders x 4
+// levels counted (3 first members + 144).
+template <class Make>
+std::pair<population_parameters, population_summary> one_thread_exchange(const fixture& f, const Make& make,
+                                                                         const std::string& name) {
+  auto p = make(name);
+  set_thread_count(1);
+  auto one = f.run(p);
+  REQUIRE(one.exchange.size() == 2);
+  for (const auto& d : one.exchange) CHECK(d.trials == 3 + 12 * 12);
+  return {p, one};
+}
+
 }  // namespace
 
 TEST_CASE("Replica exchange over blocked states: ladders per start, every row blocked, the record of the chain") {
@@ -479,13 +492,9 @@ TEST_CASE("Replica exchange with single-grain moves: states change, steps adapt,
     p.exchange_step = 0.3;
     return p;
   };
-  auto p = grain("g1.h5");
-  set_thread_count(1);
-  const auto one = f.run(p);
-  REQUIRE(one.exchange.size() == 2);
+  const auto [p, one] = one_thread_exchange(f, grain, "g1.h5");
   for (const auto& d : one.exchange) {
     INFO(d.start);
-    CHECK(d.trials == 3 + 12 * 12);
     double moved = 0.0, accepted = 0.0;
     for (const auto& lv : d.levels) moved = std::max(moved, lv.new_state_fraction), accepted += lv.move_acceptance;
     CHECK(moved > 0.0);
@@ -511,13 +520,9 @@ TEST_CASE("Replica exchange with runs of single-grain moves: hot levels take man
     p.curve_centre = 100.0;
     return p;
   };
-  auto p = grains("m1.h5");
-  set_thread_count(1);
-  const auto one = f.run(p);
-  REQUIRE(one.exchange.size() == 2);
+  const auto [p, one] = one_thread_exchange(f, grains, "m1.h5");
   for (const auto& d : one.exchange) {
     INFO(d.start);
-    CHECK(d.trials == 3 + 12 * 12);
     std::uint64_t most = 0;
     double moved = 0.0;
     for (const auto& lv : d.levels) {

@@ -147,8 +147,8 @@ class blocked_member {
 
   [[nodiscard]] blocked_member propose(std::uint64_t seed, std::size_t level) const {
     if (setup_->move == move_kind::walk) return {*setup_, ladder_, walk_step(seed, level)};
-    if (setup_->move == move_kind::grain) return {*setup_, ladder_, grain_step(seed, level)};
-    if (setup_->move == move_kind::grains) {
+    // A `grain` move is a run of one (its grain_moves stay 1: only `grains` adapts them).
+    if (setup_->move == move_kind::grain || setup_->move == move_kind::grains) {
       auto x = grain_run(seed, level);
       if (x) return {*setup_, ladder_, std::move(*x)};
       ++setup_->trials;  // none of the single-grain moves was kept: refused, as an overlapping x0 is
@@ -181,28 +181,15 @@ class blocked_member {
     }
     return wrapped(std::move(x));
   }
-  // One grain of x0, chosen uniformly, moved by the level's step * (a standard normal per
-  // coordinate): symmetric in (x0, x0'), so Metropolis stays exact. x0 forgets where it began
-  // with far fewer accepted moves than with small steps of every grain, because one grain can
-  // move a radius where 3N coordinates together cannot without overlapping.
-  [[nodiscard]] Eigen::Matrix3Xd grain_step(std::uint64_t seed, std::size_t level) const {
-    const double step = setup_->step[level];
-    const counter_rng rng(seed);
-    Eigen::Matrix3Xd x = x0_;
-    const auto n = static_cast<double>(x.cols());
-    const auto g = std::min<Eigen::Index>(x.cols() - 1, static_cast<Eigen::Index>(rng.uniform4(1, 0, move_stream).u[0] * n));
-    const auto z = rng.normal4(0, static_cast<std::uint64_t>(g), move_stream);
-    x.col(g) += step * Eigen::Vector3d(z.z[0], z.z[1], z.z[2]);
-    return wrapped(std::move(x));
-  }
   // The level's grain_moves single-grain moves in turn, each of one grain chosen uniformly by the
   // level's step * (a standard normal per coordinate), kept only if that grain then overlaps no
   // other beyond the cap: each is a Metropolis step of the flat measure over capped x0, so each is
   // a symmetric kernel and so is their product; Metropolis on E(J) after it stays exact. The energy
   // is looked at once, after all of them, so where it does not hold x0 (hot levels) one trial
   // carries x0 as far as many `grain` trials, for the price of one FIRE. Move i draws its grain
-  // from counter (2i + 1, 0) and its normal from (2i, grain): move 0 is exactly the `grain` move.
-  // Empty when no move was kept (x0' = x0: nothing to map).
+  // from counter (2i + 1, 0) and its normal from (2i, grain). One move (a `grain` trial) is
+  // symmetric on its own and lets one grain move past its neighbours, which 3N coordinates together
+  // cannot without overlapping. Empty when no move was kept (x0' = x0: nothing to map).
   [[nodiscard]] std::optional<Eigen::Matrix3Xd> grain_run(std::uint64_t seed, std::size_t level) const {
     const double step = setup_->step[level];
     const auto& box = setup_->box[ladder_];
