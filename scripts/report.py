@@ -74,8 +74,9 @@ def fdt_rows(s, label, paper):
         return rows
     for fr in s.get("forces", []):
         f = fr["force"]
-        over = (f"jackknife over {fr['trajectories']} trajectories" if fr.get("error_over") == "trajectories"
-                else f"jackknife over {fr['realisations']} origins")
+        over = {"runs": f"jackknife over {fr.get('runs')} packings (runs)",
+                "trajectories": f"jackknife over {fr['trajectories']} trajectories"}.get(
+                    fr.get("error_over"), f"jackknife over {fr['realisations']} origins")
         for sp, a in fr.get("species", {}).items():
             t, e = value(a["t_dyn"]), value(a["t_dyn"], "error")
             w = a.get("window", {})
@@ -103,6 +104,11 @@ def fdt_rows(s, label, paper):
             r = fr["species_ratio"]
             rows.append((f"{label}: T_dyn(large) / T_dyn(small), f = {f:.2g}", fix(value(r)), fix(value(r, "error")),
                          "1 (the same in both unit systems)"))
+            rt = fr.get("species_ratio_by_trajectory")
+            if rt:
+                rows.append((f"{label}: T_dyn(large) / T_dyn(small), f = {f:.2g}, jackknife over "
+                             f"{fr['trajectories']} trajectories instead", fix(value(rt)), fix(value(rt, "error")),
+                             "(the trajectories of one packing share its offset of T_dyn; the ratio mostly not)"))
             r = fr["species_ratio_auto"]
             rows.append((f"{label}: T_dyn(large) / T_dyn(small) over the automatic window, f = {f:.2g}",
                          fix(value(r)), fix(value(r, "error")), "1"))

@@ -17,8 +17,8 @@ struct pool_options_cli {
 const edwards::cli::registrar pool{{"pool", 32, [](CLI::App& app) -> std::function<int()> {
   auto opt = std::make_shared<pool_options_cli>();
   auto* sub = app.add_subcommand(
-      "pool", "pool independent fdt runs (output files of one protocol) into one T_dyn analysis, with each run alone as "
-              "the error test");
+      "pool", "pool independent fdt runs (output files of one protocol) into one T_dyn analysis, the jackknife over runs "
+              "when there are 4 or more (else over trajectories), with each run alone as the error test");
   sub->add_option("inputs", opt->p.inputs, "fdt output files (HDF5), complete runs of one protocol")
       ->required()
       ->check(CLI::ExistingFile);

@@ -181,11 +181,12 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     timings.emplace_back("shear (frictionless and frictional, in parallel)", seconds_since(t0));
 
     // 3b. The species ratio from independent packings pooled: each packing made in-process, its
-    // fdt run on both cores, then `edwards pool` (every trajectory a jackknife group, each run
-    // alone beside it as the error test across packings).
+    // fdt run on both cores, then `edwards pool` (every packing a jackknife group, the grouping
+    // by trajectory beside it, and each run alone as the error test across packings).
     t0 = std::chrono::steady_clock::now();
-    fmt::print(stderr, "reproduce: 3b/7 {} independent packings ({} trajectories x {} origins each), pooled\n",
-               p.pooled.packings, p.pooled.fdt.trajectories, p.pooled.fdt.origins);
+    fmt::print(stderr, "reproduce: 3b/7 {} independent packings ({} trajector{} x {} origins each), pooled\n",
+               p.pooled.packings, p.pooled.fdt.trajectories, p.pooled.fdt.trajectories == 1 ? "y" : "ies",
+               p.pooled.fdt.origins);
     {
       std::vector<edwards::cli::child> runs(static_cast<std::size_t>(p.pooled.packings));
       std::vector<edwards::cli::child> pool(1);
@@ -202,7 +203,9 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
         pool[0].args.push_back(at(name + ".h5"));
       }
       pool[0].log = at("pooled.log");
-      run_stage(runs, 1);  // one at a time, each on every core
+      // One at a time, each on every core (its trajectories in parallel); runs of one
+      // trajectory use one core each, so --jobs of them at a time.
+      run_stage(runs, p.pooled.fdt.trajectories == 1 ? opt->jobs : 1);
       run_stage(pool, 1);
     }
     timings.emplace_back("independent packings, pooled", seconds_since(t0));

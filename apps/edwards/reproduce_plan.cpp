@@ -72,12 +72,15 @@ stage_plan reproduce_plan(bool quick) {
   // inherent-structure energy, and so T* at it, with an error of 11 %. Full: 65 strain, 128
   // frames (~4 M steps, about a minute on one core, beside the annealing); quick: 9 strain, 16.
   // Pooled packings (seeds seed + 10 + k, the campaign of docs/tutorial.md 3 with fewer
-  // trajectories): full: 3 packings x 24 trajectories x 16 origins of 0.5 strain, the
-  // frictionless stage's three forces (48 trajectories per packing took 22-26 min each on 2
-  // cores and gave the ratio to 0.026 at f = 1e-4, 0.032 at 7.6e-5: 24 give about 0.037 and
-  // 0.045); quick: 2 packings x 2 trajectories x 3 origins of 0.1 strain (a smoke run).
-  const pooled_stage pooled_quick{2, {3, 20, 2, 0.1, 0.1, {"1e-4"}}};
-  const pooled_stage pooled_full{3, {16, 100, 24, 0.5, 1.0, {"1e-4", "5e-5", "7.6e-5"}}};
+  // trajectories). Many packings of few trajectories rather than few of many: trajectories of
+  // one packing share an offset of T_dyn (its volume and structure), so the pool's errors delete
+  // one packing at a time, which needs at least 4 of them (docs/tutorial.md 3, "Errors over
+  // packings"). Full: 8 packings x 9 trajectories x 16 origins of 0.5 strain, the frictionless
+  // stage's three forces (72 trajectories, as the 3 x 24 before; 48 trajectories of one packing
+  // took 22-26 min on 2 cores and gave the ratio to 0.026 at f = 1e-4, 0.032 at 7.6e-5); quick:
+  // 4 packings x 1 trajectory x 3 origins of 0.1 strain (a smoke run of the grouping by packing).
+  const pooled_stage pooled_quick{4, {3, 20, 1, 0.1, 0.1, {"1e-4"}}};
+  const pooled_stage pooled_full{8, {16, 100, 9, 0.5, 1.0, {"1e-4", "5e-5", "7.6e-5"}}};
   // The anneal (the paper's protocol, stage 4): quick at 0.1 of its length (357,000 sampler
   // steps, a smoke run; 0.15 held the quick run's stage 4 at ~25 s against the frames' shear's ~15).
   if (quick)

@@ -10,6 +10,7 @@
 #include <string>
 #include <variant>
 
+#include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
 #include "edwards/io/snapshot.hpp"
@@ -158,4 +159,60 @@ TEST_CASE("pool_fdt refuses runs of another protocol, interrupted runs and repea
   refuse({dir.file("a.h5"), dir.file("a.h5")}, dir.file("p.h5"), "named twice");
   refuse({dir.file("a.h5")}, dir.file("a.h5"), "also an input");
   refuse({}, dir.file("p.h5"), "inputs");
+}
+
+TEST_CASE("pool_fdt: four runs or more are the jackknife groups, the trajectory grouping beside them") {
+  scratch_dir dir;
+  // Four runs of one trajectory each: grouping by run and by trajectory make the same groups, so
+  // the headline must equal the trajectory analysis bit for bit (the plumbing of the groups); four
+  // runs of two trajectories: the groups are the runs, the trajectory analysis another estimate.
+  std::vector<std::string> single, pairs;
+  for (std::uint64_t k = 0; k < 4; ++k) {
+    auto one = small_run(dir.file(fmt::format("s{}.h5", k)), 21 + k);
+    one.trajectories = 1;
+    run_fdt(small_packing(), one, meta_of("fdt"));
+    single.push_back(one.output);
+    const auto two = small_run(dir.file(fmt::format("p{}.h5", k)), 31 + k);
+    run_fdt(small_packing(), two, meta_of("fdt"));
+    pairs.push_back(two.output);
+  }
+  fdt_pool_parameters ps;
+  ps.inputs = single;
+  ps.output = dir.file("single.h5");
+  const auto s = pool_fdt(ps, meta_of("pool"));
+  for (const auto& f : s.per_force) {
+    CHECK(f.groups_are_runs);
+    REQUIRE(f.by_trajectory);
+    CHECK(f.fdt.groups == 4);
+    CHECK(f.fdt.error_over_groups);
+    check_same(f.fdt, *f.by_trajectory);
+  }
+
+  fdt_pool_parameters pp;
+  pp.inputs = pairs;
+  pp.output = dir.file("pairs.h5");
+  const auto p = pool_fdt(pp, meta_of("pool"));
+  for (const auto& f : p.per_force) {
+    CHECK(f.groups_are_runs);
+    REQUIRE(f.by_trajectory);
+    CHECK(f.fdt.groups == 4);
+    CHECK(f.by_trajectory->groups == 8);
+    CHECK(f.fdt.realisations == 24);
+    for (std::size_t c = 0; c < f.fdt.components.size(); ++c) {
+      // The same rows, so the same estimate; another grouping, so another error.
+      CHECK(f.fdt.components[c].temperature.value ==
+            doctest::Approx(f.by_trajectory->components[c].temperature.value).epsilon(1e-12));
+      CHECK(f.fdt.components[c].temperature.error != f.by_trajectory->components[c].temperature.error);
+    }
+  }
+  const auto js = nlohmann::json::parse(std::ifstream(summary_path(pp.output)));
+  const auto& f0 = js["forces"][0];
+  CHECK(f0["error_over"] == "runs");
+  CHECK(f0["runs"] == 4);
+  CHECK(f0["trajectories"] == 8);
+  CHECK(f0["species"][p.species[0]]["t_dyn_error_runs"] == p.per_force[0].fdt.components[0].temperature.error);
+  CHECK(f0["species"][p.species[0]]["t_dyn_error_trajectories"] ==
+        p.per_force[0].by_trajectory->components[0].error_by_group);
+  CHECK(f0.contains("species_ratio_by_trajectory"));
+  CHECK(std::get<std::int64_t>(io::read_attribute(pp.output, "/results/f0", "error_over_runs")) == 1);
 }

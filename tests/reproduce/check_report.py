@@ -51,6 +51,15 @@ for st in ("packing", "anneal", "shear_frames", "population", "exchange"):
 pooled_runs = (stage("pooled").get("parameters") or {}).get("inputs")
 if not pooled_runs or int(pooled_runs) < 2:
     failures.append(f"pooled stage: {pooled_runs} independent runs (expected >= 2)")
+# Four or more independent packings: the pool's errors delete one packing (run) at a time.
+if pooled_runs and int(pooled_runs) >= 4:
+    for k, fr in enumerate(stage("pooled").get("forces", [])):
+        if fr.get("error_over") != "runs" or int(fr.get("runs") or 0) != int(pooled_runs):
+            failures.append(f"pooled stage, force {k}: errors over {fr.get('error_over')} ({fr.get('runs')} runs), "
+                            f"expected over its {pooled_runs} runs")
+    with h5py.File(os.path.join(out, "pooled.h5"), "r") as f:
+        if int(f["results/f0"].attrs.get("error_over_runs", 0)) != 1:
+            failures.append("pooled.h5: /results/f0 error_over_runs is not 1")
 for name, label in (("fdt_frictionless.h5", "frictionless"), ("fdt_frictional.h5", "frictional (mu = 0.3)"),
                     ("pooled.h5", f"frictionless, {pooled_runs} packings pooled")):
     js = stage(name[:-3])

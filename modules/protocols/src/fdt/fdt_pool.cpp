@@ -131,11 +131,14 @@ void check_compatible(const input_run& a, const input_run& b, bool ignore_fit_wi
   if (a.lag.size() != b.lag.size()) differ("lags", fmt::format("{}", a.lag.size()), fmt::format("{}", b.lag.size()));
 }
 
+enum class grouping { trajectory, run };
+
 // The rows of force j from the trajectories `which` ((run, trajectory) pairs), grouped by their
-// position in `which`, with the twin difference done over exactly those rows (as run_fdt's
-// force_data does over its trajectories).
+// position in `which` (one group per trajectory) or by their run (`which` holding every run, in
+// order), with the twin difference done over exactly those rows (as run_fdt's force_data does
+// over its trajectories).
 fdt_data rows_of(const std::vector<input_run>& runs, const std::vector<std::pair<std::size_t, std::size_t>>& which,
-                 std::size_t j) {
+                 std::size_t j, grouping by = grouping::trajectory) {
   const input_run& ref = runs.at(which.front().first);
   const auto cols = static_cast<Eigen::Index>(ref.lag.size());
   Eigen::Index rows = 0;
@@ -159,7 +162,7 @@ fdt_data rows_of(const std::vector<input_run>& runs, const std::vector<std::pair
         data.components[s].response.row(row) = chi.values.col(c).head(cols).transpose();
         if (chi0) unperturbed[s].row(row) = chi0->values.col(c).head(cols).transpose();
       }
-      data.group.push_back(g);
+      data.group.push_back(by == grouping::run ? which[g].first : g);
     }
   }
   if (ref.twin()) fdt_detail::subtract_twin(data, unperturbed, ref.control_variate());
@@ -215,8 +218,20 @@ fdt_summary pool_fdt(const fdt_pool_parameters& p, io::run_metadata meta) {
   std::vector<std::pair<std::size_t, std::size_t>> all;
   for (std::size_t r = 0; r < runs.size(); ++r)
     for (std::size_t t = 0; t < runs[r].trajectories; ++t) all.emplace_back(r, t);
+  // Independent runs are the jackknife groups once there are enough of them for the analyzer to
+  // use groups (4): trajectories of one packing share its volume and structure, and with them an
+  // offset of T_dyn common to both species (measured: across 16 packings the two species' T_dyn
+  // correlate 0.67 and scatter 1.4 times as much as 16 trajectories of one packing; their ratio
+  // scatters the same), so a jackknife over trajectories gives the error of these packings'
+  // T_dyn, not of the packing ensemble's. With fewer runs the groups stay the trajectories.
+  const bool by_run = runs.size() >= 4;
+  if (!by_run && runs.size() >= 2)
+    spdlog::warn("pool: {} runs, fewer than 4: errors over trajectories, which miss the spread between packings "
+                 "(pool 4 or more independent packings for the packing ensemble's error)", runs.size());
   for (std::size_t j = 0; j < ref.forces.size(); ++j) {
-    fdt_force_result fr{ref.forces[j], analyzer.analyze(rows_of(runs, all, j)), {}, {}};
+    fdt_force_result fr{ref.forces[j], analyzer.analyze(rows_of(runs, all, j, by_run ? grouping::run : grouping::trajectory)),
+                        {}, {}, by_run, std::nullopt};
+    if (by_run) fr.by_trajectory = analyzer.analyze(rows_of(runs, all, j));
     if (all.size() >= 2)
       for (const auto& rt : all)
         if (runs[rt.first].origins >= 2) fr.trajectories.push_back(analyzer.analyze(rows_of(runs, {rt}, j)));

@@ -190,7 +190,11 @@ void write_force_result(io::trajectory_writer& w, std::size_t j, const fdt_force
     w.set_attribute(group, "T_dyn", comp.temperature.value);
     w.set_attribute(group, "T_dyn_error", comp.temperature.error);
     w.set_attribute(group, "T_dyn_error_origins", comp.error_by_realisation);
-    w.set_attribute(group, "T_dyn_error_trajectories", comp.error_by_group);
+    // error_by_group deletes one of the analysis' groups: runs when they are the groups
+    // (fdt_force_result), trajectories otherwise; each under its own name.
+    w.set_attribute(group, "T_dyn_error_trajectories",
+                    fr.by_trajectory ? fr.by_trajectory->components[c].error_by_group : comp.error_by_group);
+    if (fr.groups_are_runs) w.set_attribute(group, "T_dyn_error_runs", comp.error_by_group);
     w.set_attribute(group, "T_dyn_paper", to_paper(comp.temperature.value));
     w.set_attribute(group, "T_dyn_error_paper", to_paper(comp.temperature.error));
     w.set_attribute(group, "T_dyn_auto", comp.automatic_temperature.value);
@@ -212,8 +216,11 @@ void write_force_result(io::trajectory_writer& w, std::size_t j, const fdt_force
   w.set_attribute(group0, "force", fr.force);
   w.set_attribute(group0, "force_paper", unit_system::convert(fr.force, "force", unit_system{}, paper));
   w.set_attribute(group0, "realisations", static_cast<std::int64_t>(fr.fdt.realisations));
-  w.set_attribute(group0, "trajectories", static_cast<std::int64_t>(fr.fdt.groups));
-  w.set_attribute(group0, "error_over_trajectories", static_cast<std::int64_t>(fr.fdt.error_over_groups));
+  w.set_attribute(group0, "trajectories", static_cast<std::int64_t>(fr.by_trajectory ? fr.by_trajectory->groups : fr.fdt.groups));
+  if (fr.groups_are_runs) w.set_attribute(group0, "runs", static_cast<std::int64_t>(fr.fdt.groups));
+  w.set_attribute(group0, "error_over_trajectories",
+                  static_cast<std::int64_t>(fr.fdt.error_over_groups && !fr.groups_are_runs));
+  w.set_attribute(group0, "error_over_runs", static_cast<std::int64_t>(fr.fdt.error_over_groups && fr.groups_are_runs));
   if (fr.fdt.components.size() >= 2) {
     const auto& a = fr.fdt.components[0];
     const auto& b = fr.fdt.components[1];
@@ -223,6 +230,9 @@ void write_force_result(io::trajectory_writer& w, std::size_t j, const fdt_force
     const auto ra = jackknife_ratio(a.automatic_temperature, b.automatic_temperature);
     w.set_attribute(group0, "species_ratio_auto", ra.value);
     w.set_attribute(group0, "species_ratio_auto_error", ra.error);
+    if (fr.by_trajectory)
+      w.set_attribute(group0, "species_ratio_error_trajectories",
+                      fr.by_trajectory->temperature_ratio(a.name, b.name).error);
   }
   if (!fr.trajectories.empty())
     w.write_result_series(alone_table(fmt::format("f{}_fdt_trajectories", j), "trajectory", fr, fr.trajectories));
@@ -269,7 +279,7 @@ void analyse_and_write(const std::vector<fdt_measurements>& m, const fdt_paramet
   if (completed >= 2) {
     const fdt_analyzer analyzer(p.analysis);
     for (std::size_t j = 0; j < p.forces.size(); ++j) {
-      fdt_force_result fr{p.forces[j], analyzer.analyze(force_data(m, used, j, p, sum.species)), {}, {}};
+      fdt_force_result fr{p.forces[j], analyzer.analyze(force_data(m, used, j, p, sum.species)), {}, {}, false, {}};
       if (m.size() >= 2)
         for (const auto t : used)
           if (m[t].completed >= 2) fr.trajectories.push_back(analyzer.analyze(force_data(m, {t}, j, p, sum.species)));
@@ -351,8 +361,18 @@ std::string format_summary(const fdt_summary& s) {
       t += fmt::format("  f = {:.3g} (paper {:.3g}): T_{} / T_{} = {:.3f} +- {:.3f} (automatic window {:.3f} +- {:.3f}); "
                        "errors over {}\n",
                        pf.force, fp(pf.force), a.name, b.name, r.value, r.error, ra.value, ra.error,
-                       pf.fdt.error_over_groups ? fmt::format("{} trajectories", pf.fdt.groups)
-                                                : fmt::format("{} origins", pf.fdt.realisations));
+                       !pf.fdt.error_over_groups ? fmt::format("{} origins", pf.fdt.realisations)
+                       : pf.groups_are_runs      ? fmt::format("{} runs", pf.fdt.groups)
+                                                 : fmt::format("{} trajectories", pf.fdt.groups));
+      if (pf.by_trajectory) {
+        const auto rt = pf.by_trajectory->temperature_ratio(a.name, b.name);
+        t += fmt::format("    over {} trajectories instead: {:.3f} +- {:.3f}; T_dyn error by runs / by trajectories:",
+                         pf.by_trajectory->groups, rt.value, rt.error);
+        for (std::size_t c = 0; c < pf.fdt.components.size(); ++c)
+          t += fmt::format(" {} {:.2f}", pf.fdt.components[c].name,
+                           pf.fdt.components[c].temperature.error / pf.by_trajectory->components[c].temperature.error);
+        t += "\n";
+      }
       const auto scatter_lines = [&](const std::vector<fdt_result>& alone, const char* what) {
         for (std::size_t c = 0; c < pf.fdt.components.size() && !alone.empty(); ++c) {
           const auto sc = scatter_of(alone, c);

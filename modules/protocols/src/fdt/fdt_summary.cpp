@@ -15,14 +15,17 @@ namespace {
 // Per force: the analysis of every species.
 void write_force(summary_writer& w, const std::string& at, const fdt_force_result& fr) {
   w.number(at + "/force", fr.force).number(at + "/force_paper_units", w.to_paper(fr.force, "force"));
-  w.integer(at + "/realisations", fr.fdt.realisations).integer(at + "/trajectories", fr.fdt.groups);
-  w.text(at + "/error_over", fr.fdt.error_over_groups ? "trajectories" : "origins");
+  w.integer(at + "/realisations", fr.fdt.realisations).integer(at + "/trajectories", fr.by_trajectory ? fr.by_trajectory->groups : fr.fdt.groups);
+  w.text(at + "/error_over", !fr.fdt.error_over_groups ? "origins" : fr.groups_are_runs ? "runs" : "trajectories");
+  if (fr.groups_are_runs) w.integer(at + "/runs", fr.fdt.groups);
   for (std::size_t c = 0; c < fr.fdt.components.size(); ++c) {
     const auto& comp = fr.fdt.components[c];
     const std::string sp = at + "/species/" + comp.name;
     w.quantity(sp + "/t_dyn", comp.temperature.value, comp.temperature.error, "temperature");
     w.number(sp + "/t_dyn_error_origins", comp.error_by_realisation);
-    w.number(sp + "/t_dyn_error_trajectories", comp.error_by_group);
+    w.number(sp + "/t_dyn_error_trajectories",
+             fr.by_trajectory ? fr.by_trajectory->components[c].error_by_group : comp.error_by_group);
+    if (fr.groups_are_runs) w.number(sp + "/t_dyn_error_runs", comp.error_by_group);
     w.number(sp + "/window/t_min", comp.window.t_min).number(sp + "/window/t_max", comp.window.t_max);
     w.quantity(sp + "/t_dyn_auto", comp.automatic_temperature.value, comp.automatic_temperature.error, "temperature");
     w.number(sp + "/t_dyn_auto_window/t_min", comp.automatic_window.t_min);
@@ -46,6 +49,10 @@ void write_force(summary_writer& w, const std::string& at, const fdt_force_resul
     w.text(at + "/species_ratio_of", a.name + " / " + b.name);
     w.value_error(at + "/species_ratio", r.value, r.error);
     w.value_error(at + "/species_ratio_auto", ra.value, ra.error);
+    if (fr.by_trajectory) {
+      const auto rt = fr.by_trajectory->temperature_ratio(a.name, b.name);
+      w.value_error(at + "/species_ratio_by_trajectory", rt.value, rt.error);
+    }
   }
 }
 

@@ -2,6 +2,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -84,6 +85,12 @@ struct fdt_force_result {
   fdt_result fdt;                       // all trajectories pooled
   std::vector<fdt_result> trajectories;  // each trajectory alone (K >= 2, those with >= 2 origins)
   std::vector<fdt_result> runs;          // pool_fdt only: each input run alone
+  // pool_fdt with at least 4 runs: the headline `fdt` deletes one run at a time (its groups are
+  // the runs), since trajectories of one packing share that packing's offset of T_dyn, which a
+  // trajectory jackknife cannot see (docs/tutorial.md 3, "Errors over packings"); the same rows
+  // grouped by trajectory beside it.
+  bool groups_are_runs = false;
+  std::optional<fdt_result> by_trajectory;
 };
 
 // The error test of one species at one force: the scatter of the T_dyn of independent analyses
