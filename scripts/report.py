@@ -75,7 +75,9 @@ def fdt_rows(s, label, paper):
     for fr in s.get("forces", []):
         f = fr["force"]
         over = {"runs": f"jackknife over {fr.get('runs')} packings (runs)",
-                "trajectories": f"jackknife over {fr['trajectories']} trajectories"}.get(
+                "trajectories": f"jackknife over {fr['trajectories']} trajectories"
+                                + ("" if s.get("subcommand") == "pool" else " of one packing: this packing's T_dyn, "
+                                   "whose offset from other packings' the pooled rows include")}.get(
                     fr.get("error_over"), f"jackknife over {fr['realisations']} origins")
         for sp, a in fr.get("species", {}).items():
             t, e = value(a["t_dyn"]), value(a["t_dyn"], "error")

@@ -181,7 +181,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     timings.emplace_back("shear (frictionless and frictional, in parallel)", seconds_since(t0));
 
     // 3b. The species ratio from independent packings pooled: each packing made in-process, its
-    // fdt run on both cores, then `edwards pool` (every packing a jackknife group, the grouping
+    // fdt runs --jobs at a time, then `edwards pool` (every packing a jackknife group, the grouping
     // by trajectory beside it, and each run alone as the error test across packings).
     t0 = std::chrono::steady_clock::now();
     fmt::print(stderr, "reproduce: 3b/7 {} independent packings ({} trajector{} x {} origins each), pooled\n",
@@ -203,9 +203,10 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
         pool[0].args.push_back(at(name + ".h5"));
       }
       pool[0].log = at("pooled.log");
-      // One at a time, each on every core (its trajectories in parallel); runs of one
-      // trajectory use one core each, so --jobs of them at a time.
-      run_stage(runs, p.pooled.fdt.trajectories == 1 ? opt->jobs : 1);
+      // --jobs runs side by side, the threads shared among them (subprocess.cpp): whole runs
+      // per core balance whatever the trajectories per run (9 trajectories on 2 threads of one
+      // run would leave a core idle for a ninth of the stage).
+      run_stage(runs, opt->jobs);
       run_stage(pool, 1);
     }
     timings.emplace_back("independent packings, pooled", seconds_since(t0));
