@@ -229,8 +229,8 @@ fdt_summary pool_fdt(const fdt_pool_parameters& p, io::run_metadata meta) {
     spdlog::warn("pool: {} runs, fewer than 4: errors over trajectories, which miss the spread between packings "
                  "(pool 4 or more independent packings for the packing ensemble's error)", runs.size());
   for (std::size_t j = 0; j < ref.forces.size(); ++j) {
-    fdt_force_result fr{ref.forces[j], analyzer.analyze(rows_of(runs, all, j, by_run ? grouping::run : grouping::trajectory)),
-                        {}, {}, by_run, std::nullopt};
+    const auto grouped = rows_of(runs, all, j, by_run ? grouping::run : grouping::trajectory);
+    fdt_force_result fr{ref.forces[j], analyzer.analyze(grouped), {}, {}, by_run, std::nullopt};
     if (by_run) fr.by_trajectory = analyzer.analyze(rows_of(runs, all, j));
     if (all.size() >= 2)
       for (const auto& rt : all)

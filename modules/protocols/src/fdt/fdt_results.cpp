@@ -216,7 +216,8 @@ void write_force_result(io::trajectory_writer& w, std::size_t j, const fdt_force
   w.set_attribute(group0, "force", fr.force);
   w.set_attribute(group0, "force_paper", unit_system::convert(fr.force, "force", unit_system{}, paper));
   w.set_attribute(group0, "realisations", static_cast<std::int64_t>(fr.fdt.realisations));
-  w.set_attribute(group0, "trajectories", static_cast<std::int64_t>(fr.by_trajectory ? fr.by_trajectory->groups : fr.fdt.groups));
+  const int trajectories = fr.by_trajectory ? fr.by_trajectory->groups : fr.fdt.groups;
+  w.set_attribute(group0, "trajectories", static_cast<std::int64_t>(trajectories));
   if (fr.groups_are_runs) w.set_attribute(group0, "runs", static_cast<std::int64_t>(fr.fdt.groups));
   w.set_attribute(group0, "error_over_trajectories",
                   static_cast<std::int64_t>(fr.fdt.error_over_groups && !fr.groups_are_runs));

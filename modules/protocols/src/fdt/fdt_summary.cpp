@@ -15,7 +15,8 @@ namespace {
 // Per force: the analysis of every species.
 void write_force(summary_writer& w, const std::string& at, const fdt_force_result& fr) {
   w.number(at + "/force", fr.force).number(at + "/force_paper_units", w.to_paper(fr.force, "force"));
-  w.integer(at + "/realisations", fr.fdt.realisations).integer(at + "/trajectories", fr.by_trajectory ? fr.by_trajectory->groups : fr.fdt.groups);
+  w.integer(at + "/realisations", fr.fdt.realisations);
+  w.integer(at + "/trajectories", fr.by_trajectory ? fr.by_trajectory->groups : fr.fdt.groups);
   w.text(at + "/error_over", !fr.fdt.error_over_groups ? "origins" : fr.groups_are_runs ? "runs" : "trajectories");
   if (fr.groups_are_runs) w.integer(at + "/runs", fr.fdt.groups);
   for (std::size_t c = 0; c < fr.fdt.components.size(); ++c) {
