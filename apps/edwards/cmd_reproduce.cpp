@@ -14,6 +14,7 @@
 #include <fmt/core.h>
 #include <fmt/ranges.h>
 
+#include "edwards/contact/contact_time.hpp"
 #include "edwards/core/units.hpp"
 #include "edwards/core/version.hpp"
 #include "edwards/io/snapshot.hpp"
@@ -133,7 +134,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     // prepared at rest at 10 MPa falls to 0.08 MPa once sheared: docs/tutorial.md, "Friction").
     auto t0 = std::chrono::steady_clock::now();
     const auto make_packing = [&](const std::string& file, const edwards::packing_parameters& pp) {
-      const auto pk = edwards::prepare_packing(pp);
+      auto pk = edwards::prepare_packing(pp);
       auto meta = edwards::io::run_metadata::from_command_line(edwards::cli::command_line().argc,
                                                               edwards::cli::command_line().argv, "pack");
       meta.seed = pp.seed;
@@ -142,13 +143,14 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
       edwards::write_packing_summary(at(file), pk.report, meta);
       if (!pk.report.converged)
         throw std::runtime_error(fmt::format("stage packing: {} did not converge in {} steps", file, pp.max_steps));
+      return std::move(pk.state.species_table);
     };
     edwards::packing_parameters pp;
     pp.grains = opt->grains;
     pp.seed = opt->seed;
     fmt::print(stderr, "reproduce: 1/7 packings ({} grains at {:.3g} G, frictionless and mu = 0.3)\n", pp.grains,
                pp.target_pressure);
-    make_packing("packing.h5", pp);
+    const auto species = make_packing("packing.h5", pp);
     edwards::packing_parameters frictional = pp;
     frictional.contact.friction = 0.3;
     frictional.shear_servo_strain = p.frictional_servo_strain;
@@ -184,21 +186,29 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     // fdt runs --jobs at a time, then `edwards pool` (every packing a jackknife group, the grouping
     // by trajectory beside it, and each run alone as the error test across packings).
     t0 = std::chrono::steady_clock::now();
-    fmt::print(stderr, "reproduce: 3b/7 {} independent packings ({} trajector{} x {} origins each), pooled\n",
-               p.pooled.packings, p.pooled.fdt.trajectories, p.pooled.fdt.trajectories == 1 ? "y" : "ies",
-               p.pooled.fdt.origins);
+    fmt::print(stderr,
+               "reproduce: 3b/7 {} independent packings (volumes servoed over {} strain of shear; {} trajector{} x {} "
+               "origins each), pooled\n",
+               p.pooled.packings, p.pooled.servo_strain, p.pooled.fdt.trajectories,
+               p.pooled.fdt.trajectories == 1 ? "y" : "ies", p.pooled.fdt.origins);
     {
       std::vector<edwards::cli::child> runs(static_cast<std::size_t>(p.pooled.packings));
       std::vector<edwards::cli::child> pool(1);
       pool[0].args = {"pool", "-o", at("pooled.h5")};
+      // One time step for every run (pool pools runs of one protocol): t_c / 50 at the target
+      // pressure, since each servoed packing's own pressure at rest differs from it by a few per cent.
+      const double dt = edwards::default_dt_fraction *
+                        edwards::hertz_contact_time(species, pp.contact, pp.target_pressure).contact_time;
       for (int k = 0; k < p.pooled.packings; ++k) {
         const auto seed = opt->seed + 10 + static_cast<std::uint64_t>(k);
         const auto name = fmt::format("pooled_{}", seed);
         edwards::packing_parameters pk = pp;
         pk.seed = seed;
+        pk.shear_servo_strain = p.pooled.servo_strain;
         make_packing(name + "_packing.h5", pk);
         auto& c = runs[static_cast<std::size_t>(k)];
         c.args = fdt_args(name + "_packing.h5", name + ".h5", p.pooled.fdt, "0", seed);
+        c.args.insert(c.args.end(), {"--dt", fmt::format("{:.17g}", dt)});
         c.log = at(name + ".log");
         pool[0].args.push_back(at(name + ".h5"));
       }

@@ -33,6 +33,11 @@ struct sweep_stage {
 struct pooled_stage {
   int packings;
   fdt_stage fdt;
+  // The packings' volumes are found under shear (`pack --shear-servo-strain`), so that every
+  // packing shears at the target pressure: compressed at rest, 8 packings sheared at 6.9-17 MPa
+  // and their T_dyn followed that pressure (correlation 0.93 large, 0.99 small), an offset that
+  // the servo removes (docs/tutorial.md 3, "Errors over packings").
+  double servo_strain = 2.0;
 };
 
 struct stage_plan {
