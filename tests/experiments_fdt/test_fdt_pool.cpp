@@ -4,6 +4,7 @@
 // not share a protocol, interrupted runs and repeated inputs are refused naming what differs.
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -167,13 +168,14 @@ TEST_CASE("pool_fdt: four runs or more are the jackknife groups, the trajectory 
   // the headline must equal the trajectory analysis bit for bit (the plumbing of the groups); four
   // runs of two trajectories: the groups are the runs, the trajectory analysis another estimate.
   std::vector<std::string> single, pairs;
+  std::vector<double> pressures;
   for (std::uint64_t k = 0; k < 4; ++k) {
     auto one = small_run(dir.file(fmt::format("s{}.h5", k)), 21 + k);
     one.trajectories = 1;
     run_fdt(small_packing(), one, meta_of("fdt"));
     single.push_back(one.output);
     const auto two = small_run(dir.file(fmt::format("p{}.h5", k)), 31 + k);
-    run_fdt(small_packing(), two, meta_of("fdt"));
+    pressures.push_back(run_fdt(small_packing(), two, meta_of("fdt")).pressure);
     pairs.push_back(two.output);
   }
   fdt_pool_parameters ps;
@@ -205,6 +207,12 @@ TEST_CASE("pool_fdt: four runs or more are the jackknife groups, the trajectory 
       CHECK(f.fdt.components[c].temperature.error != f.by_trajectory->components[c].temperature.error);
     }
   }
+  // The background's errors over the runs too: the standard error of the runs' mean pressure.
+  double mean = 0.0, ss = 0.0;
+  for (const double v : pressures) mean += v / 4.0;
+  for (const double v : pressures) ss += (v - mean) * (v - mean);
+  CHECK(p.pressure == doctest::Approx(mean).epsilon(1e-12));
+  CHECK(p.pressure_error == doctest::Approx(std::sqrt(ss / 3.0 / 4.0)).epsilon(1e-9));
   const auto js = nlohmann::json::parse(std::ifstream(summary_path(pp.output)));
   const auto& f0 = js["forces"][0];
   CHECK(f0["error_over"] == "runs");

@@ -244,15 +244,24 @@ fdt_summary pool_fdt(const fdt_pool_parameters& p, io::run_metadata meta) {
       }
     sum.per_force.push_back(std::move(fr));
   }
-  // Background means: the runs' own, weighted by their trajectories; errors as independent runs.
+  // Background means: the runs' own, weighted by their trajectories. Their errors: as the T_dyn
+  // errors, over the runs when they are the groups (the spread between packings: 8 packings sheared
+  // at 6.9-17 MPa, while each run's own error of its pressure was ~0.1 MPa), else from the runs'
+  // own errors as independent runs.
   const auto weighted = [&](auto value) {
     double v = 0.0;
     for (const auto& r : runs) v += value(r) * static_cast<double>(r.trajectories);
     return v / static_cast<double>(total);
   };
-  const auto weighted_error = [&](auto error) {
+  const auto weighted_error_of = [&](auto value, auto error) {
     double v = 0.0;
-    for (const auto& r : runs) v += std::pow(error(r) * static_cast<double>(r.trajectories), 2);
+    if (by_run) {
+      const double mean = weighted(value);
+      for (const auto& r : runs) v += std::pow((value(r) - mean) * static_cast<double>(r.trajectories), 2);
+      v *= static_cast<double>(runs.size()) / static_cast<double>(runs.size() - 1);
+    } else {
+      for (const auto& r : runs) v += std::pow(error(r) * static_cast<double>(r.trajectories), 2);
+    }
     return std::sqrt(v) / static_cast<double>(total);
   };
   sum.energy_mean = weighted([](const input_run& r) { return r.energy; });
@@ -260,12 +269,15 @@ fdt_summary pool_fdt(const fdt_pool_parameters& p, io::run_metadata meta) {
   sum.energy_sd = std::sqrt(weighted([&](const input_run& r) {
     return r.energy_sd * r.energy_sd + (r.energy - sum.energy_mean) * (r.energy - sum.energy_mean);
   }));
-  sum.energy_error = weighted_error([](const input_run& r) { return r.energy_error; });
+  sum.energy_error = weighted_error_of([](const input_run& r) { return r.energy; },
+                                       [](const input_run& r) { return r.energy_error; });
   sum.pressure = weighted([](const input_run& r) { return r.pressure; });
-  sum.pressure_error = weighted_error([](const input_run& r) { return r.pressure_error; });
+  sum.pressure_error = weighted_error_of([](const input_run& r) { return r.pressure; },
+                                         [](const input_run& r) { return r.pressure_error; });
   for (std::size_t s = 0; s < ref.species.size(); ++s) {
     sum.kinetic_temperature_x.push_back(weighted([&](const input_run& r) { return r.t_kin_x[s]; }));
-    sum.kinetic_temperature_x_error.push_back(weighted_error([&](const input_run& r) { return r.t_kin_x_error[s]; }));
+    sum.kinetic_temperature_x_error.push_back(weighted_error_of([&](const input_run& r) { return r.t_kin_x[s]; },
+                                                                [&](const input_run& r) { return r.t_kin_x_error[s]; }));
     sum.kinetic_temperature_3d.push_back(weighted([&](const input_run& r) { return r.t_kin_3d[s]; }));
   }
 
