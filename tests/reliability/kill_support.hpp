@@ -57,9 +57,15 @@ inline int kill_chain(const std::vector<std::string>& args, const std::string& o
     if (!exited) {
       c.signal(SIGKILL);
       code = c.wait();
-      CHECK(code == 128 + SIGKILL);
-      ++killed;
-    } else {
+      // The run may have finished between the last poll and the signal (a race of at most one
+      // poll interval, seen once in CI): that is a completed run, not a kill.
+      exited = code == 0;
+      if (!exited) {
+        CHECK(code == 128 + SIGKILL);
+        ++killed;
+      }
+    }
+    if (exited) {
       CAPTURE(c.stderr_text());
       CHECK(code == 0);
     }
