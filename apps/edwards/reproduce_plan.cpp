@@ -78,8 +78,9 @@ stage_plan reproduce_plan(bool quick) {
   // packings"). Full: 8 packings x 9 trajectories x 16 origins of 0.5 strain, the frictionless
   // stage's three forces (72 trajectories, as the 3 x 24 before; 48 trajectories of one packing
   // took 22-26 min on 2 cores and gave the ratio to 0.026 at f = 1e-4, 0.032 at 7.6e-5); quick:
-  // 4 packings x 1 trajectory x 3 origins of 0.1 strain (a smoke run of the grouping by packing).
-  const pooled_stage pooled_quick{4, {3, 20, 1, 0.1, 0.1, {"1e-4"}}};
+  // 4 packings x 1 trajectory x 3 origins of 0.1 strain (a smoke run of the grouping by packing;
+  // its servo shears 0.5 strain instead of 2: the quick run took 92 s instead of 102).
+  const pooled_stage pooled_quick{4, {3, 20, 1, 0.1, 0.1, {"1e-4"}}, 0.5};
   const pooled_stage pooled_full{8, {16, 100, 9, 0.5, 1.0, {"1e-4", "5e-5", "7.6e-5"}}};
   // The anneal (the paper's protocol, stage 4): quick at 0.1 of its length (357,000 sampler
   // steps, a smoke run; 0.15 held the quick run's stage 4 at ~25 s against the frames' shear's ~15).
