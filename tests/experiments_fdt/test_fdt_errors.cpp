@@ -144,7 +144,7 @@ TEST_CASE("fdt: the scatter of T_dyn over independent packings matches the jackk
   pool.output = dir.file("pooled.h5");
   const auto pooled = pool_fdt(pool, {});
   const auto& pf = pooled.per_force.front();
-  REQUIRE(pf.groups_are_runs);
+  REQUIRE(pf.groups_are_runs());
   for (std::size_t c = 0; c < alone.front().components.size(); ++c) {
     const auto s = scatter_of(alone, c);
     const double ratio = s.scatter / s.rms_error;

@@ -178,26 +178,24 @@ TEST_CASE("pool_fdt: four runs or more are the jackknife groups, the trajectory 
     pressures.push_back(run_fdt(small_packing(), two, meta_of("fdt")).pressure);
     pairs.push_back(two.output);
   }
-  fdt_pool_parameters ps;
-  ps.inputs = single;
-  ps.output = dir.file("single.h5");
-  const auto s = pool_fdt(ps, meta_of("pool"));
-  for (const auto& f : s.per_force) {
-    CHECK(f.groups_are_runs);
-    REQUIRE(f.by_trajectory);
-    CHECK(f.fdt.groups == 4);
-    CHECK(f.fdt.error_over_groups);
-    check_same(f.fdt, *f.by_trajectory);
-  }
+  // Pools the inputs; every force's headline groups are the 4 runs, errors over them.
+  const auto pooled = [&](const std::vector<std::string>& inputs, const std::string& output) {
+    fdt_pool_parameters pp;
+    pp.inputs = inputs;
+    pp.output = dir.file(output);
+    auto sum = pool_fdt(pp, meta_of("pool"));
+    for (const auto& f : sum.per_force) {
+      CHECK(f.groups_are_runs());
+      REQUIRE(f.by_trajectory);
+      CHECK(f.fdt.groups == 4);
+      CHECK(f.fdt.error_over_groups);
+    }
+    return sum;
+  };
+  for (const auto& f : pooled(single, "single.h5").per_force) check_same(f.fdt, *f.by_trajectory);
 
-  fdt_pool_parameters pp;
-  pp.inputs = pairs;
-  pp.output = dir.file("pairs.h5");
-  const auto p = pool_fdt(pp, meta_of("pool"));
+  const auto p = pooled(pairs, "pairs.h5");
   for (const auto& f : p.per_force) {
-    CHECK(f.groups_are_runs);
-    REQUIRE(f.by_trajectory);
-    CHECK(f.fdt.groups == 4);
     CHECK(f.by_trajectory->groups == 8);
     CHECK(f.fdt.realisations == 24);
     for (std::size_t c = 0; c < f.fdt.components.size(); ++c) {
@@ -213,7 +211,7 @@ TEST_CASE("pool_fdt: four runs or more are the jackknife groups, the trajectory 
   for (const double v : pressures) ss += (v - mean) * (v - mean);
   CHECK(p.pressure == doctest::Approx(mean).epsilon(1e-12));
   CHECK(p.pressure_error == doctest::Approx(std::sqrt(ss / 3.0 / 4.0)).epsilon(1e-9));
-  const auto js = nlohmann::json::parse(std::ifstream(summary_path(pp.output)));
+  const auto js = nlohmann::json::parse(std::ifstream(summary_path(dir.file("pairs.h5"))));
   const auto& f0 = js["forces"][0];
   CHECK(f0["error_over"] == "runs");
   CHECK(f0["runs"] == 4);
@@ -222,5 +220,5 @@ TEST_CASE("pool_fdt: four runs or more are the jackknife groups, the trajectory 
   CHECK(f0["species"][p.species[0]]["t_dyn_error_trajectories"] ==
         p.per_force[0].by_trajectory->components[0].error_by_group);
   CHECK(f0.contains("species_ratio_by_trajectory"));
-  CHECK(std::get<std::int64_t>(io::read_attribute(pp.output, "/results/f0", "error_over_runs")) == 1);
+  CHECK(std::get<std::int64_t>(io::read_attribute(dir.file("pairs.h5"), "/results/f0", "error_over_runs")) == 1);
 }

@@ -71,7 +71,7 @@ std::string fdt_result::summary_table() const {
       "FDT analysis: {} realisations in {} groups, {} lags in [{:.4g}, {:.4g}], B = {} T chi; errors: jackknife over "
       "{}\n",
       realisations, groups, lag.size(), lag.front(), lag.back(), einstein_factor,
-      error_over_groups ? "groups (the trajectories, or in pool the runs)" : "realisations");
+      error_over_groups ? "groups (as the caller grouped the realisations)" : "realisations");
   s += fmt::format("{:<12} {:>12} {:>10} {:>23} {:>12} {:>10} {:>11} {:>8} {:>12} {:>10}\n", "component", "T_eff",
                    "+-", "window [t_min, t_max]", "T_auto", "+-", "auto t_min", "settled", "T_short", "+-");
   for (const auto& c : components)

@@ -230,7 +230,7 @@ fdt_summary pool_fdt(const fdt_pool_parameters& p, io::run_metadata meta) {
                  "(pool 4 or more independent packings for the packing ensemble's error)", runs.size());
   for (std::size_t j = 0; j < ref.forces.size(); ++j) {
     const auto grouped = rows_of(runs, all, j, by_run ? grouping::run : grouping::trajectory);
-    fdt_force_result fr{ref.forces[j], analyzer.analyze(grouped), {}, {}, by_run, std::nullopt};
+    fdt_force_result fr{ref.forces[j], analyzer.analyze(grouped), {}, {}, std::nullopt};
     if (by_run) fr.by_trajectory = analyzer.analyze(rows_of(runs, all, j));
     if (all.size() >= 2)
       for (const auto& rt : all)

@@ -194,7 +194,7 @@ void write_force_result(io::trajectory_writer& w, std::size_t j, const fdt_force
     // (fdt_force_result), trajectories otherwise; each under its own name.
     w.set_attribute(group, "T_dyn_error_trajectories",
                     fr.by_trajectory ? fr.by_trajectory->components[c].error_by_group : comp.error_by_group);
-    if (fr.groups_are_runs) w.set_attribute(group, "T_dyn_error_runs", comp.error_by_group);
+    if (fr.groups_are_runs()) w.set_attribute(group, "T_dyn_error_runs", comp.error_by_group);
     w.set_attribute(group, "T_dyn_paper", to_paper(comp.temperature.value));
     w.set_attribute(group, "T_dyn_error_paper", to_paper(comp.temperature.error));
     w.set_attribute(group, "T_dyn_auto", comp.automatic_temperature.value);
@@ -218,10 +218,10 @@ void write_force_result(io::trajectory_writer& w, std::size_t j, const fdt_force
   w.set_attribute(group0, "realisations", static_cast<std::int64_t>(fr.fdt.realisations));
   const int trajectories = fr.by_trajectory ? fr.by_trajectory->groups : fr.fdt.groups;
   w.set_attribute(group0, "trajectories", static_cast<std::int64_t>(trajectories));
-  if (fr.groups_are_runs) w.set_attribute(group0, "runs", static_cast<std::int64_t>(fr.fdt.groups));
+  if (fr.groups_are_runs()) w.set_attribute(group0, "runs", static_cast<std::int64_t>(fr.fdt.groups));
   w.set_attribute(group0, "error_over_trajectories",
-                  static_cast<std::int64_t>(fr.fdt.error_over_groups && !fr.groups_are_runs));
-  w.set_attribute(group0, "error_over_runs", static_cast<std::int64_t>(fr.fdt.error_over_groups && fr.groups_are_runs));
+                  static_cast<std::int64_t>(fr.fdt.error_over_groups && !fr.groups_are_runs()));
+  w.set_attribute(group0, "error_over_runs", static_cast<std::int64_t>(fr.fdt.error_over_groups && fr.groups_are_runs()));
   if (fr.fdt.components.size() >= 2) {
     const auto& a = fr.fdt.components[0];
     const auto& b = fr.fdt.components[1];
@@ -280,7 +280,7 @@ void analyse_and_write(const std::vector<fdt_measurements>& m, const fdt_paramet
   if (completed >= 2) {
     const fdt_analyzer analyzer(p.analysis);
     for (std::size_t j = 0; j < p.forces.size(); ++j) {
-      fdt_force_result fr{p.forces[j], analyzer.analyze(force_data(m, used, j, p, sum.species)), {}, {}, false, {}};
+      fdt_force_result fr{p.forces[j], analyzer.analyze(force_data(m, used, j, p, sum.species)), {}, {}, std::nullopt};
       if (m.size() >= 2)
         for (const auto t : used)
           if (m[t].completed >= 2) fr.trajectories.push_back(analyzer.analyze(force_data(m, {t}, j, p, sum.species)));
@@ -363,7 +363,7 @@ std::string format_summary(const fdt_summary& s) {
                        "errors over {}\n",
                        pf.force, fp(pf.force), a.name, b.name, r.value, r.error, ra.value, ra.error,
                        !pf.fdt.error_over_groups ? fmt::format("{} origins", pf.fdt.realisations)
-                       : pf.groups_are_runs      ? fmt::format("{} runs", pf.fdt.groups)
+                       : pf.groups_are_runs()      ? fmt::format("{} runs", pf.fdt.groups)
                                                  : fmt::format("{} trajectories", pf.fdt.groups));
       if (pf.by_trajectory) {
         const auto rt = pf.by_trajectory->temperature_ratio(a.name, b.name);

@@ -17,8 +17,8 @@ void write_force(summary_writer& w, const std::string& at, const fdt_force_resul
   w.number(at + "/force", fr.force).number(at + "/force_paper_units", w.to_paper(fr.force, "force"));
   w.integer(at + "/realisations", fr.fdt.realisations);
   w.integer(at + "/trajectories", fr.by_trajectory ? fr.by_trajectory->groups : fr.fdt.groups);
-  w.text(at + "/error_over", !fr.fdt.error_over_groups ? "origins" : fr.groups_are_runs ? "runs" : "trajectories");
-  if (fr.groups_are_runs) w.integer(at + "/runs", fr.fdt.groups);
+  w.text(at + "/error_over", !fr.fdt.error_over_groups ? "origins" : fr.groups_are_runs() ? "runs" : "trajectories");
+  if (fr.groups_are_runs()) w.integer(at + "/runs", fr.fdt.groups);
   for (std::size_t c = 0; c < fr.fdt.components.size(); ++c) {
     const auto& comp = fr.fdt.components[c];
     const std::string sp = at + "/species/" + comp.name;
@@ -26,7 +26,7 @@ void write_force(summary_writer& w, const std::string& at, const fdt_force_resul
     w.number(sp + "/t_dyn_error_origins", comp.error_by_realisation);
     w.number(sp + "/t_dyn_error_trajectories",
              fr.by_trajectory ? fr.by_trajectory->components[c].error_by_group : comp.error_by_group);
-    if (fr.groups_are_runs) w.number(sp + "/t_dyn_error_runs", comp.error_by_group);
+    if (fr.groups_are_runs()) w.number(sp + "/t_dyn_error_runs", comp.error_by_group);
     w.number(sp + "/window/t_min", comp.window.t_min).number(sp + "/window/t_max", comp.window.t_max);
     w.quantity(sp + "/t_dyn_auto", comp.automatic_temperature.value, comp.automatic_temperature.error, "temperature");
     w.number(sp + "/t_dyn_auto_window/t_min", comp.automatic_window.t_min);

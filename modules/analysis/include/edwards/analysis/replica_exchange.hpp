@@ -38,8 +38,9 @@ namespace edwards {
 //
 // Determinism. Every uniform and every trial's seed is a pure function of (seed, sweep, ladder,
 // level) (counter_rng), moves run in parallel over all members (parallel_for_uneven, since
-// members' trials may cost very differently; each writes its own slot) and swaps run in order: results are identical whatever the thread count, and a run
-// restored from its members, walkers, counters and sweep count continues bit for bit.
+// members' trials may cost very differently; each writes its own slot) and swaps run in order:
+// results are identical whatever the thread count, and a run restored from its members, walkers,
+// counters and sweep count continues bit for bit.
 //
 // Diagnostics: per level the move acceptance, per neighbouring pair the swap acceptance, and per
 // ladder the walkers' traversals (a walker, identified by the level it started at, counts one

@@ -88,9 +88,9 @@ struct fdt_force_result {
   // pool_fdt with at least 4 runs: the headline `fdt` deletes one run at a time (its groups are
   // the runs), since trajectories of one packing share that packing's offset of T_dyn, which a
   // trajectory jackknife cannot see (docs/tutorial.md 3, "Errors over packings"); the same rows
-  // grouped by trajectory beside it.
-  bool groups_are_runs = false;
+  // grouped by trajectory beside it. Present exactly when the groups are the runs.
   std::optional<fdt_result> by_trajectory;
+  [[nodiscard]] bool groups_are_runs() const { return by_trajectory.has_value(); }
 };
 
 // The error test of one species at one force: the scatter of the T_dyn of independent analyses
