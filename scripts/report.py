@@ -268,7 +268,13 @@ def main(out):
     rows = []
     if pk:
         rows.append(("packing: volume fraction", f"{pk['volume_fraction']:.4f}", "", "above 0.64"))
-        rows.append(("packing: pressure (MPa, glass)", f"{pk['pressure_mpa']:.2f}", "", PAPER["pressure"]))
+        if "sheared_pressure_mpa" in pk:
+            sp = pk["sheared_pressure_mpa"]
+            rows.append(("packing: pressure at rest after the sheared servo (MPa)", f"{pk['pressure_mpa']:.2f}", "", ""))
+            rows.append(("packing: pressure under shear at the volume kept (MPa)", f"{sp['value']:.2f}",
+                         f"{sp['error']:.2f}", PAPER["pressure"]))
+        else:
+            rows.append(("packing: pressure (MPa, glass)", f"{pk['pressure_mpa']:.2f}", "", PAPER["pressure"]))
         rows.append(("packing: coordination z / without rattlers",
                      f"{pk['coordination']:.2f} / {pk['coordination_no_rattlers']:.2f}", "", PAPER["z"]))
     fpk = stage(summary, "packing_frictional")

@@ -128,8 +128,8 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     std::vector<std::pair<std::string, double>> timings;
 
     // 1. Packings, in-process: frictionless for the frictionless shear and the Edwards stages, and
-    // frictional (mu = 0.3) for the frictional shear, compressed with friction on and its volume
-    // found by the sheared servo so that its pressure *during* shear is the target (at the
+    // frictional (mu = 0.3) for the frictional shear, compressed with friction on. Both volumes are
+    // found by the sheared servo so that the pressure *during* shear is the target (at the
     // frictionless packing's volume a frictional shear holds 140 MPa; a frictional packing
     // prepared at rest at 10 MPa falls to 0.08 MPa once sheared: docs/tutorial.md, "Friction").
     auto t0 = std::chrono::steady_clock::now();
@@ -150,7 +150,9 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     pp.seed = opt->seed;
     fmt::print(stderr, "reproduce: 1/7 packings ({} grains at {:.3g} G, frictionless and mu = 0.3)\n", pp.grains,
                pp.target_pressure);
-    const auto species = make_packing("packing.h5", pp);
+    edwards::packing_parameters frictionless = pp;
+    frictionless.shear_servo_strain = p.frictionless_servo_strain;
+    const auto species = make_packing("packing.h5", frictionless);
     edwards::packing_parameters frictional = pp;
     frictional.contact.friction = 0.3;
     frictional.shear_servo_strain = p.frictional_servo_strain;
