@@ -75,6 +75,9 @@ class lees_edwards_box {
       --image[2];
     }
     for (int k = 0; k < 2; ++k) {
+      // Inside already (nearly always): no division (floor(x / L) is 0 there; dividing for every
+      // grain every step was 7 % of an fdt run's time at 200 grains, by perf).
+      if (x[k] >= 0.0 && x[k] < length_) continue;
       const double shift = std::floor(x[k] / length_);
       if (shift != 0.0) {
         x[k] -= shift * length_;

@@ -19,13 +19,22 @@ namespace edwards {
 template <contact_law Law>
 using sheared_dynamics = dem_dynamics<composite_field<pair_force_field<Law>, perturbation_force>>;
 
+// The neighbour list's skin in a sheared run, in units of the largest radius: the benchmark's
+// (bench/, --skin 0.2), so that it times what runs. Which pairs are listed does not change a bit
+// of the results (the touching pairs are the same and are summed in the same order), only how
+// often the list is rebuilt: at 200 grains and the default time step (t_c / 50) 0.2 took 3 % less
+// time than the 0.1 of before (an fdt run of 389,000 steps: 5.30 s against 5.47-5.50 s; 0.3:
+// 5.23-5.26 s; edwards_bench at dt 0.1556, mu 0: 78,400 steps/s at 0.2 and 0.3, 76,200 at 0.1,
+// 75,300 at 0.4), outputs bit-identical. A checkpoint keeps the skin it was written with.
+inline constexpr double sheared_list_skin = 0.2;
+
 // The contact loop runs on thread_count() threads (--threads, EDWARDS_THREADS); the numbers do not
 // depend on it (pair_block_count).
 template <contact_law Law>
 sheared_dynamics<Law> make_sheared_dynamics(const particle_state& s, const lees_edwards_box& box, const Law& law,
                                             double dt) {
   using field_t = composite_field<pair_force_field<Law>, perturbation_force>;
-  pair_force_field<Law> contacts(law, 0.1 * s.max_radius());
+  pair_force_field<Law> contacts(law, sheared_list_skin * s.max_radius());
   contacts.set_threads(thread_count());
   return sheared_dynamics<Law>(s, box, field_t{{std::move(contacts), perturbation_force{}}}, dt);
 }
