@@ -93,17 +93,27 @@ inline void check_same_files(const std::string& a, const std::string& b) {
   CHECK(diff.empty());
 }
 
-// SIGINT or SIGTERM once the run is under way: `delay` seconds after its first checkpoint.
+// SIGINT or SIGTERM once the run is under way: `delay` seconds after its first checkpoint. A run
+// that finished before the signal landed (exit 0: the delay came from a reference timed on a
+// busier machine) tested nothing, so it is run again with half the delay, up to 4 times.
 inline void interrupt_and_restart(const std::vector<std::string>& args, const std::string& out,
                                   const std::string& ckpt, int sig, const std::string& ref, const scratch_dir& dir,
                                   double delay = 0.2) {
-  child_process c(with(args, {"-o", out}), dir.file("signal"));
-  for (int k = 0; k < 6000 && !fs::exists(ckpt); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  REQUIRE(fs::exists(ckpt));
-  std::this_thread::sleep_for(std::chrono::duration<double>(delay));
-  c.signal(sig);
-  const int code = c.wait();
-  const auto err = c.stderr_text();
+  int code = 0;
+  std::string err;
+  for (int attempt = 0; attempt < 4; ++attempt, delay *= 0.5) {
+    fs::remove(out);
+    fs::remove(ckpt);
+    child_process c(with(args, {"-o", out}), dir.file("signal"));
+    for (int k = 0; k < 6000 && !fs::exists(ckpt); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    REQUIRE(fs::exists(ckpt));
+    std::this_thread::sleep_for(std::chrono::duration<double>(delay));
+    c.signal(sig);
+    code = c.wait();
+    err = c.stderr_text();
+    if (code != 0) break;
+    MESSAGE("the run finished before signal " << sig << " after " << delay << " s; again with half the delay");
+  }
   CAPTURE(err);
   CHECK(code == 128 + sig);
   CHECK(err.find(fmt::format("signal {} received", sig)) != std::string::npos);
