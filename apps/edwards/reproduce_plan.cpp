@@ -84,13 +84,11 @@ stage_plan reproduce_plan(bool quick) {
   const pooled_stage pooled_full{8, {16, 100, 9, 0.5, 1.0, {"1e-4", "5e-5", "7.6e-5"}}};
   // The anneal (the paper's protocol, stage 4): quick at 0.1 of its length (357,000 sampler
   // steps, a smoke run; 0.15 held the quick run's stage 4 at ~25 s against the frames' shear's ~15).
-  // The main frictionless packing's servo: 2 strain in both runs (0.5 left the quick run's packing at
-  // 14.7 MPa under shear, seed 1: the servo had not converged; 2 cost ~3 s).
   if (quick)
     return {{8, 50, 4, 0.3, 1.0, {"1e-4"}}, {6, 50, 1, 0.3, 0.2, {"2e-4", "1e-4"}}, pooled_quick, sweep_quick, "0.1",
-            population_quick, exchange_quick, "9", 2.0, 2.0};
+            population_quick, exchange_quick, "9"};
   return {{16, 100, 8, 0.5, 1.0, {"1e-4", "5e-5", "7.6e-5"}}, {20, 100, 1, 1.0, 1.0, {"2e-4", "1e-4"}}, pooled_full,
-          sweep_full, "1", population_full, exchange_full, "65", 2.0, 2.0};
+          sweep_full, "1", population_full, exchange_full, "65"};
 }
 
 }  // namespace edwards::cli

@@ -49,9 +49,11 @@ struct stage_plan {
   std::vector<std::string> exchange;    // options of the replica-exchange stage (an `edwards population` too)
   std::string frames_strain;            // the long shear whose frames give the inherent structures
   double frictional_servo_strain = 2.0;   // strain of the frictional packing's sheared servo
-  // Strain of the main frictionless packing's sheared servo: its volume is found under shear, as
-  // the pooled packings' are, so that the fdt stage and the Edwards stages (which read it) run at
-  // the target pressure *during* shear (compressed at rest, seed 1 sheared at 15.35 MPa, not 10).
+  // Strain of the main frictionless packing's sheared servo, full and quick: its volume is found
+  // under shear, as the pooled packings' are, so that the fdt stage and the Edwards stages (which
+  // read it) run at the target pressure *during* shear (compressed at rest, seed 1 sheared at
+  // 15.35 MPa, not 10). 0.5 strain left the quick run's packing at 14.7 MPa (not converged); 2
+  // cost ~3 s.
   double frictionless_servo_strain = 2.0;
 };
 
