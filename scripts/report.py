@@ -262,31 +262,30 @@ STAGES = [("packing", "packing.h5"), ("packing_frictional", "packing_frictional.
           ("population", "population.h5"), ("exchange", "exchange.h5"), ("rate_sweep", "rate_sweep/sweep.h5")]
 
 
+def pressure_rows(pk, name):
+    """A packing's pressure: at rest, and under shear when its volume was found by the sheared servo."""
+    if "sheared_pressure_mpa" not in pk:
+        return [(f"{name}: pressure (MPa, glass)", f"{pk['pressure_mpa']:.2f}", "", PAPER["pressure"])]
+    sp = pk["sheared_pressure_mpa"]
+    return [(f"{name}: pressure at rest after the sheared servo (MPa)", f"{pk['pressure_mpa']:.2f}", "", ""),
+            (f"{name}: pressure under shear at the volume kept (MPa)", f"{sp['value']:.2f}", f"{sp['error']:.2f}",
+             PAPER["pressure"])]
+
+
 def main(out):
     summary = load_summary(out)
     pk = stage(summary, "packing")
     rows = []
     if pk:
         rows.append(("packing: volume fraction", f"{pk['volume_fraction']:.4f}", "", "above 0.64"))
-        if "sheared_pressure_mpa" in pk:
-            sp = pk["sheared_pressure_mpa"]
-            rows.append(("packing: pressure at rest after the sheared servo (MPa)", f"{pk['pressure_mpa']:.2f}", "", ""))
-            rows.append(("packing: pressure under shear at the volume kept (MPa)", f"{sp['value']:.2f}",
-                         f"{sp['error']:.2f}", PAPER["pressure"]))
-        else:
-            rows.append(("packing: pressure (MPa, glass)", f"{pk['pressure_mpa']:.2f}", "", PAPER["pressure"]))
+        rows += pressure_rows(pk, "packing")
         rows.append(("packing: coordination z / without rattlers",
                      f"{pk['coordination']:.2f} / {pk['coordination_no_rattlers']:.2f}", "", PAPER["z"]))
     fpk = stage(summary, "packing_frictional")
     if fpk:
         rows.append(("frictional packing (mu = 0.3, compressed with friction): volume fraction",
                      f"{fpk['volume_fraction']:.4f}", "", ""))
-        rows.append(("frictional packing: pressure at rest after the sheared servo (MPa)", f"{fpk['pressure_mpa']:.2f}",
-                     "", ""))
-        if "sheared_pressure_mpa" in fpk:
-            sp = fpk["sheared_pressure_mpa"]
-            rows.append(("frictional packing: pressure under shear at the volume kept (MPa)", f"{sp['value']:.2f}",
-                         f"{sp['error']:.2f}", PAPER["pressure"]))
+        rows += pressure_rows(fpk, "frictional packing")
         rows.append(("frictional packing: coordination z / without rattlers (fewer than 2 contacts)",
                      f"{fpk['coordination']:.2f} / {fpk['coordination_no_rattlers']:.2f}", "", ""))
     rows += fdt_rows(stage(summary, "fdt_frictionless"), "frictionless", PAPER["T_dyn_frictionless"])

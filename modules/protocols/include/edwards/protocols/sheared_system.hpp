@@ -67,7 +67,7 @@ inline double choose_time_step(double requested, const particle_state& s, const 
   double pressure = 0.0;
   with_contact_law(c, [&](auto law) {
     particle_state copy = s;
-    pair_force_field<decltype(law)> field(law, 0.1 * s.max_radius());
+    pair_force_field<decltype(law)> field(law, sheared_list_skin * s.max_radius());
     copy.f.setZero();
     copy.torque.setZero();
     pressure = measure_pressure_tensor(s, box, field.accumulate(copy, box, 1.0, 0).virial).trace() / 3.0;
