@@ -55,13 +55,13 @@ void run_stage(std::vector<edwards::cli::child>& children, int jobs) {
 // in parallel) into <dir>/rate_sweep/ and draws rate_sweep.png. A failed point is kept as a row
 // with its status (exit 1 of sweep); any other failure stops the run like the other stages.
 void run_rate_sweep(const sweep_stage& st, const std::string& packing, const std::string& dir, const std::string& log,
-                    std::uint64_t seed, const std::string& figure) {
+                    std::uint64_t seed, double dt, const std::string& figure) {
   std::vector<edwards::cli::child> c(1);
   c[0].args = {"sweep", "--parameter", "rate", "-i", packing, "-d", dir, "-j", "1", "--no-figures", "--twin",
                "--control-variate", "--trajectories", std::to_string(st.trajectories), "--origins",
                std::to_string(st.origins), "--lags", std::to_string(st.lags), "--window-strain",
                fmt::format("{}", st.window), "--transient-strain", fmt::format("{}", st.transient), "-f", st.force,
-               "--seed", std::to_string(seed), "--values"};
+               "--seed", std::to_string(seed), "--dt", fmt::format("{:.17g}", dt), "--values"};
   // Reduced rates in the command (the sweep's table gives both); converted here once.
   for (double r : st.rates_paper)
     c[0].args.push_back(fmt::format(
@@ -170,9 +170,15 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
       a.insert(a.end(), st.forces.begin(), st.forces.end());
       return a;
     };
+    // One time step for every frictionless fdt run (pool pools runs of one protocol): a fraction
+    // of t_c at the target pressure (reproduce_plan.hpp), since each servoed packing's own pressure
+    // at rest differs from it by a few per cent.
+    const double frictionless_dt =
+        p.frictionless_dt_fraction * edwards::hertz_contact_time(species, pp.contact, pp.target_pressure).contact_time;
     std::vector<edwards::cli::child> shear(2);
     // Forces: reproduce_plan.cpp; docs/tutorial.md, "Choosing f".
     shear[0].args = fdt_args("packing.h5", "fdt_frictionless.h5", p.frictionless, "0", opt->seed);
+    shear[0].args.insert(shear[0].args.end(), {"--dt", fmt::format("{:.17g}", frictionless_dt)});
     shear[0].log = at("fdt_frictionless.log");
     shear[1].args = fdt_args("packing_frictional.h5", "fdt_frictional.h5", p.frictional, "0.3", opt->seed);
     shear[1].log = at("fdt_frictional.log");
@@ -197,10 +203,6 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
       std::vector<edwards::cli::child> runs(static_cast<std::size_t>(p.pooled.packings));
       std::vector<edwards::cli::child> pool(1);
       pool[0].args = {"pool", "-o", at("pooled.h5")};
-      // One time step for every run (pool pools runs of one protocol): t_c / 50 at the target
-      // pressure, since each servoed packing's own pressure at rest differs from it by a few per cent.
-      const double dt = edwards::default_dt_fraction *
-                        edwards::hertz_contact_time(species, pp.contact, pp.target_pressure).contact_time;
       for (int k = 0; k < p.pooled.packings; ++k) {
         const auto seed = opt->seed + 10 + static_cast<std::uint64_t>(k);
         const auto name = fmt::format("pooled_{}", seed);
@@ -210,7 +212,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
         make_packing(name + "_packing.h5", pk);
         auto& c = runs[static_cast<std::size_t>(k)];
         c.args = fdt_args(name + "_packing.h5", name + ".h5", p.pooled.fdt, "0", seed);
-        c.args.insert(c.args.end(), {"--dt", fmt::format("{:.17g}", dt)});
+        c.args.insert(c.args.end(), {"--dt", fmt::format("{:.17g}", frictionless_dt)});
         c.log = at(name + ".log");
         pool[0].args.push_back(at(name + ".h5"));
       }
@@ -266,7 +268,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     fmt::print(stderr, "reproduce: 7/7 rate sweep ({} rates, paper units {}; {} trajectories x {} origins of {} strain)\n",
                p.rate_sweep.rates_paper.size(), fmt::join(p.rate_sweep.rates_paper, ", "), p.rate_sweep.trajectories,
                p.rate_sweep.origins, p.rate_sweep.window);
-    run_rate_sweep(p.rate_sweep, at("packing.h5"), at("rate_sweep"), at("rate_sweep.log"), opt->seed,
+    run_rate_sweep(p.rate_sweep, at("packing.h5"), at("rate_sweep"), at("rate_sweep.log"), opt->seed, frictionless_dt,
                    at("rate_sweep.png"));
     timings.emplace_back("rate sweep (quasi-static plateau)", seconds_since(t0));
 

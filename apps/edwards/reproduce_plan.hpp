@@ -55,6 +55,14 @@ struct stage_plan {
   // 15.35 MPa, not 10). 0.5 strain left the quick run's packing at 14.7 MPa (not converged); 2
   // cost ~3 s.
   double frictionless_servo_strain = 2.0;
+  // Time step of the frictionless fdt stages (the main one, the pooled packings, the rate sweep), as a fraction
+  // of the Hertz contact time t_c at the target pressure: t_c / 25, not the code's default t_c / 50,
+  // because the frictionless observables have converged there. Sheared 40 strain at t_c / 100, 50,
+  // 25 and 12.5, pressure, E, shear stress, z and T_kin agree within their 1-3 % errors, and the
+  // pooled stage run at t_c / 25 gives the same T_dyn and species ratio as at t_c / 50 within their
+  // errors, for half the steps (docs/reliability.md, "Time step"). The frictional stage keeps t_c / 50:
+  // its rotations are stiffer (I = 0.4 m R^2) and its T_kin did not settle in the same series.
+  double frictionless_dt_fraction = 1.0 / 25.0;
 };
 
 // The full run's stages, or the quick run's (a smoke run of every stage, under 2 minutes).

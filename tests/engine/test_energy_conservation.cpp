@@ -83,3 +83,18 @@ TEST_CASE("The energy error is second order in dt") {
   CHECK(fine.worst < 0.35 * coarse.worst);
   CHECK(fine.worst > 0.15 * coarse.worst);
 }
+
+TEST_CASE("At t_c / 25, reproduce's frictionless step, the energy error is bounded and its slow loss negligible") {
+  // The frictionless fdt stages of `edwards reproduce` run at twice the default step
+  // (reproduce_plan.hpp). The oscillation of the true energy grows as dt^2: its bound is 4 times
+  // the default's (measured 1.09e-3 against 2.70e-4). Unlike at t_c / 50, the mean energy also
+  // drifts down slowly (-2.7e-4, -5.5e-4, -7.6e-4 of E after 0.5, 1 and 2 x 1e5 steps; at t_c / 50
+  // -3e-5 to -7e-5 with no growth): Hertz contacts are not smooth at first touch (F ~ delta^1.5),
+  // so the shadow energy Verlet keeps is not exact there. Bound: 1e-3 of E over 1e5 steps, 2,000
+  // contact times, while in the sheared runs viscous damping (eta_n = 0.5) removes a grain's relative
+  // kinetic energy within a few contact times: the numerical loss is some six orders smaller.
+  const auto e = run(2.0 * default_dt(), 100000);
+  MESSAGE("largest relative energy error at t_c / 25 ", e.worst, ", drift ", e.drift);
+  CHECK(e.worst < 4e-3);
+  CHECK(std::abs(e.drift) < 1e-3);
+}
