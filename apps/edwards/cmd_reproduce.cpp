@@ -3,7 +3,9 @@
 // Edwards annealing beside a long shear for the inherent structures, Edwards' measure by
 // population annealing and by replica exchange, the rate sweep (the quasi-static plateau),
 // figures, report. The stages' lengths: reproduce_plan.cpp.
+#include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -38,39 +40,38 @@ struct reproduce_options {
   std::uint64_t seed = 1;
   int jobs = 2;
   int grains = 200;
+  int pooled_packings = 0;  // 0: the plan's (8 full, 4 quick)
 };
 
 // Runs a stage's children (at most `jobs` at a time); a failure stops the run, naming the
-// command and its log.
-void run_stage(std::vector<edwards::cli::child>& children, int jobs) {
+// command and its log. Exit code 1 of the children listed in `partial` is not a failure: the rate
+// sweep's, whose failed points are kept as rows with their status.
+void run_stage(std::vector<edwards::cli::child>& children, int jobs, const std::vector<std::size_t>& partial = {}) {
   const auto codes = edwards::cli::run_all(children, jobs);
-  for (std::size_t k = 0; k < codes.size(); ++k)
-    if (codes[k] != 0)
+  for (std::size_t k = 0; k < codes.size(); ++k) {
+    const bool tolerated = codes[k] == 1 && std::find(partial.begin(), partial.end(), k) != partial.end();
+    if (codes[k] != 0 && !tolerated)
       throw std::runtime_error(fmt::format("stage `edwards {}` failed with exit code {}; see {}",
                                            fmt::join(children[k].args, " "), codes[k], children[k].log));
+  }
 }
 
-// Runs the rate sweep as a child (`edwards sweep`, its points one at a time with all threads:
-// the slowest rate dominates, so trajectories in parallel balance the cores better than points
-// in parallel) into <dir>/rate_sweep/ and draws rate_sweep.png. A failed point is kept as a row
-// with its status (exit 1 of sweep); any other failure stops the run like the other stages.
-void run_rate_sweep(const sweep_stage& st, const std::string& packing, const std::string& dir, const std::string& log,
-                    std::uint64_t seed, double dt, const std::string& figure) {
-  std::vector<edwards::cli::child> c(1);
-  c[0].args = {"sweep", "--parameter", "rate", "-i", packing, "-d", dir, "-j", "1", "--no-figures", "--twin",
-               "--control-variate", "--trajectories", std::to_string(st.trajectories), "--origins",
-               std::to_string(st.origins), "--lags", std::to_string(st.lags), "--window-strain",
-               fmt::format("{}", st.window), "--transient-strain", fmt::format("{}", st.transient), "-f", st.force,
-               "--seed", std::to_string(seed), "--dt", fmt::format("{:.17g}", dt), "--values"};
+// The rate sweep as a child (`edwards sweep`, its points one at a time, each point's
+// trajectories on the threads the child gets) into <dir>; rate_sweep.png is drawn afterwards.
+edwards::cli::child rate_sweep_child(const sweep_stage& st, const std::string& packing, const std::string& dir,
+                                     const std::string& log, std::uint64_t seed, double dt) {
+  edwards::cli::child c;
+  c.args = {"sweep", "--parameter", "rate", "-i", packing, "-d", dir, "-j", "1", "--no-figures", "--twin",
+            "--control-variate", "--trajectories", std::to_string(st.trajectories), "--origins",
+            std::to_string(st.origins), "--lags", std::to_string(st.lags), "--window-strain",
+            fmt::format("{}", st.window), "--transient-strain", fmt::format("{}", st.transient), "-f", st.force,
+            "--seed", std::to_string(seed), "--dt", fmt::format("{:.17g}", dt), "--values"};
   // Reduced rates in the command (the sweep's table gives both); converted here once.
   for (double r : st.rates_paper)
-    c[0].args.push_back(fmt::format(
+    c.args.push_back(fmt::format(
         "{}", edwards::unit_system::convert(r, "rate", edwards::unit_system::paper(), edwards::unit_system{})));
-  c[0].log = log;
-  if (const int rc = edwards::cli::run_all(c, 1)[0]; rc != 0 && rc != 1)
-    throw std::runtime_error(fmt::format("stage `edwards {}` failed with exit code {}; see {}",
-                                         fmt::join(c[0].args, " "), rc, log));
-  edwards::cli::run_script("plot_sweep", {(std::filesystem::path(dir) / "sweep.h5").string(), "--out", figure});
+  c.log = log;
+  return c;
 }
 
 // summary.json's `rate_sweep`: one entry per rate, from the sweep's table (sweep.h5; the same
@@ -119,11 +120,26 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
   sub->add_option("-j,--jobs", opt->jobs, "stages run in parallel (independent ones)")->capture_default_str()
       ->check(CLI::Range(1, 64));
   sub->add_option("--grains", opt->grains, "grains in the packing")->capture_default_str()->check(CLI::Range(8, 100000));
+  sub->add_option("--pooled-packings", opt->pooled_packings,
+                  "independent packings of the pooled stage (0: 8, quick 4); the species ratio's error falls as "
+                  "1 / sqrt of it, the stage's time grows with it (docs/tutorial.md 3)")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            int k = -1;
+            const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), k);
+            const bool whole = ec == std::errc() && end == v.data() + v.size();
+            if (whole && (k == 0 || (k >= 4 && k <= 256))) return std::string();
+            return fmt::format("--pooled-packings = {} is out of range; accepted: 0 (the plan's) or 4 to 256 (errors "
+                               "over packings need at least 4)", v);
+          },
+          "0 or 4-256"));
   return [opt] {
     namespace fs = std::filesystem;
     fs::create_directories(opt->dir);
     const auto at = [&](const std::string& name) { return (fs::path(opt->dir) / name).string(); };
-    const auto p = edwards::cli::reproduce_plan(opt->quick);
+    auto p = edwards::cli::reproduce_plan(opt->quick);
+    if (opt->pooled_packings > 0) p.pooled.packings = opt->pooled_packings;
     const auto total0 = std::chrono::steady_clock::now();
     std::vector<std::pair<std::string, double>> timings;
 
@@ -159,7 +175,10 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     make_packing("packing_frictional.h5", frictional);
     timings.emplace_back("packings", seconds_since(t0));
 
-    // 2 and 3. The two shear experiments, in parallel.
+    // 2, 3 and 3b. The two shear experiments and the pooled packings' runs, in one queue of --jobs
+    // at a time: they are independent, and one queue keeps every core busy (as two stages, the
+    // frictional run, half as long as the frictionless one, left a core idle for a minute). The
+    // longest first: the pooled runs, then the frictionless and the frictional one.
     const auto fdt_args = [&](const std::string& in, const std::string& out, const fdt_stage& st, const char* mu,
                               std::uint64_t seed) {
       std::vector<std::string> a{"fdt", "-i", at(in), "-o", at(out), "--origins", std::to_string(st.origins),
@@ -175,70 +194,75 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     // at rest differs from it by a few per cent.
     const double frictionless_dt =
         p.frictionless_dt_fraction * edwards::hertz_contact_time(species, pp.contact, pp.target_pressure).contact_time;
-    std::vector<edwards::cli::child> shear(2);
-    // Forces: reproduce_plan.cpp; docs/tutorial.md, "Choosing f".
-    shear[0].args = fdt_args("packing.h5", "fdt_frictionless.h5", p.frictionless, "0", opt->seed);
-    shear[0].args.insert(shear[0].args.end(), {"--dt", fmt::format("{:.17g}", frictionless_dt)});
-    shear[0].log = at("fdt_frictionless.log");
-    shear[1].args = fdt_args("packing_frictional.h5", "fdt_frictional.h5", p.frictional, "0.3", opt->seed);
-    shear[1].log = at("fdt_frictional.log");
-    fmt::print(stderr,
-               "reproduce: 2-3/7 frictionless shear ({} trajectories x {} origins, window {} strain) and frictional "
-               "shear ({} origins), logs in {}\n",
-               p.frictionless.trajectories, p.frictionless.origins, p.frictionless.window, p.frictional.origins, opt->dir);
-    t0 = std::chrono::steady_clock::now();
-    run_stage(shear, opt->jobs);
-    timings.emplace_back("shear (frictionless and frictional, in parallel)", seconds_since(t0));
-
-    // 3b. The species ratio from independent packings pooled: each packing made in-process, its
-    // fdt runs --jobs at a time, then `edwards pool` (every packing a jackknife group, the grouping
-    // by trajectory beside it, and each run alone as the error test across packings).
+    const auto dt_arg = [&](std::vector<std::string> a) {
+      a.insert(a.end(), {"--dt", fmt::format("{:.17g}", frictionless_dt)});
+      return a;
+    };
+    // The species ratio from independent packings pooled: each packing made in-process, its fdt
+    // run in the queue, then `edwards pool` (every packing a jackknife group, the grouping by
+    // trajectory beside it, and each run alone as the error test across packings).
     t0 = std::chrono::steady_clock::now();
     fmt::print(stderr,
-               "reproduce: 3b/7 {} independent packings (volumes servoed over {} strain of shear; {} trajector{} x {} "
-               "origins each), pooled\n",
+               "reproduce: 2-3/7 frictionless shear ({} trajectories x {} origins, window {} strain), frictional shear "
+               "({} origins) and {} independent packings (volumes servoed over {} strain of shear; {} trajector{} x {} "
+               "origins each, pooled), logs in {}\n",
+               p.frictionless.trajectories, p.frictionless.origins, p.frictionless.window, p.frictional.origins,
                p.pooled.packings, p.pooled.servo_strain, p.pooled.fdt.trajectories,
-               p.pooled.fdt.trajectories == 1 ? "y" : "ies", p.pooled.fdt.origins);
-    {
-      std::vector<edwards::cli::child> runs(static_cast<std::size_t>(p.pooled.packings));
-      std::vector<edwards::cli::child> pool(1);
-      pool[0].args = {"pool", "-o", at("pooled.h5")};
-      for (int k = 0; k < p.pooled.packings; ++k) {
-        const auto seed = opt->seed + 10 + static_cast<std::uint64_t>(k);
-        const auto name = fmt::format("pooled_{}", seed);
-        edwards::packing_parameters pk = pp;
-        pk.seed = seed;
-        pk.shear_servo_strain = p.pooled.servo_strain;
-        make_packing(name + "_packing.h5", pk);
-        auto& c = runs[static_cast<std::size_t>(k)];
-        c.args = fdt_args(name + "_packing.h5", name + ".h5", p.pooled.fdt, "0", seed);
-        c.args.insert(c.args.end(), {"--dt", fmt::format("{:.17g}", frictionless_dt)});
-        c.log = at(name + ".log");
-        pool[0].args.push_back(at(name + ".h5"));
-      }
-      pool[0].log = at("pooled.log");
-      // --jobs runs side by side, the threads shared among them (subprocess.cpp): whole runs
-      // per core balance whatever the trajectories per run (9 trajectories on 2 threads of one
-      // run would leave a core idle for a ninth of the stage).
-      run_stage(runs, opt->jobs);
-      run_stage(pool, 1);
+               p.pooled.fdt.trajectories == 1 ? "y" : "ies", p.pooled.fdt.origins, opt->dir);
+    // The pooled packings by `edwards pack`, --jobs at a time (the same bits as in-process: every
+    // other option at its default, as in pp; exit 3, not converged, stops the run).
+    std::vector<edwards::cli::child> packs, runs;
+    std::vector<edwards::cli::child> pool(1);
+    pool[0].args = {"pool", "-o", at("pooled.h5")};
+    for (int k = 0; k < p.pooled.packings; ++k) {
+      const auto seed = opt->seed + 10 + static_cast<std::uint64_t>(k);
+      const auto name = fmt::format("pooled_{}", seed);
+      packs.push_back({{"pack", "--seed", std::to_string(seed), "--grains", std::to_string(pp.grains), "--pressure",
+                        fmt::format("{:.17g}", pp.target_pressure), "--shear-servo-strain",
+                        fmt::format("{}", p.pooled.servo_strain), "-o", at(name + "_packing.h5")},
+                       at(name + "_packing.log")});
+      runs.push_back({dt_arg(fdt_args(name + "_packing.h5", name + ".h5", p.pooled.fdt, "0", seed)), at(name + ".log")});
+      pool[0].args.push_back(at(name + ".h5"));
     }
-    timings.emplace_back("independent packings, pooled", seconds_since(t0));
-
-    // 4. Edwards annealing at the frictionless packing's volume, T* endpoints from its T_dyn, and
-    // beside it the long shear whose frames are the shear's inherent structures for stages 5-6.
+    pool[0].log = at("pooled.log");
+    run_stage(packs, opt->jobs);
+    timings.emplace_back("independent packings, made", seconds_since(t0));
+    // Forces: reproduce_plan.cpp; docs/tutorial.md, "Choosing f".
+    runs.push_back({dt_arg(fdt_args("packing.h5", "fdt_frictionless.h5", p.frictionless, "0", opt->seed)),
+                    at("fdt_frictionless.log")});
+    runs.push_back({fdt_args("packing_frictional.h5", "fdt_frictional.h5", p.frictional, "0.3", opt->seed),
+                    at("fdt_frictional.log")});
+    // --jobs runs side by side, the threads shared among them (subprocess.cpp): whole runs per core
+    // balance whatever the trajectories per run (9 trajectories on 2 threads of one run would leave
+    // a core idle for a ninth of the run).
     t0 = std::chrono::steady_clock::now();
-    fmt::print(stderr, "reproduce: 4/7 Edwards annealing (one trajectory, the paper's protocol), and a shear of {} "
-               "strain for the inherent structures\n", p.frames_strain);
+    run_stage(runs, opt->jobs);
+    run_stage(pool, 1);
+    timings.emplace_back("shear: frictionless, frictional, pooled packings", seconds_since(t0));
+
+    // 4 and 7. Edwards annealing at the frictionless packing's volume, T* endpoints from its T_dyn;
+    // beside it the long shear whose frames are the shear's inherent structures for stages 5-6,
+    // and after that the quasi-static plateau, T_dyn and T_kin against the shear rate (the anneal
+    // is one trajectory on one core: the shear and the sweep take the other).
+    t0 = std::chrono::steady_clock::now();
+    fmt::print(stderr,
+               "reproduce: 4/7 Edwards annealing (one trajectory, the paper's protocol), a shear of {} strain for the "
+               "inherent structures, and 7/7 the rate sweep ({} rates, paper units {}; {} trajectories x {} origins "
+               "of {} strain)\n",
+               p.frames_strain, p.rate_sweep.rates_paper.size(), fmt::join(p.rate_sweep.rates_paper, ", "),
+               p.rate_sweep.trajectories, p.rate_sweep.origins, p.rate_sweep.window);
     std::vector<edwards::cli::child> anneal(2);
     anneal[0].args = {"anneal", "-i", at("fdt_frictionless.h5"), "-o", at("anneal.h5"), "--scale", p.anneal_scale,
                       "--seed", std::to_string(opt->seed)};
     anneal[0].log = at("anneal.log");
-    anneal[1].args = {"shear", "-i", at("packing.h5"), "-o", at("shear_frames.h5"), "--strain", p.frames_strain,
-                      "--frame-strain", "0.5", "--mu", "0", "--progress-seconds", "30"};
+    anneal[1].args = dt_arg({"shear", "-i", at("packing.h5"), "-o", at("shear_frames.h5"), "--strain", p.frames_strain,
+                             "--frame-strain", "0.5", "--mu", "0", "--progress-seconds", "30"});
     anneal[1].log = at("shear_frames.log");
-    run_stage(anneal, opt->jobs);
-    timings.emplace_back("Edwards annealing; shear for inherent structures", seconds_since(t0));
+    anneal.push_back(rate_sweep_child(p.rate_sweep, at("packing.h5"), at("rate_sweep"), at("rate_sweep.log"), opt->seed,
+                                      frictionless_dt));
+    run_stage(anneal, opt->jobs, {2});
+    edwards::cli::run_script("plot_sweep", {at("rate_sweep/sweep.h5"), "--out", at("rate_sweep.png")});
+    timings.emplace_back("anneal; shear for inherent structures; rate sweep", seconds_since(t0));
 
     // 5 and 6. Edwards' measure by population annealing, from a random and from the sheared start,
     // then by replica exchange over blocked states, the second sampler; each on every core (side by
@@ -263,14 +287,6 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
       timings.emplace_back(label, seconds_since(t0));
     }
 
-    // 7. The quasi-static plateau: T_dyn and T_kin against the shear rate.
-    t0 = std::chrono::steady_clock::now();
-    fmt::print(stderr, "reproduce: 7/7 rate sweep ({} rates, paper units {}; {} trajectories x {} origins of {} strain)\n",
-               p.rate_sweep.rates_paper.size(), fmt::join(p.rate_sweep.rates_paper, ", "), p.rate_sweep.trajectories,
-               p.rate_sweep.origins, p.rate_sweep.window);
-    run_rate_sweep(p.rate_sweep, at("packing.h5"), at("rate_sweep"), at("rate_sweep.log"), opt->seed, frictionless_dt,
-                   at("rate_sweep.png"));
-    timings.emplace_back("rate sweep (quasi-static plateau)", seconds_since(t0));
 
     // Figures and report, from the files alone.
     t0 = std::chrono::steady_clock::now();
@@ -305,6 +321,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
       rm.seed = opt->seed;
       rm.set("quick", static_cast<std::int64_t>(opt->quick)).set("grains", static_cast<std::int64_t>(opt->grains));
       rm.set("jobs", static_cast<std::int64_t>(opt->jobs)).set("output_dir", opt->dir);
+      rm.set("pooled_packings", static_cast<std::int64_t>(p.pooled.packings));
       edwards::summary_writer w(rm);
       w.flag("/quick", opt->quick);
       for (const auto& [stage, file] : std::vector<std::pair<std::string, std::string>>{

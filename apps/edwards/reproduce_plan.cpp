@@ -35,7 +35,7 @@ stage_plan reproduce_plan(bool quick) {
   population_full.insert(population_full.end(), population_common.begin(), population_common.end());
   // Rate sweep (paper units 3e-5 to 1e-3 around its 1e-4): the cost of a point is proportional to
   // 1 / rate (windows are in strain), so the slowest rate is 70 % of it; the sweep runs its points
-  // one at a time, each point's trajectories on both cores. f = 1e-4 as the frictionless stage's
+  // one at a time, on the core the anneal leaves (stage 4, after the frames' shear). f = 1e-4 as the frictionless stage's
   // first force (linear response: the drift f sqrt(B) per window stays below T_dyn / 3 at every
   // rate, B per strain being about the same). Quick: a smoke run (3 rates, one trajectory of 3
   // origins of 0.05 strain, ~0.1 M steps, 18 s at load 10): the pipeline and T_kin, not T_dyn.
@@ -70,7 +70,7 @@ stage_plan reproduce_plan(bool quick) {
   // shear of the packing, one every 0.5 strain after the first strain (its transient). The fdt
   // file keeps a frame of its first trajectory only (16 in the full run), which left the
   // inherent-structure energy, and so T* at it, with an error of 11 %. Full: 65 strain, 128
-  // frames (~4 M steps, about a minute on one core, beside the annealing); quick: 9 strain, 16.
+  // frames (~2 M steps at t_c / 25, half a minute on one core, beside the annealing); quick: 9 strain, 16.
   // Pooled packings (seeds seed + 10 + k, the campaign of docs/tutorial.md 3 with fewer
   // trajectories). Many packings of few trajectories rather than few of many: trajectories of
   // one packing share an offset of T_dyn (its volume and structure), so the pool's errors delete

@@ -55,13 +55,14 @@ struct stage_plan {
   // 15.35 MPa, not 10). 0.5 strain left the quick run's packing at 14.7 MPa (not converged); 2
   // cost ~3 s.
   double frictionless_servo_strain = 2.0;
-  // Time step of the frictionless fdt stages (the main one, the pooled packings, the rate sweep), as a fraction
-  // of the Hertz contact time t_c at the target pressure: t_c / 25, not the code's default t_c / 50,
-  // because the frictionless observables have converged there. Sheared 40 strain at t_c / 100, 50,
-  // 25 and 12.5, pressure, E, shear stress, z and T_kin agree within their 1-3 % errors, and the
-  // pooled stage run at t_c / 25 gives the same T_dyn and species ratio as at t_c / 50 within their
-  // errors, for half the steps (docs/reliability.md, "Time step"). The frictional stage keeps t_c / 50:
-  // its rotations are stiffer (I = 0.4 m R^2) and its T_kin did not settle in the same series.
+  // Time step of the frictionless stages (the main fdt, the pooled packings, the rate sweep, the
+  // shear for the inherent structures), as a fraction of the Hertz contact time t_c at the target
+  // pressure: t_c / 25, not the code's default t_c / 50, because the frictionless observables have
+  // converged there: sheared 40 strain at t_c / 100, 50, 25 and 12.5, pressure, E, shear stress, z
+  // and T_kin agree within 1-2 sigma with no trend, and the pooled stage at t_c / 25 gives the T_dyn
+  // and species ratios of t_c / 50 within 1.6 sigma for half the steps (docs/tutorial.md 2, "The
+  // time step"). The frictional stage keeps t_c / 50: its T_kin jumped by 30-40 % between
+  // neighbouring steps in the same series.
   double frictionless_dt_fraction = 1.0 / 25.0;
 };
 

@@ -7,9 +7,12 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "edwards/core/parallel.hpp"
 #include "ranks_setup.hpp"
@@ -40,14 +43,33 @@ void start(child& c) {
   c.pid = pid;
 }
 
+namespace {
+
+int exit_code(int status) {
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return 1;
+}
+
+// The exit code of a child that has ended (reaped), or nothing while it runs.
+std::optional<int> poll(child& c) {
+  int status = 0;
+  pid_t r = 0;
+  while ((r = waitpid(c.pid, &status, WNOHANG)) < 0)
+    if (errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+  if (r == 0) return std::nullopt;
+  c.pid = -1;
+  return exit_code(status);
+}
+
+}  // namespace
+
 int wait(child& c) {
   int status = 0;
   while (waitpid(c.pid, &status, 0) < 0)
     if (errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
   c.pid = -1;
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return 1;
+  return exit_code(status);
 }
 
 std::vector<int> run_all(std::vector<child>& children, int parallel) {
@@ -67,10 +89,19 @@ std::vector<int> run_all(std::vector<child>& children, int parallel) {
       start(children[next]);
       running.push_back(next++);
     }
-    // Wait for the oldest: stages are of similar length, and order keeps the logic simple.
-    const std::size_t k = running.front();
-    running.erase(running.begin());
-    codes[k] = wait(children[k]);
+    // Whichever child ends first frees its slot for the next at once (waiting for the oldest left
+    // a core idle while a short child's slot waited on a long one). Polled every 20 ms: children
+    // last seconds to minutes. Only this loop's own children are reaped (no waitpid(-1)).
+    for (bool ended = false; !ended;) {
+      for (auto it = running.begin(); it != running.end(); ++it)
+        if (const auto code = poll(children[*it])) {
+          codes[*it] = *code;
+          running.erase(it);
+          ended = true;
+          break;
+        }
+      if (!ended) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
   }
   return codes;
 }

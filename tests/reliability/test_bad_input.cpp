@@ -94,6 +94,8 @@ TEST_CASE("bad invocations exit 2 with a message naming the field") {
       {{"pack", "--large-fraction", "2"}, {"large_fraction = 2", "--large-fraction"}},
       {{"pack", "--pressure", "-1"}, {"target_pressure = -1", "--pressure"}},
       {{"pack", "--grains", "many"}, {"--grains", "many"}},
+      {{"reproduce", "--pooled-packings", "2"}, {"--pooled-packings = 2", "4 to 256"}},
+      {{"reproduce", "--pooled-packings", "many"}, {"--pooled-packings = many", "accepted"}},
       {{}, {"subcommand"}},
       // Config files: unknown key, wrong type, out of range.
       {{"--config", write("unknown.ini", "[shear]\nbogus_key = 1\n"), "shear", "-i", pack}, {"bogus_key"}},
