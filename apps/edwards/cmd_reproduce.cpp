@@ -227,42 +227,41 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     pool[0].log = at("pooled.log");
     run_stage(packs, opt->jobs);
     timings.emplace_back("independent packings, made", seconds_since(t0));
+    // 2-4 and 7, one queue (every child a whole run on one core; subprocess.cpp shares the threads):
+    // the main frictionless fdt first (the anneal reads it), the pooled packings' runs, then the
+    // Edwards annealing at the frictionless packing's volume (T* endpoints from its T_dyn; one
+    // trajectory), the frictional fdt, the quasi-static plateau (T_dyn and T_kin against the shear
+    // rate), the long shear whose frames are the shear's inherent structures for stages 5-6, and
+    // `edwards pool` once the pooled runs are done. Longest first, so that the cores end together.
     // Forces: reproduce_plan.cpp; docs/tutorial.md, "Choosing f".
-    runs.push_back({dt_arg(fdt_args("packing.h5", "fdt_frictionless.h5", p.frictionless, "0", opt->seed)),
-                    at("fdt_frictionless.log")});
-    runs.push_back({fdt_args("packing_frictional.h5", "fdt_frictional.h5", p.frictional, "0.3", opt->seed),
-                    at("fdt_frictional.log")});
-    // --jobs runs side by side, the threads shared among them (subprocess.cpp): whole runs per core
-    // balance whatever the trajectories per run (9 trajectories on 2 threads of one run would leave
-    // a core idle for a ninth of the run).
-    t0 = std::chrono::steady_clock::now();
-    run_stage(runs, opt->jobs);
-    run_stage(pool, 1);
-    timings.emplace_back("shear: frictionless, frictional, pooled packings", seconds_since(t0));
-
-    // 4 and 7. Edwards annealing at the frictionless packing's volume, T* endpoints from its T_dyn;
-    // beside it the long shear whose frames are the shear's inherent structures for stages 5-6,
-    // and after that the quasi-static plateau, T_dyn and T_kin against the shear rate (the anneal
-    // is one trajectory on one core: the shear and the sweep take the other).
-    t0 = std::chrono::steady_clock::now();
     fmt::print(stderr,
-               "reproduce: 4/7 Edwards annealing (one trajectory, the paper's protocol), a shear of {} strain for the "
-               "inherent structures, and 7/7 the rate sweep ({} rates, paper units {}; {} trajectories x {} origins "
-               "of {} strain)\n",
+               "reproduce: 4/7 (in the same queue) Edwards annealing (one trajectory, the paper's protocol), a shear of "
+               "{} strain for the inherent structures, and 7/7 the rate sweep ({} rates, paper units {}; {} "
+               "trajectories x {} origins of {} strain)\n",
                p.frames_strain, p.rate_sweep.rates_paper.size(), fmt::join(p.rate_sweep.rates_paper, ", "),
                p.rate_sweep.trajectories, p.rate_sweep.origins, p.rate_sweep.window);
-    std::vector<edwards::cli::child> anneal(2);
-    anneal[0].args = {"anneal", "-i", at("fdt_frictionless.h5"), "-o", at("anneal.h5"), "--scale", p.anneal_scale,
-                      "--seed", std::to_string(opt->seed)};
-    anneal[0].log = at("anneal.log");
-    anneal[1].args = dt_arg({"shear", "-i", at("packing.h5"), "-o", at("shear_frames.h5"), "--strain", p.frames_strain,
-                             "--frame-strain", "0.5", "--mu", "0", "--progress-seconds", "30"});
-    anneal[1].log = at("shear_frames.log");
-    anneal.push_back(rate_sweep_child(p.rate_sweep, at("packing.h5"), at("rate_sweep"), at("rate_sweep.log"), opt->seed,
-                                      frictionless_dt));
-    run_stage(anneal, opt->jobs, {2});
+    std::vector<std::size_t> pooled_runs(runs.size());
+    for (std::size_t k = 0; k < runs.size(); ++k) pooled_runs[k] = k + 1;
+    runs.insert(runs.begin(), {dt_arg(fdt_args("packing.h5", "fdt_frictionless.h5", p.frictionless, "0", opt->seed)),
+                               at("fdt_frictionless.log")});
+    runs.push_back({{"anneal", "-i", at("fdt_frictionless.h5"), "-o", at("anneal.h5"), "--scale", p.anneal_scale,
+                     "--seed", std::to_string(opt->seed)},
+                    at("anneal.log"),
+                    {0}});
+    runs.push_back({fdt_args("packing_frictional.h5", "fdt_frictional.h5", p.frictional, "0.3", opt->seed),
+                    at("fdt_frictional.log")});
+    const std::size_t sweep_index = runs.size();
+    runs.push_back(
+        rate_sweep_child(p.rate_sweep, at("packing.h5"), at("rate_sweep"), at("rate_sweep.log"), opt->seed, frictionless_dt));
+    runs.push_back({dt_arg({"shear", "-i", at("packing.h5"), "-o", at("shear_frames.h5"), "--strain", p.frames_strain,
+                            "--frame-strain", "0.5", "--mu", "0", "--progress-seconds", "30"}),
+                    at("shear_frames.log")});
+    pool[0].after = pooled_runs;
+    runs.push_back(pool[0]);
+    t0 = std::chrono::steady_clock::now();
+    run_stage(runs, opt->jobs, {sweep_index});
     edwards::cli::run_script("plot_sweep", {at("rate_sweep/sweep.h5"), "--out", at("rate_sweep.png")});
-    timings.emplace_back("anneal; shear for inherent structures; rate sweep", seconds_since(t0));
+    timings.emplace_back("fdt runs, anneal, rate sweep, frames' shear, pool", seconds_since(t0));
 
     // 5 and 6. Edwards' measure by population annealing, from a random and from the sheared start,
     // then by replica exchange over blocked states, the second sampler; each on every core (side by

@@ -8,7 +8,10 @@ namespace edwards::cli {
 // contact force (9.5e-4). Their twin response is resolved only with many origins; the first
 // force, 1e-4 (10 %, still inside linear response: the drift f sqrt(B) over a window stays below
 // T_dyn / 3), is the best resolved and is the anneal's T_dyn (it reads f0). Quick: 1e-4 alone,
-// 4 trajectories x 8 origins of 0.3 strain (~1.5 M steps, ~50-60 s on 2 cores). Full: three
+// 8 trajectories x 8 origins of 0.3 strain (~1.5 M steps at t_c / 25, ~11 s on one core). With 4,
+// the large grains' T_dyn had a heavy tail: over 24 seeds its scatter was 1.3 times its errors and
+// 4 seeds landed above 2.2e-4 (mean 1.43e-4); with 8 the scatter halves (0.23e-4 against 0.48e-4,
+// now equal to the errors, 0.23e-4) and the largest relative error is 26 %. Full: three
 // forces, 8 trajectories x 16 origins of 0.5 strain (~17 M steps). The frictional stage runs
 // beside it: 20 origins of one strain (3.9 M frictional steps; with 30 it took 14 min and held
 // the fdt part of the full run beyond 12 minutes on 2 cores), on the frictional packing (10 MPa
@@ -85,7 +88,7 @@ stage_plan reproduce_plan(bool quick) {
   // The anneal (the paper's protocol, stage 4): quick at 0.1 of its length (357,000 sampler
   // steps, a smoke run; 0.15 held the quick run's stage 4 at ~25 s against the frames' shear's ~15).
   if (quick)
-    return {{8, 50, 4, 0.3, 1.0, {"1e-4"}}, {6, 50, 1, 0.3, 0.2, {"2e-4", "1e-4"}}, pooled_quick, sweep_quick, "0.1",
+    return {{8, 50, 8, 0.3, 1.0, {"1e-4"}}, {6, 50, 1, 0.3, 0.2, {"2e-4", "1e-4"}}, pooled_quick, sweep_quick, "0.1",
             population_quick, exchange_quick, "9"};
   return {{16, 100, 8, 0.5, 1.0, {"1e-4", "5e-5", "7.6e-5"}}, {20, 100, 1, 1.0, 1.0, {"2e-4", "1e-4"}}, pooled_full,
           sweep_full, "1", population_full, exchange_full, "65"};

@@ -82,25 +82,50 @@ std::vector<int> run_all(std::vector<child>& children, int parallel) {
   for (auto& c : children)
     if (std::find(c.args.begin(), c.args.end(), "--threads") == c.args.end())
       c.args.insert(c.args.begin(), {"--threads", std::to_string(share)});
-  std::size_t next = 0;
+  const std::size_t n = children.size();
+  for (std::size_t k = 0; k < n; ++k)
+    for (const auto d : children[k].after)
+      if (d >= k) throw std::logic_error("run_all: a child can wait only for children before it");
+  enum class phase : char { waiting, running, ended };
+  std::vector<phase> at(n, phase::waiting);
   std::vector<std::size_t> running;
-  while (next < children.size() || !running.empty()) {
-    while (next < children.size() && static_cast<int>(running.size()) < parallel) {
-      start(children[next]);
-      running.push_back(next++);
+  std::size_t ended = 0;
+  while (ended < n) {
+    // Start, in index order, every waiting child whose inputs are ready while slots are free; a
+    // child whose input failed ends at once, not run.
+    for (std::size_t k = 0; k < n && static_cast<int>(running.size()) < parallel; ++k) {
+      if (at[k] != phase::waiting) continue;
+      const auto& after = children[k].after;
+      const bool failed = std::any_of(after.begin(), after.end(), [&](std::size_t d) {
+        return at[d] == phase::ended && codes[d] != 0;
+      });
+      const bool ready = std::all_of(after.begin(), after.end(), [&](std::size_t d) { return at[d] == phase::ended; });
+      if (failed) {
+        codes[k] = not_run;
+        at[k] = phase::ended;
+        ++ended;
+        k = static_cast<std::size_t>(-1);  // its own dependents may now be decided: scan again
+      } else if (ready) {
+        start(children[k]);
+        at[k] = phase::running;
+        running.push_back(k);
+      }
     }
+    if (running.empty()) continue;  // only children not run were decided this round
     // Whichever child ends first frees its slot for the next at once (waiting for the oldest left
     // a core idle while a short child's slot waited on a long one). Polled every 20 ms: children
     // last seconds to minutes. Only this loop's own children are reaped (no waitpid(-1)).
-    for (bool ended = false; !ended;) {
+    for (bool one_ended = false; !one_ended;) {
       for (auto it = running.begin(); it != running.end(); ++it)
         if (const auto code = poll(children[*it])) {
           codes[*it] = *code;
+          at[*it] = phase::ended;
+          ++ended;
           running.erase(it);
-          ended = true;
+          one_ended = true;
           break;
         }
-      if (!ended) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      if (!one_ended) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
   }
   return codes;

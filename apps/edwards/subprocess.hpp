@@ -1,4 +1,5 @@
 #pragma once
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -9,14 +10,21 @@ namespace edwards::cli {
 struct child {
   std::vector<std::string> args;  // without the program name
   std::string log;                // stdout and stderr go here
+  // Children of the same run_all (earlier indices) that must have ended with exit 0 first: the
+  // ones that write this child's input. If one failed, this child is not run (exit code not_run).
+  std::vector<std::size_t> after = {};
   int pid = -1;
 };
+
+// The exit code run_all gives a child it did not start because a child it waits for failed.
+inline constexpr int not_run = 125;
 
 // Starts a child; throws std::runtime_error when it cannot.
 void start(child& c);
 // Waits for it; returns its exit code (128 + signal when killed).
 int wait(child& c);
-// Runs all, at most `parallel` at a time; returns the exit codes in order.
+// Runs all, at most `parallel` at a time, each as soon as a slot is free and its `after` children
+// have ended (the first such in index order); returns the exit codes in order.
 std::vector<int> run_all(std::vector<child>& children, int parallel);
 
 }  // namespace edwards::cli
