@@ -92,7 +92,7 @@ std::vector<int> run_all(std::vector<child>& children, int parallel) {
   std::size_t ended = 0;
   while (ended < n) {
     // Start, in index order, every waiting child whose inputs are ready while slots are free; a
-    // child whose input failed ends at once, not run.
+    // child whose input failed ends at once, not run (its own dependents come later in the scan).
     for (std::size_t k = 0; k < n && static_cast<int>(running.size()) < parallel; ++k) {
       if (at[k] != phase::waiting) continue;
       const auto& after = children[k].after;
@@ -104,7 +104,6 @@ std::vector<int> run_all(std::vector<child>& children, int parallel) {
         codes[k] = not_run;
         at[k] = phase::ended;
         ++ended;
-        k = static_cast<std::size_t>(-1);  // its own dependents may now be decided: scan again
       } else if (ready) {
         start(children[k]);
         at[k] = phase::running;
