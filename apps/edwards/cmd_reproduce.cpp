@@ -175,10 +175,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     make_packing("packing_frictional.h5", frictional);
     timings.emplace_back("packings", seconds_since(t0));
 
-    // 2, 3 and 3b. The two shear experiments and the pooled packings' runs, in one queue of --jobs
-    // at a time: they are independent, and one queue keeps every core busy (as two stages, the
-    // frictional run, half as long as the frictionless one, left a core idle for a minute). The
-    // longest first: the pooled runs, then the frictionless and the frictional one.
+    // 2-4 and 7 in one queue of single-core runs (below); first the arguments they share.
     const auto fdt_args = [&](const std::string& in, const std::string& out, const fdt_stage& st, const char* mu,
                               std::uint64_t seed) {
       std::vector<std::string> a{"fdt", "-i", at(in), "-o", at(out), "--origins", std::to_string(st.origins),
@@ -198,8 +195,8 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
       a.insert(a.end(), {"--dt", fmt::format("{:.17g}", frictionless_dt)});
       return a;
     };
-    // The species ratio from independent packings pooled: each packing made in-process, its fdt
-    // run in the queue, then `edwards pool` (every packing a jackknife group, the grouping by
+    // The species ratio from independent packings pooled: each packing made by `edwards pack`, its
+    // fdt run in the queue, then `edwards pool` (every packing a jackknife group, the grouping by
     // trajectory beside it, and each run alone as the error test across packings).
     t0 = std::chrono::steady_clock::now();
     fmt::print(stderr,
@@ -212,8 +209,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     // The pooled packings by `edwards pack`, --jobs at a time (the same bits as in-process: every
     // other option at its default, as in pp; exit 3, not converged, stops the run).
     std::vector<edwards::cli::child> packs, runs;
-    std::vector<edwards::cli::child> pool(1);
-    pool[0].args = {"pool", "-o", at("pooled.h5")};
+    edwards::cli::child pool{{"pool", "-o", at("pooled.h5")}, at("pooled.log")};
     for (int k = 0; k < p.pooled.packings; ++k) {
       const auto seed = opt->seed + 10 + static_cast<std::uint64_t>(k);
       const auto name = fmt::format("pooled_{}", seed);
@@ -222,9 +218,8 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
                         fmt::format("{}", p.pooled.servo_strain), "-o", at(name + "_packing.h5")},
                        at(name + "_packing.log")});
       runs.push_back({dt_arg(fdt_args(name + "_packing.h5", name + ".h5", p.pooled.fdt, "0", seed)), at(name + ".log")});
-      pool[0].args.push_back(at(name + ".h5"));
+      pool.args.push_back(at(name + ".h5"));
     }
-    pool[0].log = at("pooled.log");
     run_stage(packs, opt->jobs);
     timings.emplace_back("independent packings, made", seconds_since(t0));
     // 2-4 and 7, one queue (every child a whole run on one core; subprocess.cpp shares the threads):
@@ -240,8 +235,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
                "trajectories x {} origins of {} strain)\n",
                p.frames_strain, p.rate_sweep.rates_paper.size(), fmt::join(p.rate_sweep.rates_paper, ", "),
                p.rate_sweep.trajectories, p.rate_sweep.origins, p.rate_sweep.window);
-    std::vector<std::size_t> pooled_runs(runs.size());
-    for (std::size_t k = 0; k < runs.size(); ++k) pooled_runs[k] = k + 1;
+    for (std::size_t k = 0; k < runs.size(); ++k) pool.after.push_back(k + 1);  // the pooled runs, after the insert
     runs.insert(runs.begin(), {dt_arg(fdt_args("packing.h5", "fdt_frictionless.h5", p.frictionless, "0", opt->seed)),
                                at("fdt_frictionless.log")});
     runs.push_back({{"anneal", "-i", at("fdt_frictionless.h5"), "-o", at("anneal.h5"), "--scale", p.anneal_scale,
@@ -256,8 +250,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     runs.push_back({dt_arg({"shear", "-i", at("packing.h5"), "-o", at("shear_frames.h5"), "--strain", p.frames_strain,
                             "--frame-strain", "0.5", "--mu", "0", "--progress-seconds", "30"}),
                     at("shear_frames.log")});
-    pool[0].after = pooled_runs;
-    runs.push_back(pool[0]);
+    runs.push_back(pool);
     t0 = std::chrono::steady_clock::now();
     run_stage(runs, opt->jobs, {sweep_index});
     edwards::cli::run_script("plot_sweep", {at("rate_sweep/sweep.h5"), "--out", at("rate_sweep.png")});

@@ -38,7 +38,7 @@ stage_plan reproduce_plan(bool quick) {
   population_full.insert(population_full.end(), population_common.begin(), population_common.end());
   // Rate sweep (paper units 3e-5 to 1e-3 around its 1e-4): the cost of a point is proportional to
   // 1 / rate (windows are in strain), so the slowest rate is 70 % of it; the sweep runs its points
-  // one at a time, on the core the anneal leaves (stage 4, after the frames' shear). f = 1e-4 as the frictionless stage's
+  // one at a time, as one single-core run of reproduce's queue. f = 1e-4 as the frictionless stage's
   // first force (linear response: the drift f sqrt(B) per window stays below T_dyn / 3 at every
   // rate, B per strain being about the same). Quick: a smoke run (3 rates, one trajectory of 3
   // origins of 0.05 strain, ~0.1 M steps, 18 s at load 10): the pipeline and T_kin, not T_dyn.

@@ -149,9 +149,13 @@ TEST_CASE("Replica exchange: identical on 1 and 2 threads, and continued bit for
 
 TEST_CASE("Replica exchange confined near blocked states (exchange_radius): refusals, 1 and 2 threads, restart") {
   const auto& f = shared();
-  auto p = exchange_protocol(f, "c1.h5");
-  p.exchange_radius = 0.05;
-  p.exchange_step = 0.05;  // steps beyond the radius: some trials must be refused as far
+  const auto confined = [&](const std::string& name) {
+    auto q = exchange_protocol(f, name);
+    q.exchange_radius = 0.05;
+    q.exchange_step = 0.05;  // steps beyond the radius: some trials must be refused as far
+    return q;
+  };
+  auto p = confined("c1.h5");
   set_thread_count(1);
   const auto one = f.run(p);
   REQUIRE(one.exchange.size() == 2);
@@ -167,14 +171,7 @@ TEST_CASE("Replica exchange confined near blocked states (exchange_radius): refu
   const auto j = nlohmann::json::parse(std::ifstream(population_summary_path(p.output)));
   CHECK(j["exchange"]["radius_smaller_radii"] == 0.05);
   CHECK(j["exchange"]["starts"][0]["refused"]["far_from_blocked"] == one.exchange[0].refused_far);
-  p.output = f.dir.file("c2.h5");
-  set_thread_count(2);
-  const auto two = f.run(p);
-  check_same_exchange(one, two);
-  auto part = exchange_protocol(f, "cpart.h5");
-  part.exchange_radius = 0.05;
-  part.exchange_step = 0.05;
-  check_same_exchange(two, f.stopped_and_resumed(part, 9));
+  check_threads_and_restart(f, "c", confined, one);
   auto bad = exchange_protocol(f, "bad.h5");
   bad.exchange_radius = 2.0;
   CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("exchange_radius = 2"), std::invalid_argument);
