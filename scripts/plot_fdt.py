@@ -59,6 +59,8 @@ def load(path):
             if not m:
                 continue
             j, sp = int(m.group(1)), m.group(2)
+            if params.get("axes", "x") == "xz" and sp.endswith(("_x", "_z")):
+                continue  # the figures show the headline, the fit to the mean of the two axes
             t, curve = series(f, n)
             fit_series = series(f, f"f{j}_fdt_temperature_{sp}")
             fit = {k: float(v[0]) for k, v in fit_series[1].items()} if fit_series else None

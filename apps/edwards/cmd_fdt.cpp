@@ -1,6 +1,7 @@
 // `edwards fdt`: shear, measure B and chi over many time origins, analyse (paper Figs. 1 and 2).
 #include <fmt/core.h>
 
+#include "axes_option.hpp"
 #include "contact_options.hpp"
 #include "edwards/core/ranks.hpp"
 #include "edwards/core/units.hpp"
@@ -53,6 +54,7 @@ const edwards::cli::registrar fdt{{"fdt", 30, [](CLI::App& app) -> std::function
   sub->add_option("--force,-f", opt->p.forces, "force amplitude(s) f; several give one branch each")
       ->capture_default_str()->expected(1, -1);
   sub->add_flag("--twin", opt->p.twin, "twin runs: chi from perturbed minus unperturbed displacement");
+  edwards::cli::add_axes_option(sub, opt->p.axes);
   sub->add_option("--seed", opt->p.seed, "seed of the random signs eps_i")
       ->capture_default_str()->check(edwards::cli::whole_number);
   sub->add_flag("--control-variate", opt->p.control_variate,

@@ -14,6 +14,7 @@
 #include <fmt/core.h>
 #include <fmt/ranges.h>
 
+#include "axes_option.hpp"
 #include "contact_options.hpp"
 #include "edwards/core/ranks.hpp"
 #include "edwards/core/units.hpp"
@@ -163,7 +164,7 @@ std::vector<std::string> fdt_args(const edwards::fdt_parameters& p, const std::s
   for (double f : p.forces) a.push_back(fmt::format("{}", f));
   if (p.twin) a.emplace_back("--twin");
   if (p.control_variate) a.emplace_back("--control-variate");
-  a.insert(a.end(), {"--trajectories", std::to_string(p.trajectories)});
+  a.insert(a.end(), {"--trajectories", std::to_string(p.trajectories), "--axes", edwards::axes_name(p.axes)});
   return a;
 }
 
@@ -329,6 +330,7 @@ const edwards::cli::registrar sweep{{"sweep", 45, [](CLI::App& app) -> std::func
   sub->add_option("--lags", base.fdt.lags, "samples per window")->capture_default_str();
   sub->add_option("--force,-f", base.fdt.forces, "force amplitude(s) f")->capture_default_str()->expected(1, -1);
   sub->add_flag("--twin", base.fdt.twin, "twin runs: chi from perturbed minus unperturbed displacement");
+  edwards::cli::add_axes_option(sub, base.fdt.axes);
   sub->add_flag("--control-variate", base.fdt.control_variate,
                 "with --twin: chi = chi_pert - beta(t) chi_unpert, the variance-minimising beta (as fdt)");
   sub->add_option("--trajectories", base.fdt.trajectories,

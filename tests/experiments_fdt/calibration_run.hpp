@@ -42,6 +42,9 @@ struct calibration_setup {
   double force = 1e-4;               // f: f R_large / T = 0.01, deep in linear response
   double skin = 0.8;                 // neighbour-list skin: fast grains, fewer rebuilds
   std::uint64_t seed = 1;
+  // The force along x and z at once, each axis with its own signs (fdt --axes xz): components
+  // "<species>_x" and "<species>_z" instead of the species.
+  bool both_axes = false;
 };
 
 struct calibration_outcome {
@@ -90,7 +93,7 @@ inline observation observe(const calibration_dynamics& md) {
 }
 
 // Twin runs: at each origin t_w the unperturbed trajectory is copied; the copy (same state, same
-// counter-based noise) runs one window with the force f eps_i along x. B_s comes from the
+// counter-based noise) runs one window with the force f eps_i along x (and z: both_axes). B_s comes from the
 // unperturbed run, chi_s = <eps_i (x_i^pert - x_i^unpert)> / f from the difference of the two.
 inline calibration_outcome run_calibration(const calibration_setup& c) {
   const auto start = std::chrono::steady_clock::now();
@@ -110,9 +113,18 @@ inline calibration_outcome run_calibration(const calibration_setup& c) {
   const std::uint64_t window = c.sample_interval * c.lags;
   const std::uint64_t spacing = c.origin_spacing ? c.origin_spacing : window;
   if (spacing % c.sample_interval != 0) throw std::invalid_argument("origin_spacing: not a multiple of sample_interval");
-  msd b(c.sample_interval, c.lags + 1);
-  response perturbed(c.force, c.seed, c.sample_interval, c.lags + 1);
-  response unperturbed(c.force, c.seed, c.sample_interval, c.lags + 1);  // same seed: same signs
+  // One msd and two responses per axis; the z signs from another seed, so the axes' are independent.
+  struct axis_observables {
+    int axis;
+    msd b;
+    response perturbed, unperturbed;  // the same seed: the same signs
+  };
+  std::vector<axis_observables> axes;
+  for (const int a : c.both_axes ? std::vector<int>{0, 2} : std::vector<int>{0}) {
+    const std::uint64_t seed = a == 0 ? c.seed : c.seed + 1000;
+    axes.push_back({a, msd(c.sample_interval, c.lags + 1, a), response(c.force, seed, c.sample_interval, c.lags + 1, a),
+                    response(c.force, seed, c.sample_interval, c.lags + 1, a)});
+  }
   const std::size_t n_species = s.species_table.size();
   std::vector<double> mv2(n_species, 0.0), counts(n_species, 0.0);
   std::uint64_t steps = c.equilibration_steps;
@@ -122,8 +134,10 @@ inline calibration_outcome run_calibration(const calibration_setup& c) {
     ++steps;
     if (md.step_count() % c.sample_interval != 0) return;
     const auto o = observe(md);
-    b.sample(o);
-    unperturbed.sample(o);
+    for (auto& a : axes) {
+      a.b.sample(o);
+      a.unperturbed.sample(o);
+    }
     for (Eigen::Index i = 0; i < md.state().n(); ++i) {
       const auto t = static_cast<std::size_t>(md.state().type[static_cast<std::size_t>(i)]);
       mv2[t] += md.state().mass[i] * md.state().v(0, i) * md.state().v(0, i);
@@ -133,15 +147,20 @@ inline calibration_outcome run_calibration(const calibration_setup& c) {
   // Origins on the sampling grid of the unperturbed run.
   while (md.step_count() % c.sample_interval != 0) main_step();
   for (std::size_t k = 0; k < c.origins; ++k) {
-    b.add_origin(observe(md));
-    unperturbed.add_origin(observe(md));
     auto branch = md;
-    const auto index = perturbed.add_origin(observe(branch));
-    std::get<1>(branch.field().fields).set(c.force, 0, perturbed.signs(index), branch.step_count());
+    std::vector<perturbed_axis> forced;
+    for (auto& a : axes) {
+      a.b.add_origin(observe(md));
+      a.unperturbed.add_origin(observe(md));
+      const auto index = a.perturbed.add_origin(observe(branch));
+      forced.push_back({a.axis, a.perturbed.signs(index)});
+    }
+    std::get<1>(branch.field().fields).set(c.force, std::move(forced), branch.step_count());
     branch.compute_forces();  // the force acts from the first half-kick after t_w
     for (std::uint64_t j = 1; j <= window; ++j) {
       branch.step();
-      if (j % c.sample_interval == 0) perturbed.sample(observe(branch));
+      if (j % c.sample_interval == 0)
+        for (auto& a : axes) a.perturbed.sample(observe(branch));
     }
     steps += window;
     for (std::uint64_t j = 0; j < spacing; ++j) main_step();
@@ -149,12 +168,12 @@ inline calibration_outcome run_calibration(const calibration_setup& c) {
   for (std::uint64_t j = spacing; j < window; ++j) main_step();  // close the last windows
 
   calibration_outcome out;
-  out.data.lag = b.lag_times();
-  for (std::size_t t = 0; t < n_species; ++t) {
-    out.data.components.push_back({s.species_table[t].name, b.realisations(t),
-                                   perturbed.realisations(t) - unperturbed.realisations(t)});
-    out.kinetic_temperature.push_back(mv2[t] / counts[t]);
-  }
+  out.data.lag = axes.front().b.lag_times();
+  for (const auto& a : axes)
+    for (std::size_t t = 0; t < n_species; ++t)
+      out.data.components.push_back({s.species_table[t].name + (c.both_axes ? (a.axis == 0 ? "_x" : "_z") : ""),
+                                     a.b.realisations(t), a.perturbed.realisations(t) - a.unperturbed.realisations(t)});
+  for (std::size_t t = 0; t < n_species; ++t) out.kinetic_temperature.push_back(mv2[t] / counts[t]);
   out.steps = steps;
   out.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

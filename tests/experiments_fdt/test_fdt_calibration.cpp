@@ -42,7 +42,9 @@
 // no trend with dt; pooled over the six runs 1.008 +- 0.003 (large), 0.998 +- 0.003 (small).
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 
 #include <fmt/core.h>
 
@@ -91,6 +93,39 @@ TEST_CASE("The FDT analysis of an equilibrium Langevin liquid recovers the bath 
   const auto r = result.temperature_ratio(result.components[0].name, result.components[1].name);
   MESSAGE(fmt::format("T_large / T_small = {:.4f} +- {:.4f}", r.value, r.error));
   CHECK(std::abs(r.value - 1.0) < 4.0 * r.error);
+}
+
+TEST_CASE("Forced along x and z at once (fdt --axes xz), each axis alone recovers the bath temperature") {
+  // The two-axis measurement: in linear response the axes do not mix (independent signs average
+  // the cross terms away), so each axis obeys B = 2 T chi by itself, and their mean curves too.
+  testing::calibration_setup setup;
+  setup.both_axes = true;
+  const double t0 = setup.temperature;
+  auto run = testing::run_calibration(setup);
+  REQUIRE(run.data.components.size() == 4);
+  // The headline of fdt --axes xz: per species the mean of the two axes' B and chi.
+  for (std::size_t s = 0; s < 2; ++s) {
+    const auto& x = run.data.components[s];
+    const auto& z = run.data.components[s + 2];
+    run.data.components.push_back({x.name.substr(0, x.name.size() - 2), (x.correlation + z.correlation) / 2.0,
+                                   (x.response + z.response) / 2.0});
+  }
+  const auto result = fdt_analyzer(calibration_options()).analyze(run.data);
+  for (const auto& c : result.components) {
+    const double ratio = c.temperature.value / t0, error = c.temperature.error / t0;
+    MESSAGE(fmt::format("{}: T_eff / T = {:.4f} +- {:.4f}", c.name, ratio, error));
+    CHECK(std::abs(ratio - 1.0) < 0.03);
+    CHECK(error < 0.008);  // 3 % > 3.7 sigma along one axis
+  }
+  // The two axes' mean is the better estimate: its error is below either axis' alone.
+  for (std::size_t s = 0; s < 2; ++s)
+    CHECK(result.components[4 + s].temperature.error <
+          0.9 * std::min(result.components[s].temperature.error, result.components[s + 2].temperature.error));
+  for (const char* sp : {"large", "small"}) {
+    const auto r = result.temperature_ratio(std::string(sp) + "_z", std::string(sp) + "_x");
+    MESSAGE(fmt::format("{}: T_z / T_x = {:.4f} +- {:.4f}", sp, r.value, r.error));
+    CHECK(std::abs(r.value - 1.0) < 4.0 * r.error);
+  }
 }
 
 TEST_CASE("Without the factor 2 of the 1-D Einstein relation the calibration fails") {

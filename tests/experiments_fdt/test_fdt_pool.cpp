@@ -132,6 +132,43 @@ TEST_CASE("pool_fdt: one run pooled is that run, two runs pool by trajectory wit
   CHECK(pr.per_force[0].fdt.components[0].temperature.value != p1.per_force[0].fdt.components[0].temperature.value);
 }
 
+TEST_CASE("pool_fdt: runs along x and z pool as they ran, axis by axis, and not with runs along x only") {
+  scratch_dir dir;
+  auto pa = small_run(dir.file("a.h5"), 11), pb = small_run(dir.file("b.h5"), 12);
+  pa.axes = pb.axes = {0, 2};
+  const auto a = run_fdt(small_packing(), pa, meta_of("fdt"));
+  const auto b = run_fdt(small_packing(), pb, meta_of("fdt"));
+  REQUIRE(a.per_force.front().fdt.components.size() == 3 * a.species.size());
+
+  fdt_pool_parameters one;
+  one.inputs = {dir.file("a.h5")};
+  one.output = dir.file("one.h5");
+  const auto p1 = pool_fdt(one, meta_of("pool"));
+  for (std::size_t j = 0; j < a.per_force.size(); ++j) check_same(p1.per_force[j].fdt, a.per_force[j].fdt);
+  fdt_pool_parameters two;
+  two.inputs = {dir.file("a.h5"), dir.file("b.h5")};
+  two.output = dir.file("two.h5");
+  const auto p2 = pool_fdt(two, meta_of("pool"));
+  REQUIRE(p2.per_force.front().runs.size() == 2);
+  check_same(p2.per_force.front().runs[1], b.per_force.front().fdt);
+  const auto js = nlohmann::json::parse(std::ifstream(summary_path(two.output)));
+  CHECK(js["axes"] == "xz");
+  CHECK(js["forces"][0]["isotropy"].contains(p2.species[0]));
+  CHECK(js["forces"][0]["species_ratio_by_axis"].contains("z"));
+
+  run_fdt(small_packing(), small_run(dir.file("x.h5"), 13), meta_of("fdt"));
+  fdt_pool_parameters mixed;
+  mixed.inputs = {dir.file("a.h5"), dir.file("x.h5")};
+  mixed.output = dir.file("mixed.h5");
+  std::string what;
+  try {
+    pool_fdt(mixed, meta_of("pool"));
+  } catch (const std::invalid_argument& e) {
+    what = e.what();
+  }
+  CHECK_MESSAGE(what.find("differ in axes (xz against x)") != std::string::npos, what);
+}
+
 TEST_CASE("pool_fdt refuses runs of another protocol, interrupted runs and repeated inputs") {
   scratch_dir dir;
   run_fdt(small_packing(), small_run(dir.file("a.h5"), 11), meta_of("fdt"));

@@ -169,6 +169,10 @@ TEST_CASE("run_fdt refuses bad options naming the field and the accepted range, 
       {"forces", [](fdt_parameters& p) { p.forces = {1e-5, -1e-5}; }},
       {"einstein_factor", [](fdt_parameters& p) { p.analysis.einstein_factor = 0.0; }},
       {"friction", [](fdt_parameters& p) { p.contact.friction = -0.3; }},
+      {"axes: y", [](fdt_parameters& p) { p.axes = {1}; }},
+      {"axes: zx", [](fdt_parameters& p) { p.axes = {2, 0}; }},
+      {"axes: xx", [](fdt_parameters& p) { p.axes = {0, 0}; }},
+      {"axes: ;", [](fdt_parameters& p) { p.axes = {}; }},
   };
   for (const auto& c : cases) {
     auto p = small_run(path);

@@ -48,6 +48,34 @@ TEST_CASE("The perturbation has magnitude f on every signed grain and zero total
   CHECK(s.f.isZero(0.0));
 }
 
+TEST_CASE("Along x and z at once, each axis gets f times its own signs and a zero total") {
+  auto s = grains(10, 7);
+  const lees_edwards_box box(40.0);
+  const double f = 2.6e-5;
+  const auto ex = balanced_signs(s, 3, 0), ez = balanced_signs(s, 4, 0);
+  CHECK(ex != ez);
+  perturbation_force p;
+  p.set(f, {{0, ex}, {2, ez}}, 0);
+  REQUIRE(p.axes().size() == 2);
+  CHECK(p.axis() == 0);
+  CHECK(p.signs() == ex);
+  s.f.setZero();
+  p.accumulate(s, box, 0.01, 0);
+  for (Eigen::Index i = 0; i < s.n(); ++i) {
+    CHECK(s.f(0, i) == doctest::Approx(f * ex[static_cast<std::size_t>(i)]));
+    CHECK(s.f(1, i) == 0.0);
+    CHECK(s.f(2, i) == doctest::Approx(f * ez[static_cast<std::size_t>(i)]));
+  }
+  CHECK(s.f.rowwise().sum().cwiseAbs().maxCoeff() < 1e-12 * f);
+  // Refused: an axis twice, signs of unequal length, a net force along the second axis.
+  CHECK_THROWS_AS(p.set(f, {{0, ex}, {0, ez}}, 0), std::invalid_argument);
+  CHECK_THROWS_AS(p.set(f, {{0, ex}, {2, {1.0, -1.0}}}, 0), std::invalid_argument);
+  auto net = ez;
+  net[0] = -net[0];
+  CHECK_THROWS_AS(p.set(f, {{0, ex}, {2, net}}, 0), std::invalid_argument);
+  CHECK_THROWS_AS(p.set(f, std::vector<perturbed_axis>{}, 0), std::invalid_argument);
+}
+
 TEST_CASE("Bad perturbations are refused") {
   auto s = grains(2, 2);
   const lees_edwards_box box(40.0);

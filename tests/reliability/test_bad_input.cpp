@@ -90,6 +90,7 @@ TEST_CASE("bad invocations exit 2 with a message naming the field") {
       {{"fdt", "-i", pack, "--rate", "0"}, {"shear_rate = 0", "--rate"}},
       {{"fdt", "-i", pack, "--einstein-factor", "0"}, {"einstein_factor"}},
       {{"fdt", "-i", pack, "--seed", "minus"}, {"--seed"}},
+      {{"fdt", "-i", pack, "--axes", "y"}, {"--axes", "y"}},
       {{"pack", "--grains", "1"}, {"grains = 1", "--grains"}},
       {{"pack", "--large-fraction", "2"}, {"large_fraction = 2", "--large-fraction"}},
       {{"pack", "--pressure", "-1"}, {"target_pressure = -1", "--pressure"}},

@@ -67,11 +67,14 @@ void check_same_files(const std::string& a, const std::string& b) {
 }  // namespace
 
 TEST_CASE("fdt trajectories: 1 and 2 threads give identical numbers and files") {
-  for (const double mu : {0.0, 0.3}) {
+  for (const auto& [mu, axes] : {std::pair{0.0, std::vector<int>{0}}, std::pair{0.3, std::vector<int>{0}},
+                                 std::pair{0.0, std::vector<int>{0, 2}}}) {
     CAPTURE(mu);
+    CAPTURE(axes.size());
     test::scratch_dir dir;
     const auto start = test::small_start();
     auto p = setup(start, mu);
+    p.axes = axes;
     p.output = dir.file("one.h5");
     set_thread_count(1);
     const auto one = run_fdt(start, p, {});
@@ -90,18 +93,34 @@ TEST_CASE("fdt trajectories: 1 and 2 threads give identical numbers and files") 
     CHECK(one.per_force.front().fdt.realisations == 6);
     CHECK(one.per_force.front().fdt.groups == 3);
     CHECK(std::isfinite(one.per_force.front().fdt.components[0].error_by_group));
+    // Two axes: the species (the axes' mean), then each species per axis.
+    std::vector<std::string> names;
+    for (const auto& c : one.per_force.front().fdt.components) names.push_back(c.name);
+    if (axes.size() == 2) {
+      const std::vector<std::string> expected{"large", "small", "large_x", "small_x", "large_z", "small_z"};
+      CHECK(names == expected);
+      CHECK(compare_axes(one.per_force.front(), one.species).size() == 2);
+    } else {
+      CHECK(names == one.species);
+      CHECK(compare_axes(one.per_force.front(), one.species).empty());
+    }
   }
 }
 
-TEST_CASE("fdt trajectories: stopped at round boundaries and restarted, ends bit-identical") {
+namespace {
+
+// A run with these axes, stopped at round boundaries (inside the transients, then inside
+// branches and windows) and continued on 1 or 2 threads, against the uninterrupted run.
+void check_restarted(const std::vector<int>& axes) {
   test::scratch_dir dir;
   const auto start = test::small_start();
   auto p = setup(start, 0.3);
+  p.axes = axes;
   p.output = dir.file("a.h5");
   set_thread_count(2);
   const auto whole = run_fdt(start, p, {});
   p.output = dir.file("b.h5");
-  p.control.stop_after_steps = 400;  // inside the transients, then inside branches and windows
+  p.control.stop_after_steps = 400;
   auto part = run_fdt(start, p, {});
   CHECK(part.interrupted);
   int restarts = 0;
@@ -114,4 +133,11 @@ TEST_CASE("fdt trajectories: stopped at round boundaries and restarted, ends bit
   CHECK(restarts >= 5);
   check_same_numbers(whole, part);
   check_same_files(dir.file("a.h5"), dir.file("b.h5"));
+}
+
+}  // namespace
+
+TEST_CASE("fdt trajectories: stopped at round boundaries and restarted, ends bit-identical") {
+  SUBCASE("along x") { check_restarted({0}); }
+  SUBCASE("along x and z at once (a branch's two-axis force in the checkpoint)") { check_restarted({0, 2}); }
 }

@@ -29,21 +29,33 @@ force_totals totals_from(const Eigen::MatrixXd& m, const std::string& key) {
   return t;
 }
 
+// ".state" = [on, axis, start] for one axis, [on, axis, start, axis_1, ...] for more; the first
+// axis' signs under ".signs" and axis k's under ".signs_<k>" (a one-axis checkpoint unchanged).
 void save_perturbation(const perturbation_force& f, archive& a, const std::string& key) {
   const bool on = !f.signs().empty();
-  a.put_integers(key + ".state", {on ? 1 : 0, f.axis(), static_cast<std::int64_t>(f.start_step())});
+  std::vector<std::int64_t> state{on ? 1 : 0, f.axis(), static_cast<std::int64_t>(f.start_step())};
+  for (std::size_t k = 1; k < f.axes().size(); ++k) state.push_back(f.axes()[k].axis);
+  a.put_integers(key + ".state", state);
   a.put(key + ".amplitude", Eigen::MatrixXd::Constant(1, 1, f.amplitude()));
-  a.put(key + ".signs", Eigen::Map<const Eigen::VectorXd>(f.signs().data(), static_cast<Eigen::Index>(f.signs().size())));
+  const auto signs = [](const std::vector<double>& e) {
+    return Eigen::Map<const Eigen::VectorXd>(e.data(), static_cast<Eigen::Index>(e.size()));
+  };
+  a.put(key + ".signs", signs(f.signs()));
+  for (std::size_t k = 1; k < f.axes().size(); ++k) a.put(fmt::format("{}.signs_{}", key, k), signs(f.axes()[k].eps));
 }
 
 void restore_perturbation(perturbation_force& f, const archive& a, const std::string& key) {
   const auto st = a.get_integers(key + ".state");
-  if (st.size() != 3 || st[2] < 0) throw std::invalid_argument("archive: '" + key + ".state' is not [on, axis, start]");
+  if (st.size() < 3 || st.size() > 5 || st[2] < 0)
+    throw std::invalid_argument("archive: '" + key + ".state' is not [on, axis, start, further axes]");
   f.clear();
   if (st[0] == 0) return;
-  const auto& eps = a.matrix(key + ".signs", -1, 1);
-  f.set(a.matrix(key + ".amplitude", 1, 1)(0, 0), static_cast<int>(st[1]), {eps.data(), eps.data() + eps.size()},
-        static_cast<std::uint64_t>(st[2]));
+  std::vector<perturbed_axis> axes;
+  for (std::size_t k = 0; k + 2 < st.size(); ++k) {
+    const auto& eps = a.matrix(k == 0 ? key + ".signs" : fmt::format("{}.signs_{}", key, k), -1, 1);
+    axes.push_back({static_cast<int>(k == 0 ? st[1] : st[k + 2]), {eps.data(), eps.data() + eps.size()}});
+  }
+  f.set(a.matrix(key + ".amplitude", 1, 1)(0, 0), std::move(axes), static_cast<std::uint64_t>(st[2]));
 }
 
 archive archive_of(const io::checkpoint& c) { return {c.blobs, c.strings}; }

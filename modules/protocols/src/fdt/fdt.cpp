@@ -47,10 +47,21 @@ void fdt_parameters::validate() const {
                 "[1, 4096] (independent sheared trajectories, pooled)");
   require_range("trajectory_kick", trajectory_kick, trajectory_kick >= 0.0 && trajectory_kick <= 10.0,
                 "[0, 10] (sd of the decorrelating velocity, in units of shear_rate L / 2)");
+  const bool axes_ok = (axes == std::vector<int>{0} || axes == std::vector<int>{2} || axes == std::vector<int>{0, 2});
+  if (!axes_ok)
+    throw std::invalid_argument(fmt::format("axes: {}; accepted: x, z or xz, each once and in that order (y is "
+                                            "the flow direction, whose displacement carries the shear's advection)",
+                                            axes_name(axes)));
   fdt_analyzer{analysis};  // validates the analysis options
   if (output.empty()) throw std::invalid_argument("output: empty file name; accepted: a path");
   control.validate();
   health.validate();
+}
+
+std::string axes_name(const std::vector<int>& axes) {
+  std::string n;
+  for (const int a : axes) n += a == 0 ? std::string("x") : a == 1 ? "y" : a == 2 ? "z" : fmt::format("<{}>", a);
+  return n;
 }
 
 namespace fdt_detail {
@@ -90,6 +101,7 @@ restart_parameters restart_key(const fdt_parameters& p) {
   for (double f : p.forces) forces += fmt::format("{}{}", forces.empty() ? "" : " ", f);
   r.push_back({"forces", "--force", forces});
   r.push_back({"twin", "--twin", static_cast<std::int64_t>(p.twin)});
+  r.push_back({"axes", "--axes", axes_name(p.axes)});
   r.push_back({"seed", "--seed", static_cast<std::int64_t>(p.seed)});
   r.push_back({"trajectories", "--trajectories", static_cast<std::int64_t>(p.trajectories)});
   r.push_back({"trajectory_kick", "--trajectory-kick", p.trajectory_kick});
@@ -204,7 +216,7 @@ void record_run(io::run_metadata& meta, const fdt_parameters& p, const fdt_plan&
   meta.set("origins", static_cast<std::int64_t>(p.origins)).set("window_steps", static_cast<std::int64_t>(plan.window));
   meta.set("sample_interval", static_cast<std::int64_t>(plan.interval)).set("lags", static_cast<std::int64_t>(p.lags));
   meta.set("twin", static_cast<std::int64_t>(p.twin)).set("einstein_factor", p.analysis.einstein_factor);
-  meta.set("control_variate", static_cast<std::int64_t>(p.control_variate));
+  meta.set("control_variate", static_cast<std::int64_t>(p.control_variate)).set("axes", axes_name(p.axes));
   meta.set("trajectories", static_cast<std::int64_t>(p.trajectories)).set("trajectory_kick", p.trajectory_kick);
   meta.set("fixed_window_fraction", p.analysis.window.min_fraction);
   meta.set("fit_t_min", p.analysis.window.t_min.value_or(0.0));  // 0: the rule of fdt_analyzer.hpp
@@ -240,6 +252,9 @@ fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io
 fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io::run_metadata meta,
                     const fdt_engine_factory& engine) {
   p.validate();
+  if (p.axes != std::vector<int>{0})
+    throw std::invalid_argument(fmt::format("axes: {}; accepted: x with the {} backend (it perturbs along one axis)",
+                                            axes_name(p.axes), engine.name));
   if (!engine.start) throw std::logic_error("fdt: the engine '" + engine.name + "' has no start function");
   require_range("stop_after_steps", static_cast<double>(p.control.stop_after_steps), p.control.stop_after_steps == 0,
                 fmt::format("0 with the {} backend (it writes no checkpoint to continue from)", engine.name));

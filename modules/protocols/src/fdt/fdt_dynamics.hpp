@@ -63,17 +63,22 @@ template <contact_law Law>
 void renew_at_origin(sheared_dynamics<Law>&) {}
 inline void renew_at_origin(engine_dynamics& d) { d = branch_of(d); }
 
-// The force f eps_i along x from the current step on. Natively it is added to the forces of
-// step t_w, which the first half kick uses, and is in every later evaluation; no re-evaluation
-// of step t_w, so the branch shares the unperturbed run's forces there, springs and damping
-// included. The engine does the same on its side.
+// The force f eps_i along each axis (its own signs) from the current step on. Natively it is
+// added to the forces of step t_w, which the first half kick uses, and is in every later
+// evaluation; no re-evaluation of step t_w, so the branch shares the unperturbed run's forces
+// there, springs and damping included. The engine does the same on its side, along x only
+// (fdt_parameters::validate refuses other axes with an engine).
 template <contact_law Law>
-void perturb(sheared_dynamics<Law>& b, double f, const std::vector<double>& eps) {
+void perturb(sheared_dynamics<Law>& b, double f, std::vector<perturbed_axis> axes) {
   auto& pf = perturbation_of(b);
-  pf.set(f, 0, eps, b.step_count());
+  pf.set(f, std::move(axes), b.step_count());
   pf.accumulate(b.state(), b.box(), b.dt(), b.step_count());
 }
-inline void perturb(engine_dynamics& b, double f, const std::vector<double>& eps) { b.engine().perturb(f, 0, eps); }
+inline void perturb(engine_dynamics& b, double f, std::vector<perturbed_axis> axes) {
+  if (axes.size() != 1 || axes.front().axis != 0)
+    throw std::invalid_argument("fdt: an engine is perturbed along x only (accepted: --axes x)");
+  b.engine().perturb(f, 0, axes.front().eps);
+}
 
 // The health check after a step: natively the O(1) totals check every step and a full check
 // every health.every steps; an engine only the full check (each look at its state makes it run

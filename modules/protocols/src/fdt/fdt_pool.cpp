@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 #include <stdexcept>
+#include <variant>
 
 #include <fmt/core.h>
 #include <fmt/ranges.h>
@@ -28,6 +29,7 @@ struct input_run {
   std::string path;
   std::map<std::string, double> protocol;  // the parameters that must agree between runs
   std::vector<double> forces;
+  std::vector<int> axes{0};  // files before axes were recorded: x
   std::vector<std::string> species;
   std::vector<double> lag;
   std::size_t trajectories = 0, origins = 0;
@@ -89,9 +91,18 @@ input_run read_run(const std::string& path) {
       return 0.0;
     }
   }();
+  try {
+    const auto text = io::read_attribute(path, "/parameters", "axes");
+    const auto* name = std::get_if<std::string>(&text);
+    if (name == nullptr || (*name != "x" && *name != "z" && *name != "xz"))
+      throw std::invalid_argument(fmt::format("pool: input '{}' records axes that are not x, z or xz", path));
+    r.axes.clear();
+    for (const char c : *name) r.axes.push_back(c == 'x' ? 0 : 2);
+  } catch (const io::io_error&) {
+  }
   for (auto& s : io::read_series(path))
     if (s.name.find("_origin_") != std::string::npos) r.raw.emplace(s.name, std::move(s));
-  const auto& first = r.get("f0_response_origin_0");
+  const auto& first = r.get("f0_" + fdt_detail::axis_prefix(r.axes.front()) + "response_origin_0");
   r.species = first.columns;
   r.lag = first.time;
   r.energy = attr("/results", "energy_mean");
@@ -121,6 +132,7 @@ void check_compatible(const input_run& a, const input_run& b, bool ignore_fit_wi
       differ(key, fmt::format("{:g}", a.protocol.at(key)), fmt::format("{:g}", b.protocol.at(key)));
   if (!ignore_fit_window && !close(a.protocol.at("fit_t_min"), b.protocol.at("fit_t_min")))
     differ("fit_t_min", fmt::format("{:g}", a.protocol.at("fit_t_min")), fmt::format("{:g}", b.protocol.at("fit_t_min")));
+  if (a.axes != b.axes) differ("axes", axes_name(a.axes), axes_name(b.axes));
   if (a.forces.size() != b.forces.size()) differ("the number of forces", fmt::format("{}", a.forces.size()),
                                                  fmt::format("{}", b.forces.size()));
   for (std::size_t j = 0; j < a.forces.size(); ++j)
@@ -145,27 +157,37 @@ fdt_data rows_of(const std::vector<input_run>& runs, const std::vector<std::pair
   for (const auto& [r, t] : which) rows += static_cast<Eigen::Index>(runs[r].origins);
   fdt_data data;
   data.lag = ref.lag;
-  for (const auto& sp : ref.species) data.components.push_back({sp, Eigen::MatrixXd(rows, cols), Eigen::MatrixXd(rows, cols)});
-  std::vector<Eigen::MatrixXd> unperturbed(ref.species.size(), Eigen::MatrixXd(rows, cols));
+  const std::size_t n_axes = ref.axes.size(), n_species = ref.species.size();
+  for (const int a : ref.axes)
+    for (const auto& sp : ref.species)
+      data.components.push_back(
+          {fdt_detail::component_name(sp, a, n_axes), Eigen::MatrixXd(rows, cols), Eigen::MatrixXd(rows, cols)});
+  std::vector<Eigen::MatrixXd> unperturbed(data.components.size(), Eigen::MatrixXd(rows, cols));
   Eigen::Index row = 0;
   for (std::size_t g = 0; g < which.size(); ++g) {
     const auto& run = runs[which[g].first];
     const auto pre = fdt_detail::trajectory_prefix(which[g].second);
     for (std::size_t k = 0; k < run.origins; ++k, ++row) {
       const auto at = fmt::format("origin_{}", k);
-      const auto& b = run.get(run.twin() ? pre + "twin_msd_" + at : pre + fmt::format("f{}_msd_", j) + at);
-      const auto& chi = run.get(pre + fmt::format("f{}_response_", j) + at);
-      const series* chi0 = run.twin() ? &run.get(pre + fmt::format("f{}_unperturbed_response_", j) + at) : nullptr;
-      for (std::size_t s = 0; s < ref.species.size(); ++s) {
-        const auto c = static_cast<Eigen::Index>(s);
-        data.components[s].correlation.row(row) = b.values.col(c).head(cols).transpose();
-        data.components[s].response.row(row) = chi.values.col(c).head(cols).transpose();
-        if (chi0) unperturbed[s].row(row) = chi0->values.col(c).head(cols).transpose();
+      for (std::size_t a = 0; a < n_axes; ++a) {
+        const auto ax = fdt_detail::axis_prefix(ref.axes[a]);
+        const auto force = pre + fmt::format("f{}_", j) + ax;
+        const auto& b = run.get(run.twin() ? pre + "twin_" + ax + "msd_" + at : force + "msd_" + at);
+        const auto& chi = run.get(force + "response_" + at);
+        const series* chi0 = run.twin() ? &run.get(force + "unperturbed_response_" + at) : nullptr;
+        for (std::size_t s = 0; s < n_species; ++s) {
+          const auto c = static_cast<Eigen::Index>(s);
+          const std::size_t index = a * n_species + s;
+          data.components[index].correlation.row(row) = b.values.col(c).head(cols).transpose();
+          data.components[index].response.row(row) = chi.values.col(c).head(cols).transpose();
+          if (chi0) unperturbed[index].row(row) = chi0->values.col(c).head(cols).transpose();
+        }
       }
       data.group.push_back(by == grouping::run ? which[g].first : g);
     }
   }
   if (ref.twin()) fdt_detail::subtract_twin(data, unperturbed, ref.control_variate());
+  fdt_detail::prepend_axis_means(data, ref.species, n_axes);
   return data;
 }
 
@@ -199,7 +221,7 @@ fdt_summary pool_fdt(const fdt_pool_parameters& p, io::run_metadata meta) {
   meta.subcommand = "pool";
   meta.seed = static_cast<std::uint64_t>(ref.seed);
   for (const auto* key : protocol_keys) meta.set(key, io::read_attribute(ref.path, "/parameters", key));  // as recorded
-  meta.set("fit_t_min", t_min);
+  meta.set("fit_t_min", t_min).set("axes", axes_name(ref.axes));
   for (std::size_t j = 0; j < ref.forces.size(); ++j) meta.set(fmt::format("force_{}", j), ref.forces[j]);
   std::size_t total = 0;
   for (std::size_t r = 0; r < runs.size(); ++r) {
@@ -282,12 +304,13 @@ fdt_summary pool_fdt(const fdt_pool_parameters& p, io::run_metadata meta) {
   }
 
   run_output out(p.output, meta);
-  for (std::size_t j = 0; j < sum.per_force.size(); ++j) fdt_detail::write_force_result(out.writer(), j, sum.per_force[j]);
+  for (std::size_t j = 0; j < sum.per_force.size(); ++j) fdt_detail::write_force_result(out.writer(), j, sum.per_force[j], sum.species);
   fdt_detail::write_background(out.writer(), sum);
   out.writer().set_attribute("/results", "inputs", static_cast<std::int64_t>(runs.size()));
   out.finish();
   fdt_parameters fp;
   fp.output = p.output;
+  fp.axes = ref.axes;
   write_fdt_summary(summary_path(p.output), sum, fp, meta);
   return sum;
 }

@@ -46,51 +46,82 @@ void subtract_twin(fdt_data& data, const std::vector<Eigen::MatrixXd>& unperturb
   }
 }
 
+std::string component_name(const std::string& species, int axis, std::size_t n_axes) {
+  return n_axes == 1 ? species : species + "_" + axes_name({axis});
+}
+
+void prepend_axis_means(fdt_data& data, const std::vector<std::string>& species, std::size_t n_axes) {
+  if (n_axes < 2) return;
+  std::vector<fdt_component_data> means;
+  for (std::size_t s = 0; s < species.size(); ++s) {
+    const auto& x = data.components.at(s);
+    fdt_component_data c{species[s], Eigen::MatrixXd::Zero(x.correlation.rows(), x.correlation.cols()),
+                         Eigen::MatrixXd::Zero(x.response.rows(), x.response.cols())};
+    for (std::size_t a = 0; a < n_axes; ++a) {
+      const auto& one = data.components.at(a * species.size() + s);
+      c.correlation += one.correlation / static_cast<double>(n_axes);
+      c.response += one.response / static_cast<double>(n_axes);
+    }
+    means.push_back(std::move(c));
+  }
+  data.components.insert(data.components.begin(), means.begin(), means.end());
+}
+
 namespace {
 
 // The analysis input of force j from the trajectories listed, every origin of theirs that is
 // complete; realisations grouped by their position in `which`. Twins take B from the
-// unperturbed run and chi = perturbed - unperturbed.
+// unperturbed run and chi = perturbed - unperturbed. One component per species and axis
+// ("<species>_x", "<species>_z" with two axes, the species' name with one); with two axes the
+// species' own components come first: per realisation, the mean of the axes' B and of their chi
+// (after the twin difference), so that the one-axis analyses beside them use the same deletions.
 fdt_data force_data(const std::vector<fdt_measurements>& m, const std::vector<std::size_t>& which, std::size_t j,
                     const fdt_parameters& p, const std::vector<std::string>& species) {
+  const std::size_t n_axes = p.axes.size();
+  const auto correlation_of = [&](const fdt_observables& ob, std::size_t a) -> const std::vector<series>& {
+    return p.twin ? ob.twin_msd[a].per_origin() : ob.channels[j].axes[a].displacement.per_origin();
+  };
   Eigen::Index cols = -1, rows = 0;
   for (const auto t : which) {
     const auto& ob = *m[t].observables;
-    const auto& b = p.twin ? ob.twin_msd.per_origin() : ob.channels[j].displacement.per_origin();
-    const auto& chi = ob.channels[j].perturbed.per_origin();
-    for (std::size_t k = 0; k < m[t].completed; ++k) {
-      const Eigen::Index c = std::min(chi[k].samples(), b[k].samples());
-      cols = cols < 0 ? c : std::min(cols, c);
-      ++rows;
-    }
+    for (std::size_t k = 0; k < m[t].completed; ++k, ++rows)
+      for (std::size_t a = 0; a < n_axes; ++a) {
+        const Eigen::Index c = std::min(ob.channels[j].axes[a].perturbed.per_origin()[k].samples(),
+                                        correlation_of(ob, a)[k].samples());
+        cols = cols < 0 ? c : std::min(cols, c);
+      }
   }
   fdt_data data;
-  const auto& first = m[which.front()].observables->channels[j].perturbed.per_origin().front();
+  const auto& first = m[which.front()].observables->channels[j].axes.front().perturbed.per_origin().front();
   data.lag.assign(first.time.begin(), first.time.begin() + cols);
-  for (std::size_t s = 0; s < species.size(); ++s)
-    data.components.push_back({species[s], Eigen::MatrixXd(rows, cols), Eigen::MatrixXd(rows, cols)});
-  std::vector<Eigen::MatrixXd> unperturbed;  // per species, R x K: chi of the unforced twin
+  for (std::size_t a = 0; a < n_axes; ++a)
+    for (std::size_t s = 0; s < species.size(); ++s)
+      data.components.push_back(
+          {component_name(species[s], p.axes[a], n_axes), Eigen::MatrixXd(rows, cols), Eigen::MatrixXd(rows, cols)});
+  std::vector<Eigen::MatrixXd> unperturbed;  // per component, R x K: chi of the unforced twin
   if (p.twin)
-    for (std::size_t s = 0; s < species.size(); ++s) unperturbed.emplace_back(rows, cols);
+    for (std::size_t c = 0; c < data.components.size(); ++c) unperturbed.emplace_back(rows, cols);
   Eigen::Index r = 0;
   for (std::size_t g = 0; g < which.size(); ++g) {
     const auto& ob = *m[which[g]].observables;
-    const auto& c = ob.channels[j];
-    const auto& b = p.twin ? ob.twin_msd.per_origin() : c.displacement.per_origin();
-    const auto& chi = c.perturbed.per_origin();
-    const auto& chi0 = c.unperturbed.per_origin();
     for (std::size_t k = 0; k < m[which[g]].completed; ++k, ++r) {
-      for (std::size_t s = 0; s < species.size(); ++s) {
-        const auto col = static_cast<Eigen::Index>(s);
-        auto& comp = data.components[s];
-        comp.correlation.row(r) = b[k].values.col(col).head(cols).transpose();
-        comp.response.row(r) = chi[k].values.col(col).head(cols).transpose();
-        if (p.twin) unperturbed[s].row(r) = chi0[k].values.col(col).head(cols).transpose();
+      for (std::size_t a = 0; a < n_axes; ++a) {
+        const auto& c = ob.channels[j].axes[a];
+        const auto& b = correlation_of(ob, a);
+        for (std::size_t s = 0; s < species.size(); ++s) {
+          const auto col = static_cast<Eigen::Index>(s);
+          const std::size_t index = a * species.size() + s;
+          auto& comp = data.components[index];
+          comp.correlation.row(r) = b[k].values.col(col).head(cols).transpose();
+          comp.response.row(r) = c.perturbed.per_origin()[k].values.col(col).head(cols).transpose();
+          if (p.twin) unperturbed[index].row(r) = c.unperturbed.per_origin()[k].values.col(col).head(cols).transpose();
+        }
       }
       data.group.push_back(g);
     }
   }
   if (p.twin) subtract_twin(data, unperturbed, p.control_variate);
+  prepend_axis_means(data, species, n_axes);
   return data;
 }
 
@@ -138,16 +169,17 @@ void write_raw_series(const std::vector<fdt_measurements>& m, io::trajectory_wri
     // The background is sampled along the run: a time series. B and chi are functions of the lag
     // since an origin: results (trajectory_writer.hpp, write_result_series).
     for (const auto& s : ob.background.result()) w.write_series(renamed(s, pre));
-    for (std::size_t j = 0; j < ob.channels.size(); ++j) {
-      const auto& c = ob.channels[j];
-      const std::string prefix = pre + fmt::format("f{}_", j);
-      for (auto s : c.displacement.result()) w.write_result_series(renamed(std::move(s), prefix));
-      for (auto s : c.perturbed.result()) w.write_result_series(renamed(std::move(s), prefix));
-      if (p.twin)
-        for (auto s : c.unperturbed.result()) w.write_result_series(renamed(std::move(s), prefix + "unperturbed_"));
-    }
+    for (std::size_t j = 0; j < ob.channels.size(); ++j)
+      for (const auto& c : ob.channels[j].axes) {
+        const std::string prefix = pre + fmt::format("f{}_", j) + axis_prefix(c.axis);
+        for (auto s : c.displacement.result()) w.write_result_series(renamed(std::move(s), prefix));
+        for (auto s : c.perturbed.result()) w.write_result_series(renamed(std::move(s), prefix));
+        if (p.twin)
+          for (auto s : c.unperturbed.result()) w.write_result_series(renamed(std::move(s), prefix + "unperturbed_"));
+      }
     if (p.twin)
-      for (auto s : ob.twin_msd.result()) w.write_result_series(renamed(std::move(s), pre + "twin_"));
+      for (const auto& twin : ob.twin_msd)
+        for (auto s : twin.result()) w.write_result_series(renamed(std::move(s), pre + "twin_" + axis_prefix(twin.axis())));
   }
 }
 
@@ -178,7 +210,8 @@ series alone_table(const std::string& name, const std::string& what, const fdt_f
 
 }  // namespace
 
-void write_force_result(io::trajectory_writer& w, std::size_t j, const fdt_force_result& fr) {
+void write_force_result(io::trajectory_writer& w, std::size_t j, const fdt_force_result& fr,
+                        const std::vector<std::string>& species) {
   const unit_system paper = unit_system::paper();
   const auto to_paper = [&](double v) { return unit_system::convert(v, "temperature", unit_system{}, paper); };
   const auto group0 = fmt::format("/results/f{}", j);
@@ -235,6 +268,12 @@ void write_force_result(io::trajectory_writer& w, std::size_t j, const fdt_force
       w.set_attribute(group0, "species_ratio_error_trajectories",
                       fr.by_trajectory->temperature_ratio(a.name, b.name).error);
   }
+  for (const auto& c : compare_axes(fr, species)) {
+    const auto group = group0 + "/isotropy/" + c.species;
+    w.set_attribute(group, "T_z_over_T_x", c.ratio);
+    w.set_attribute(group, "T_z_over_T_x_error", c.ratio_error);
+    w.set_attribute(group, "z", c.z);
+  }
   if (!fr.trajectories.empty())
     w.write_result_series(alone_table(fmt::format("f{}_fdt_trajectories", j), "trajectory", fr, fr.trajectories));
   if (!fr.runs.empty()) w.write_result_series(alone_table(fmt::format("f{}_fdt_runs", j), "run", fr, fr.runs));
@@ -284,7 +323,7 @@ void analyse_and_write(const std::vector<fdt_measurements>& m, const fdt_paramet
       if (m.size() >= 2)
         for (const auto t : used)
           if (m[t].completed >= 2) fr.trajectories.push_back(analyzer.analyze(force_data(m, {t}, j, p, sum.species)));
-      write_force_result(w, j, fr);
+      write_force_result(w, j, fr, sum.species);
       sum.per_force.push_back(std::move(fr));
     }
   }
@@ -307,6 +346,22 @@ void analyse_and_write(const std::vector<fdt_measurements>& m, const fdt_paramet
 }
 
 }  // namespace fdt_detail
+
+std::vector<axis_comparison> compare_axes(const fdt_force_result& fr, const std::vector<std::string>& species) {
+  std::vector<axis_comparison> out;
+  for (const auto& sp : species) {
+    const auto has = [&](const std::string& n) {
+      return std::any_of(fr.fdt.components.begin(), fr.fdt.components.end(), [&](const auto& c) { return c.name == n; });
+    };
+    if (!has(sp + "_x") || !has(sp + "_z")) continue;
+    // The ratio's jackknife takes the correlation of the two axes (the same branches) into account.
+    const auto r = fr.fdt.temperature_ratio(sp + "_z", sp + "_x");
+    axis_comparison c{sp, r.value, r.error, r.error > 0.0 ? (r.value - 1.0) / r.error : 0.0, true};
+    c.agree = std::isfinite(c.z) && std::abs(c.z) <= 2.0;
+    out.push_back(c);
+  }
+  return out;
+}
 
 trajectory_scatter scatter_of(const std::vector<fdt_result>& alone, std::size_t component) {
   trajectory_scatter s;
@@ -345,7 +400,9 @@ std::string format_summary(const fdt_summary& s) {
   for (const auto& pf : s.per_force)
     for (std::size_t c = 0; c < pf.fdt.components.size(); ++c) {
       const auto& comp = pf.fdt.components[c];
-      const double tk = c < s.kinetic_temperature_x.size() ? s.kinetic_temperature_x[c] : 0.0;
+      // Components beyond the species are the species per axis (two axes), in the species' order.
+      const auto n_species = std::max<std::size_t>(1, s.species.size());
+      const double tk = c % n_species < s.kinetic_temperature_x.size() ? s.kinetic_temperature_x[c % n_species] : 0.0;
       t += fmt::format("  {:>9.3g} {:>7} {:>11.4e} {:>9.2e} {:>11.4e} {:>9.2e} | {:>9.3g} {:>11.4e} {:>9.2e} | {:>10.3e} "
                        "{:>8.1f}{}\n",
                        pf.force, comp.name, comp.temperature.value, comp.temperature.error,
@@ -384,6 +441,18 @@ std::string format_summary(const fdt_summary& s) {
       };
       scatter_lines(pf.trajectories, "trajectories");
       scatter_lines(pf.runs, "runs");
+      const auto iso = compare_axes(pf, s.species);
+      if (!iso.empty() && s.species.size() >= 2) {
+        t += "    each axis alone: species ratio";
+        for (const char* axis : {"x", "z"}) {
+          const auto ra_axis = pf.fdt.temperature_ratio(s.species[0] + "_" + axis, s.species[1] + "_" + axis);
+          t += fmt::format(" {} {:.3f} +- {:.3f}", axis, ra_axis.value, ra_axis.error);
+        }
+        t += "; isotropy T_z / T_x:";
+        for (const auto& c : iso)
+          t += fmt::format(" {} {:.3f} +- {:.3f} ({})", c.species, c.ratio, c.ratio_error, c.agree ? "agree" : "differ");
+        t += "\n";
+      }
     }
   for (std::size_t a = 0; a + 1 < s.per_force.size(); ++a)
     for (std::size_t c = 0; c < s.per_force[a].fdt.components.size(); ++c) {

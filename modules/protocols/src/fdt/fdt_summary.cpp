@@ -12,8 +12,9 @@ namespace edwards {
 
 namespace {
 
-// Per force: the analysis of every species.
-void write_force(summary_writer& w, const std::string& at, const fdt_force_result& fr) {
+// Per force: the analysis of every species (and, with two axes, of every species per axis).
+void write_force(summary_writer& w, const std::string& at, const fdt_force_result& fr,
+                 const std::vector<std::string>& species) {
   w.number(at + "/force", fr.force).number(at + "/force_paper_units", w.to_paper(fr.force, "force"));
   w.integer(at + "/realisations", fr.fdt.realisations);
   w.integer(at + "/trajectories", fr.by_trajectory ? fr.by_trajectory->groups : fr.fdt.groups);
@@ -55,6 +56,18 @@ void write_force(summary_writer& w, const std::string& at, const fdt_force_resul
       w.value_error(at + "/species_ratio_by_trajectory", rt.value, rt.error);
     }
   }
+  // Two axes: the species ratio along each axis alone, and the isotropy test T_z / T_x.
+  const auto iso = compare_axes(fr, species);
+  if (!iso.empty() && species.size() >= 2)
+    for (const char* axis : {"x", "z"}) {
+      const auto r = fr.fdt.temperature_ratio(species[0] + "_" + axis, species[1] + "_" + axis);
+      w.value_error(at + "/species_ratio_by_axis/" + axis, r.value, r.error);
+    }
+  for (const auto& c : iso) {
+    w.value_error(at + "/isotropy/" + c.species + "/t_z_over_t_x", c.ratio, c.ratio_error);
+    w.number(at + "/isotropy/" + c.species + "/z", c.z);
+    w.flag(at + "/isotropy/" + c.species + "/agree_2_sigma", c.agree);
+  }
 }
 
 }  // namespace
@@ -62,14 +75,14 @@ void write_force(summary_writer& w, const std::string& at, const fdt_force_resul
 void write_fdt_summary(const std::string& path, const fdt_summary& s, const fdt_parameters& p,
                        const io::run_metadata& meta) {
   summary_writer w(meta);
-  w.text("/output", p.output);
+  w.text("/output", p.output).text("/axes", axes_name(p.axes));
   w.flag("/interrupted", s.interrupted);
   w.integer("/trajectories", static_cast<std::int64_t>(s.trajectories));
   w.integer("/steps", static_cast<std::int64_t>(s.steps_total)).number("/dt", s.dt).number("/seconds", s.seconds);
   for (std::size_t k = 0; k < s.species.size(); ++k) w.text(fmt::format("/species/{}", k), s.species[k]);
   // The headline: the first force (anneal and population read its T_dyn), per species.
   w.integer("/headline_force", 0);
-  for (std::size_t j = 0; j < s.per_force.size(); ++j) write_force(w, fmt::format("/forces/{}", j), s.per_force[j]);
+  for (std::size_t j = 0; j < s.per_force.size(); ++j) write_force(w, fmt::format("/forces/{}", j), s.per_force[j], s.species);
   if (!s.per_force.empty()) {
     const auto& f0 = s.per_force.front();
     for (const auto& comp : f0.fdt.components) {

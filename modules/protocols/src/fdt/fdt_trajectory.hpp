@@ -26,6 +26,7 @@
 #include "edwards/protocols/run_control.hpp"
 #include "edwards/protocols/sheared_checkpoint.hpp"
 #include "edwards/protocols/sheared_system.hpp"
+#include "fdt_analysis.hpp"
 #include "fdt_dynamics.hpp"
 
 namespace edwards::fdt_detail {
@@ -85,47 +86,66 @@ enum class fdt_step { transient, take_origin, start_branch, branch, end_branch, 
   return k == 0 ? name : fmt::format("t{}.{}", k, name);
 }
 
-// Per force: the observables of its perturbed branches (and, for twins, of the unperturbed run).
-struct force_channel {
-  double force;
+// The sign seed of axis a of a trajectory whose seed is `seed`: the seed itself for x (a one-axis
+// run unchanged), an independent draw keyed by (seed, axis) for z, so the axes' signs are independent.
+[[nodiscard]] inline std::uint64_t axis_seed(std::uint64_t seed, int axis) {
+  if (axis == 0) return seed;
+  const auto u = counter_rng(seed).uniform4(static_cast<std::uint64_t>(axis), 0, rng_stream::axis_signs);
+  return static_cast<std::uint64_t>(u.u[0] * 0x1.0p53) ^ (static_cast<std::uint64_t>(u.u[1] * 0x1.0p53) << 11);
+}
+
+// Per force and axis: the observables of its perturbed branches (and, for twins, of the unperturbed run).
+struct axis_channel {
+  int axis;
   msd displacement;
   response perturbed;
   response unperturbed;  // twin runs only: same signs, measured on the unforced trajectory
+};
+struct force_channel {
+  double force;
+  std::vector<axis_channel> axes;  // in the order of fdt_parameters::axes
 };
 
 // Everything one trajectory measures, as one value that the checkpoint saves and restores.
 struct fdt_observables {
   observable_set background;
-  msd twin_msd;
+  std::vector<msd> twin_msd;  // per axis
   std::vector<force_channel> channels;
 
-  fdt_observables(const fdt_parameters& p, const fdt_plan& plan, std::uint64_t seed) : twin_msd(plan.interval, p.lags) {
+  fdt_observables(const fdt_parameters& p, const fdt_plan& plan, std::uint64_t seed) {
     background.add(energy{});
     background.add(kinetic_temperature{});
     background.add(pressure_tensor{});
-    for (double f : p.forces)
-      channels.push_back({f, msd(plan.interval, p.lags), response(f, seed, plan.interval, p.lags),
-                          response(f, seed, plan.interval, p.lags)});
+    for (const int a : p.axes) twin_msd.emplace_back(plan.interval, p.lags, a);
+    for (double f : p.forces) {
+      force_channel c{f, {}};
+      for (const int a : p.axes)
+        c.axes.push_back({a, msd(plan.interval, p.lags, a), response(f, axis_seed(seed, a), plan.interval, p.lags, a),
+                          response(f, axis_seed(seed, a), plan.interval, p.lags, a)});
+      channels.push_back(std::move(c));
+    }
   }
   void save(archive& a, std::size_t k) const {
     background.save(a, trajectory_key(k, "bg"));
-    twin_msd.save(a, trajectory_key(k, "twin"));
-    for (std::size_t j = 0; j < channels.size(); ++j) {
-      const auto key = trajectory_key(k, fmt::format("f{}", j));
-      channels[j].displacement.save(a, key + ".msd");
-      channels[j].perturbed.save(a, key + ".perturbed");
-      channels[j].unperturbed.save(a, key + ".unperturbed");
-    }
+    for (const auto& t : twin_msd) t.save(a, trajectory_key(k, "twin") + axis_key(t.axis()));
+    for (std::size_t j = 0; j < channels.size(); ++j)
+      for (const auto& c : channels[j].axes) {
+        const auto key = trajectory_key(k, fmt::format("f{}", j)) + axis_key(c.axis);
+        c.displacement.save(a, key + ".msd");
+        c.perturbed.save(a, key + ".perturbed");
+        c.unperturbed.save(a, key + ".unperturbed");
+      }
   }
   void restore(const archive& a, std::size_t k) {
     background.restore(a, trajectory_key(k, "bg"));
-    twin_msd.restore(a, trajectory_key(k, "twin"));
-    for (std::size_t j = 0; j < channels.size(); ++j) {
-      const auto key = trajectory_key(k, fmt::format("f{}", j));
-      channels[j].displacement.restore(a, key + ".msd");
-      channels[j].perturbed.restore(a, key + ".perturbed");
-      channels[j].unperturbed.restore(a, key + ".unperturbed");
-    }
+    for (auto& t : twin_msd) t.restore(a, trajectory_key(k, "twin") + axis_key(t.axis()));
+    for (std::size_t j = 0; j < channels.size(); ++j)
+      for (auto& c : channels[j].axes) {
+        const auto key = trajectory_key(k, fmt::format("f{}", j)) + axis_key(c.axis);
+        c.displacement.restore(a, key + ".msd");
+        c.perturbed.restore(a, key + ".perturbed");
+        c.unperturbed.restore(a, key + ".unperturbed");
+      }
   }
 };
 
@@ -264,31 +284,37 @@ class fdt_trajectory {
   void take_origin() {
     renew_at_origin(md_);
     const auto o = observe(md_);
-    if (p_->twin) ob_.twin_msd.add_origin(o);
-    for (auto& c : ob_.channels) {
-      c.displacement.add_origin(o);
-      c.perturbed.add_origin(o);
-      if (p_->twin) c.unperturbed.add_origin(o);
-    }
+    if (p_->twin)
+      for (auto& t : ob_.twin_msd) t.add_origin(o);
+    for (auto& f : ob_.channels)
+      for (auto& c : f.axes) {
+        c.displacement.add_origin(o);
+        c.perturbed.add_origin(o);
+        if (p_->twin) c.unperturbed.add_origin(o);
+      }
     pos_.origin_taken = 1;
     pos_.phase = 0;
     pos_.window_step = 0;
   }
 
-  // The force acts from t_w on a branch of the unperturbed state (fdt_dynamics.hpp: perturb).
+  // The force acts from t_w on a branch of the unperturbed state (fdt_dynamics.hpp: perturb),
+  // along every axis at once, each with its own signs.
   void start_branch() {
-    auto& c = ob_.channels[pos_.phase];
+    auto& f = ob_.channels[pos_.phase];
     branch_.emplace(branch_of(md_));
-    perturb(*branch_, c.force, c.perturbed.signs(pos_.origin));
+    std::vector<perturbed_axis> axes;
+    for (const auto& c : f.axes) axes.push_back({c.axis, c.perturbed.signs(pos_.origin)});
+    perturb(*branch_, f.force, std::move(axes));
   }
 
   void branch_step(const health_monitor& health) {
-    auto& c = ob_.channels[pos_.phase];
     advance(*branch_, health);
     if (++pos_.window_step % plan_->interval == 0) {
       const auto o = observe(*branch_);
-      c.displacement.sample(o);
-      c.perturbed.sample(o);
+      for (auto& c : ob_.channels[pos_.phase].axes) {
+        c.displacement.sample(o);
+        c.perturbed.sample(o);
+      }
     }
   }
 
@@ -304,8 +330,9 @@ class fdt_trajectory {
       const auto o = observe(md_);
       ob_.background.sample(o);
       if (p_->twin) {
-        ob_.twin_msd.sample(o);
-        for (auto& c : ob_.channels) c.unperturbed.sample(o);
+        for (auto& t : ob_.twin_msd) t.sample(o);
+        for (auto& f : ob_.channels)
+          for (auto& c : f.axes) c.unperturbed.sample(o);
       }
     }
   }

@@ -57,6 +57,7 @@ inline constexpr std::uint64_t response_signs = 3;
 inline constexpr std::uint64_t velocities = 4;
 inline constexpr std::uint64_t trajectory_kick = 5;   // fdt: the velocities that decorrelate trajectory k >= 1
 inline constexpr std::uint64_t trajectory_seed = 6;   // fdt: the sign seed of trajectory k >= 1
+inline constexpr std::uint64_t axis_signs = 7;        // fdt: the sign seed of the z axis
 }  // namespace rng_stream
 
 // SplitMix64's finaliser (Steele, Lea & Flood 2014): a bijective 64-bit mix, for deriving

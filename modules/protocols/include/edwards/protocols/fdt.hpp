@@ -64,6 +64,14 @@ struct fdt_parameters {
   std::size_t lags = 100;            // samples per window
   std::vector<double> forces = {1.7e-5, 2.6e-5};
   bool twin = false;
+  // The axes of the force and of B and chi: {0}, x (the paper's: vorticity, no mean flow), or
+  // {0, 2}, x and z at once (z: the gradient direction, no mean flow either), each axis with its
+  // own balanced signs in the same branches. With two axes each species' headline T_dyn is fitted
+  // to the mean of its x and z curves (twice the data for the same steps, if the two axes share
+  // one temperature), each axis is analysed alone beside it ("<species>_x", "<species>_z"), and
+  // T_z / T_x is the isotropy test. y, the flow direction, is refused: its displacement carries
+  // the shear's advection of the z fluctuations. {2} alone is accepted (z only).
+  std::vector<int> axes = {0};
   // Twins only: chi = chi_pert - beta(t) chi_unpert with the variance-minimising beta(t) in
   // [0, 1] per lag (a control variate; fdt_results.cpp) instead of beta = 1. Changes the
   // analysis only, not the run.
@@ -82,6 +90,8 @@ struct fdt_parameters {
 
 struct fdt_force_result {
   double force = 0.0;
+  // With two axes fdt's components are the species (the axes' mean curves, the headline) and
+  // then every species per axis, "<species>_x" then "<species>_z"; one axis: the species only.
   fdt_result fdt;                       // all trajectories pooled
   std::vector<fdt_result> trajectories;  // each trajectory alone (K >= 2, those with >= 2 origins)
   std::vector<fdt_result> runs;          // pool_fdt only: each input run alone
@@ -92,6 +102,17 @@ struct fdt_force_result {
   std::optional<fdt_result> by_trajectory;
   [[nodiscard]] bool groups_are_runs() const { return by_trajectory.has_value(); }
 };
+
+// "x" or "z", the names of the measurement axes; "xz" for both.
+[[nodiscard]] std::string axes_name(const std::vector<int>& axes);
+// The isotropy test of one force: T_z / T_x per species (jackknife over the same deletions) and
+// the z-score of their difference; empty unless the run had both axes.
+struct axis_comparison {
+  std::string species;
+  double ratio = 0.0, ratio_error = 0.0, z = 0.0;
+  bool agree = true;  // within 2 sigma
+};
+[[nodiscard]] std::vector<axis_comparison> compare_axes(const fdt_force_result& fr, const std::vector<std::string>& species);
 
 // The error test of one species at one force: the scatter of the T_dyn of independent analyses
 // (each trajectory alone, or each run alone) against their own jackknife errors. scatter /
