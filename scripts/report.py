@@ -79,11 +79,21 @@ def fdt_rows(s, label, paper):
                                 + ("" if s.get("subcommand") == "pool" else " of one packing: this packing's T_dyn, "
                                    "whose offset from other packings' the pooled rows include")}.get(
                     fr.get("error_over"), f"jackknife over {fr['realisations']} origins")
+        axes = s.get("axes", "x")
         for sp, a in fr.get("species", {}).items():
             t, e = value(a["t_dyn"]), value(a["t_dyn"], "error")
             w = a.get("window", {})
+            if sp.endswith(("_x", "_z")) and axes == "xz":  # one axis alone, beside the two axes' mean
+                species, axis = sp[:-2], sp[-1]
+                rows.append((f"{label}: T_dyn along {axis} alone, {species} grains, f = {f:.2g}", num(t),
+                             num(e, 1) + unresolved(t, e),
+                             f"paper units {num(value(a['t_dyn_paper_units']))} +- "
+                             f"{num(value(a['t_dyn_paper_units'], 'error'), 1)}"
+                             + (" (the paper's axis)" if axis == "x" else " (the gradient direction)")))
+                continue
+            both = "the mean of the x and z curves; " if axes == "xz" else ""
             rows.append((f"{label}: T_dyn, {sp} grains, f = {f:.2g}", num(t),
-                         num(e, 1) + unresolved(t, e), f"(R_u = R1; fixed window [{float(w.get('t_min') or 0):.0f}, "
+                         num(e, 1) + unresolved(t, e), f"({both}R_u = R1; fixed window [{float(w.get('t_min') or 0):.0f}, "
                          f"{float(w.get('t_max') or 0):.0f}], {over}; paper units below)"))
             tp = a["t_dyn_paper_units"]
             rows.append((f"{label}: T_dyn in paper units (R_u = R1 + R2), {sp} grains, f = {fr['force_paper_units']:.2g}",
@@ -114,6 +124,15 @@ def fdt_rows(s, label, paper):
             r = fr["species_ratio_auto"]
             rows.append((f"{label}: T_dyn(large) / T_dyn(small) over the automatic window, f = {f:.2g}",
                          fix(value(r)), fix(value(r, "error")), "1"))
+            for axis, r in fr.get("species_ratio_by_axis", {}).items():
+                rows.append((f"{label}: T_dyn(large) / T_dyn(small) along {axis} alone, f = {f:.2g}",
+                             fix(value(r)), fix(value(r, "error")), "1" + (" (the paper's axis)" if axis == "x" else "")))
+        for sp, iso in fr.get("isotropy", {}).items():
+            r = iso["t_z_over_t_x"]
+            rows.append((f"{label}: isotropy T_dyn(z) / T_dyn(x), {sp} grains, f = {f:.2g}", fix(value(r)),
+                         fix(value(r, "error")),
+                         "1 (one temperature for every axis; " + ("agree within 2 sigma)" if iso.get("agree_2_sigma")
+                                                                  else "differ by more than 2 sigma)")))
     for fr in s.get("force_ratios", []):
         for sp, a in fr.get("species", {}).items():
             rows.append((f"{label}: T_dyn(f_a) / T_dyn(f_b), {sp} grains (f{fr['force_a']}_f{fr['force_b']})",

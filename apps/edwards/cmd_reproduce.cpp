@@ -182,7 +182,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
                                  "--lags", std::to_string(st.lags), "--window-strain", fmt::format("{}", st.window),
                                  "--transient-strain", fmt::format("{}", st.transient), "--twin", "--control-variate",
                                  "--trajectories", std::to_string(st.trajectories), "--seed", std::to_string(seed),
-                                 "--progress-seconds", "30", "--mu", mu, "-f"};
+                                 "--progress-seconds", "30", "--mu", mu, "--axes", st.axes, "-f"};
       a.insert(a.end(), st.forces.begin(), st.forces.end());
       return a;
     };

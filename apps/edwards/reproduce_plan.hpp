@@ -15,6 +15,9 @@ struct fdt_stage {
   int origins, lags, trajectories;
   double window, transient;
   std::vector<std::string> forces;
+  // `fdt --axes`: x, the paper's axis, for the stages the Edwards stages read (their T_dyn is the
+  // paper's); the pooled stage runs x and z at once (reproduce_plan.cpp).
+  std::string axes = "x";
 };
 
 // The quasi-static plateau (issue 11, item 5): T_dyn and T_kin against the shear rate, one

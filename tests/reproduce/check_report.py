@@ -23,6 +23,7 @@ md = open(os.path.join(out, "report.md")).read()
 html = open(os.path.join(out, "report.html")).read()
 failures = []
 rows = 0
+isotropy_rows = 0  # T_z / T_x rows of the pooled stage (fdt --axes xz)
 run = json.load(open(os.path.join(out, "summary.json")))
 if run.get("schema") != "edwards.summary/1" or run.get("subcommand") != "reproduce":
     failures.append(f"summary.json: schema {run.get('schema')}, subcommand {run.get('subcommand')}")
@@ -70,6 +71,8 @@ for name, label in (("fdt_frictionless.h5", "frictionless"), ("fdt_frictional.h5
         for fg in sorted(g for g in f["results"] if g.startswith("f") and g[1:].isdigit()):
             jf = js.get("forces", [])[int(fg[1:])] if int(fg[1:]) < len(js.get("forces", [])) else {}
             for sp in f[f"results/{fg}"]:
+                if sp == "isotropy":  # T_z / T_x per species (--axes xz), checked below
+                    continue
                 a, ja = f[f"results/{fg}/{sp}"].attrs, jf.get("species", {}).get(sp, {})
                 same(ja.get("t_dyn", {}).get("value"), a["T_dyn"], f"{name} {fg} {sp} T_dyn")
                 same(ja.get("t_dyn", {}).get("error"), a["T_dyn_error"], f"{name} {fg} {sp} T_dyn error")
@@ -78,9 +81,20 @@ for name, label in (("fdt_frictionless.h5", "frictionless"), ("fdt_frictional.h5
         for fg in sorted(g for g in f["results"] if g.startswith("f") and g[1:].isdigit()):
             force = float(f[f"results/{fg}"].attrs["force"])
             for sp in f[f"results/{fg}"]:
+                if sp == "isotropy":
+                    for iso in f[f"results/{fg}/isotropy"]:
+                        r = float(f[f"results/{fg}/isotropy/{iso}"].attrs["T_z_over_T_x"])
+                        row = f"| {label}: isotropy T_dyn(z) / T_dyn(x), {iso} grains, f = {force:.2g} | {r:.3f} |"
+                        isotropy_rows += 1
+                        if row not in md:
+                            failures.append(f"missing or different: {row}")
+                    continue
                 t = float(f[f"results/{fg}/{sp}"].attrs["T_dyn"])
-                row = f"| {label}: T_dyn, {sp} grains, f = {force:.2g} | {t:.3e} |"
-                rows += 1
+                if sp.endswith(("_x", "_z")):  # one axis alone (--axes xz)
+                    row = f"| {label}: T_dyn along {sp[-1]} alone, {sp[:-2]} grains, f = {force:.2g} | {t:.3e} |"
+                else:
+                    row = f"| {label}: T_dyn, {sp} grains, f = {force:.2g} | {t:.3e} |"
+                    rows += 1
                 if row not in md:
                     failures.append(f"missing or different: {row}")
 with h5py.File(os.path.join(out, "anneal.h5"), "r") as f:
@@ -163,11 +177,13 @@ with h5py.File(os.path.join(out, "rate_sweep", "sweep.h5"), "r") as f:
 figures = [x for x in os.listdir(out) if x.endswith(".png")]
 if html.count("data:image/png;base64,") != len(figures):
     failures.append(f"report.html embeds {html.count('data:image/png;base64,')} images, {len(figures)} PNGs exist")
+if isotropy_rows < 2:
+    failures.append(f"only {isotropy_rows} isotropy rows (the pooled stage runs x and z: 2 species per force)")
 if rows < 6:
     failures.append(f"only {rows} T_dyn rows checked (expected 4 forces x 2 species + 2 x 2)")
 for x in failures:
     print("check_report:", x, file=sys.stderr)
-print(f"check_report: {rows} T_dyn rows, 3 path rows, {curve_rows} population curve rows, {len(rate_sweep)} rate-sweep "
+print(f"check_report: {rows} T_dyn rows, {isotropy_rows} isotropy rows, 3 path rows, {curve_rows} population curve rows, {len(rate_sweep)} rate-sweep "
       f"rows, {len(figures)} figures checked; "
       f"{len(failures)} failures")
 sys.exit(1 if failures else 0)
