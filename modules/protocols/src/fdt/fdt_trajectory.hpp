@@ -73,12 +73,16 @@ enum class fdt_step { transient, take_origin, start_branch, branch, end_branch, 
   return x.origin_taken && x.phase < forces && x.window_step > 0;
 }
 
-// The sign seed of trajectory k: the run's seed for k = 0 (one trajectory is the protocol of a
-// single run, unchanged), an independent 64-bit draw keyed by (seed, k) otherwise.
-[[nodiscard]] inline std::uint64_t trajectory_seed(std::uint64_t seed, std::size_t k) {
-  if (k == 0) return seed;
-  const auto u = counter_rng(seed).uniform4(k, 0, rng_stream::trajectory_seed);
+// An independent 64-bit seed drawn from (seed, key) on one of rng_stream's streams.
+[[nodiscard]] inline std::uint64_t drawn_seed(std::uint64_t seed, std::uint64_t key, std::uint64_t stream) {
+  const auto u = counter_rng(seed).uniform4(key, 0, stream);
   return static_cast<std::uint64_t>(u.u[0] * 0x1.0p53) ^ (static_cast<std::uint64_t>(u.u[1] * 0x1.0p53) << 11);
+}
+
+// The sign seed of trajectory k: the run's seed for k = 0 (one trajectory is the protocol of a
+// single run, unchanged), an independent draw keyed by (seed, k) otherwise.
+[[nodiscard]] inline std::uint64_t trajectory_seed(std::uint64_t seed, std::size_t k) {
+  return k == 0 ? seed : drawn_seed(seed, k, rng_stream::trajectory_seed);
 }
 
 // Checkpoint keys: trajectory 0 keeps the keys of a single-trajectory run.
@@ -89,9 +93,7 @@ enum class fdt_step { transient, take_origin, start_branch, branch, end_branch, 
 // The sign seed of axis a of a trajectory whose seed is `seed`: the seed itself for x (a one-axis
 // run unchanged), an independent draw keyed by (seed, axis) for z, so the axes' signs are independent.
 [[nodiscard]] inline std::uint64_t axis_seed(std::uint64_t seed, int axis) {
-  if (axis == 0) return seed;
-  const auto u = counter_rng(seed).uniform4(static_cast<std::uint64_t>(axis), 0, rng_stream::axis_signs);
-  return static_cast<std::uint64_t>(u.u[0] * 0x1.0p53) ^ (static_cast<std::uint64_t>(u.u[1] * 0x1.0p53) << 11);
+  return axis == 0 ? seed : drawn_seed(seed, static_cast<std::uint64_t>(axis), rng_stream::axis_signs);
 }
 
 // Per force and axis: the observables of its perturbed branches (and, for twins, of the unperturbed run).
