@@ -111,6 +111,11 @@ def strain_axis(ax, rate):
         sec.set_xlabel(r"strain $\dot\gamma\,(t - t_w)$")
 
 
+def axes_note(params):
+    """What the curves are along: nothing for x (the paper's axis), else the axes' mean."""
+    return ", x-z mean" if params.get("axes", "x") == "xz" else (", along z" if params.get("axes") == "z" else "")
+
+
 def figure1(params, forces, out, dpi):
     rate = float(params.get("shear_rate", 0.0))
     fig, axes = plt.subplots(len(forces), 2, figsize=(10, 4.2 * len(forces)), squeeze=False)
@@ -128,7 +133,7 @@ def figure1(params, forces, out, dpi):
             cs.append(c["chi"])
         positive_log(ax_b, bs)
         positive_log(ax_c, cs)
-        title = f"f = {entry['force']:.3g}" + (" (twin runs)" if int(params.get("twin", 0)) else "")
+        title = f"f = {entry['force']:.3g}" + (" (twin runs)" if int(params.get("twin", 0)) else "") + axes_note(params)
         ax_b.set_title(f"mean-square displacement, {title}")
         ax_c.set_title(f"integrated response, {title}")
         ax_b.set_ylabel(r"$B_s(t, t_w) = \langle (x_i(t) - x_i(t_w))^2 \rangle_s$")
@@ -164,7 +169,8 @@ def figure2(params, forces, kinetic, out, dpi):
                           + ("" if fit.get("settled", 1) else " (not settled)"))
         ax.set_xlabel(r"$\chi_s(t, t_w)$")
         ax.set_ylabel(r"$B_s(t, t_w)$")
-        ax.set_title(rf"f = {entry['force']:.3g}: $B = a + {factor:g}\,T_{{dyn}}\,\chi$ (thick: fit window)")
+        ax.set_title(rf"f = {entry['force']:.3g}: $B = a + {factor:g}\,T_{{dyn}}\,\chi$ (thick: fit window)"
+                     + axes_note(params))
         kin = ", ".join(f"{sp} {a['T_kin_x']:.2g}" for sp, a in kinetic.items() if "T_kin_x" in a)
         if kin:
             ax.text(0.98, 0.02, rf"$T_{{kin,x}}$: {kin}", transform=ax.transAxes, ha="right", va="bottom", fontsize=8)

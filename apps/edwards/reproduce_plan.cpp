@@ -86,10 +86,10 @@ stage_plan reproduce_plan(bool quick) {
   // The pooled stage measures along x and z at once (fdt --axes xz): the same steps give the
   // species ratio of the two axes' mean curves, x alone (the paper's axis), z alone and the isotropy
   // test T_z / T_x. Over the 20 packings of seeds 11-30 (docs/tutorial.md 3, "Two axes at once"),
-  // x alone kept the precision of an x-only run, and the two axes' mean had 0.55-0.85 times its
-  // errors: the ratio to 0.019, 0.036 and 0.040 at 1e-4, 5e-5 and 7.6e-5 against 0.025, 0.070 and
-  // 0.037, for the same 138 s per packing. T_z exceeds T_x by 5-13 % (3-4 sigma), so the mean is the
-  // mean of two axes, not the temperature of either.
+  // x alone is somewhat noisier than in an x-only run (the z force perturbs the x motion too), and
+  // the two axes' mean took the ratio to 0.019, 0.036 and 0.040 at 1e-4, 5e-5 and 7.6e-5 against
+  // the x-only runs' 0.025, 0.070 and 0.037, for the same 138 s per packing. T_z exceeds T_x by
+  // 5-13 % (2.4-4.1 sigma at 1e-4), so the mean is the mean of two axes, not the temperature of either.
   const pooled_stage pooled_quick{4, {3, 20, 1, 0.1, 0.1, {"1e-4"}, "xz"}, 0.5};
   const pooled_stage pooled_full{8, {16, 100, 9, 0.5, 1.0, {"1e-4", "5e-5", "7.6e-5"}, "xz"}};
   // The anneal (the paper's protocol, stage 4): quick at 0.1 of its length (357,000 sampler
