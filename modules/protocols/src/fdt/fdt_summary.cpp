@@ -1,7 +1,10 @@
-// fdt's summary.json (docs/reference/summary.md): per force and species the T_dyn of the fixed
-// late window (the headline) and of the automatic window, the species ratio, the force ratios,
-// T_kin, <E> and the pressure during shear, in reduced and in the paper's units. The numbers are
-// computed by the same calls as the /results attributes (fdt_results.cpp), so the two agree.
+// fdt's summary, as summary.json (docs/reference/summary.md) and as the text `fdt` and `pool`
+// print: per force and species the T_dyn of the fixed late window (the headline) and of the
+// automatic window, the species ratio, the force ratios, T_kin, <E> and the pressure during
+// shear, in reduced and in the paper's units. The numbers are computed by the same calls as the
+// /results attributes (fdt_results.cpp), so the three agree.
+#include <algorithm>
+
 #include <fmt/core.h>
 
 #include "edwards/core/units.hpp"
@@ -119,6 +122,86 @@ void write_fdt_summary(const std::string& path, const fdt_summary& s, const fdt_
   const double mpa = meta.units.pressure_pa() / 1e6;
   w.value_error("/pressure_during_shear_mpa", s.pressure * mpa, s.pressure_error * mpa);
   w.write(path);
+}
+
+std::string format_summary(const fdt_summary& s) {
+  const unit_system paper = unit_system::paper();
+  const auto tp = [&](double v) { return unit_system::convert(v, "temperature", unit_system{}, paper); };
+  const auto fp = [&](double v) { return unit_system::convert(v, "force", unit_system{}, paper); };
+  std::string t = s.runs > 0 ? fmt::format("pool: {} fdt runs, {} trajectories (dt = {:.4g})\n", s.runs, s.trajectories, s.dt)
+                             : fmt::format("fdt: {} steps (dt = {:.4g}), {} trajectories, in {:.1f} s{}\n", s.steps_total,
+                                           s.dt, s.trajectories, s.seconds, s.interrupted ? " (interrupted)" : "");
+  t += fmt::format("  <E> during shear {:.4e} (sd {:.2e}; paper units {:.4e}), pressure {:.4e} G\n", s.energy_mean,
+                   s.energy_sd, unit_system::convert(s.energy_mean, "energy", unit_system{}, paper), s.pressure);
+  t += "  reduced units R_u = R1 (0.105 mm) | paper units R_u = R1 + R2 (0.18 mm); T_dyn over the fixed late window,\n"
+       "  T_auto over the automatic window (fdt_analyzer.hpp)\n";
+  t += fmt::format("  {:>9} {:>7} {:>11} {:>9} {:>11} {:>9} | {:>9} {:>11} {:>9} | {:>10} {:>8}\n", "f", "species",
+                   "T_dyn", "error", "T_auto", "error", "f", "T_dyn", "error", "T_kin,x", "T/T_kin");
+  for (const auto& pf : s.per_force)
+    for (std::size_t c = 0; c < pf.fdt.components.size(); ++c) {
+      const auto& comp = pf.fdt.components[c];
+      // Components beyond the species are the species per axis (two axes), in the species' order.
+      const auto n_species = std::max<std::size_t>(1, s.species.size());
+      const double tk = c % n_species < s.kinetic_temperature_x.size() ? s.kinetic_temperature_x[c % n_species] : 0.0;
+      t += fmt::format("  {:>9.3g} {:>7} {:>11.4e} {:>9.2e} {:>11.4e} {:>9.2e} | {:>9.3g} {:>11.4e} {:>9.2e} | {:>10.3e} "
+                       "{:>8.1f}{}\n",
+                       pf.force, comp.name, comp.temperature.value, comp.temperature.error,
+                       comp.automatic_temperature.value, comp.automatic_temperature.error, fp(pf.force),
+                       tp(comp.temperature.value), tp(comp.temperature.error), tk,
+                       tk > 0 ? comp.temperature.value / tk : 0.0, comp.window_consistent ? "" : " (windows differ)");
+    }
+  for (const auto& pf : s.per_force)
+    if (pf.fdt.components.size() >= 2) {
+      const auto& a = pf.fdt.components[0];
+      const auto& b = pf.fdt.components[1];
+      const auto r = pf.fdt.temperature_ratio(a.name, b.name);
+      const auto ra = jackknife_ratio(a.automatic_temperature, b.automatic_temperature);
+      t += fmt::format("  f = {:.3g} (paper {:.3g}): T_{} / T_{} = {:.3f} +- {:.3f} (automatic window {:.3f} +- {:.3f}); "
+                       "errors over {}\n",
+                       pf.force, fp(pf.force), a.name, b.name, r.value, r.error, ra.value, ra.error,
+                       !pf.fdt.error_over_groups ? fmt::format("{} origins", pf.fdt.realisations)
+                       : pf.groups_are_runs()      ? fmt::format("{} runs", pf.fdt.groups)
+                                                 : fmt::format("{} trajectories", pf.fdt.groups));
+      if (pf.by_trajectory) {
+        const auto rt = pf.by_trajectory->temperature_ratio(a.name, b.name);
+        t += fmt::format("    over {} trajectories instead: {:.3f} +- {:.3f}; T_dyn error by runs / by trajectories:",
+                         pf.by_trajectory->groups, rt.value, rt.error);
+        for (std::size_t c = 0; c < pf.fdt.components.size(); ++c)
+          t += fmt::format(" {} {:.2f}", pf.fdt.components[c].name,
+                           pf.fdt.components[c].temperature.error / pf.by_trajectory->components[c].temperature.error);
+        t += "\n";
+      }
+      const auto scatter_lines = [&](const std::vector<fdt_result>& alone, const char* what) {
+        for (std::size_t c = 0; c < pf.fdt.components.size() && !alone.empty(); ++c) {
+          const auto sc = scatter_of(alone, c);
+          t += fmt::format("    {}: {} {} alone: scatter of T_dyn {:.3e}, rms jackknife error {:.3e} (ratio {:.2f})\n",
+                           pf.fdt.components[c].name, sc.count, what, sc.scatter, sc.rms_error,
+                           sc.rms_error > 0 ? sc.scatter / sc.rms_error : 0.0);
+        }
+      };
+      scatter_lines(pf.trajectories, "trajectories");
+      scatter_lines(pf.runs, "runs");
+      const auto iso = compare_axes(pf, s.species);
+      if (!iso.empty() && s.species.size() >= 2) {
+        t += "    each axis alone: species ratio";
+        for (const char* axis : {"x", "z"}) {
+          const auto ra_axis = pf.fdt.temperature_ratio(s.species[0] + "_" + axis, s.species[1] + "_" + axis);
+          t += fmt::format(" {} {:.3f} +- {:.3f}", axis, ra_axis.value, ra_axis.error);
+        }
+        t += "; isotropy T_z / T_x:";
+        for (const auto& c : iso)
+          t += fmt::format(" {} {:.3f} +- {:.3f} ({})", c.species, c.ratio, c.ratio_error, c.agree ? "agree" : "differ");
+        t += "\n";
+      }
+    }
+  for (std::size_t a = 0; a + 1 < s.per_force.size(); ++a)
+    for (std::size_t c = 0; c < s.per_force[a].fdt.components.size(); ++c) {
+      const auto cmp = compare_temperatures(s.per_force[a].fdt.components[c], s.per_force[a + 1].fdt.components[c]);
+      t += fmt::format("  {}: T(f={:.3g}) / T(f={:.3g}) = {:.3f} +- {:.3f} ({})\n", s.per_force[a].fdt.components[c].name,
+                       s.per_force[a].force, s.per_force[a + 1].force, cmp.ratio.value, cmp.ratio.error,
+                       cmp.difference.agree ? "agree" : "differ");
+    }
+  return t;
 }
 
 }  // namespace edwards
