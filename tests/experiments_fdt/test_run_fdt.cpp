@@ -172,7 +172,7 @@ TEST_CASE("run_fdt refuses bad options naming the field and the accepted range, 
       {"axes: y", [](fdt_parameters& p) { p.axes = {1}; }},
       {"axes: zx", [](fdt_parameters& p) { p.axes = {2, 0}; }},
       {"axes: xx", [](fdt_parameters& p) { p.axes = {0, 0}; }},
-      {"axes: ;", [](fdt_parameters& p) { p.axes = {}; }},
+      {"axes: none;", [](fdt_parameters& p) { p.axes = {}; }},
   };
   for (const auto& c : cases) {
     auto p = small_run(path);

@@ -99,10 +99,14 @@ TEST_CASE("fdt trajectories: 1 and 2 threads give identical numbers and files") 
     if (axes.size() == 2) {
       const std::vector<std::string> expected{"large", "small", "large_x", "small_x", "large_z", "small_z"};
       CHECK(names == expected);
-      CHECK(compare_axes(one.per_force.front(), one.species).size() == 2);
+      const auto extra = analyse_axes(one.per_force.front(), one.species);
+      CHECK(extra.isotropy.size() == 2);
+      CHECK(extra.species_ratio.size() == 2);
     } else {
       CHECK(names == one.species);
-      CHECK(compare_axes(one.per_force.front(), one.species).empty());
+      const auto extra = analyse_axes(one.per_force.front(), one.species);
+      CHECK(extra.isotropy.empty());
+      CHECK(extra.species_ratio.empty());
     }
   }
 }

@@ -59,9 +59,17 @@ void fdt_parameters::validate() const {
 }
 
 std::string axes_name(const std::vector<int>& axes) {
+  if (axes.empty()) return "none";
   std::string n;
   for (const int a : axes) n += a == 0 ? std::string("x") : a == 1 ? "y" : a == 2 ? "z" : fmt::format("<{}>", a);
   return n;
+}
+
+std::vector<int> axes_from_name(const std::string& name) {
+  if (name == "x") return {0};
+  if (name == "z") return {2};
+  if (name == "xz") return {0, 2};
+  throw std::invalid_argument(fmt::format("axes: '{}'; accepted: x, z or xz", name));
 }
 
 namespace fdt_detail {

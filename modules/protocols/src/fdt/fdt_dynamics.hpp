@@ -75,8 +75,10 @@ void perturb(sheared_dynamics<Law>& b, double f, std::vector<perturbed_axis> axe
   pf.accumulate(b.state(), b.box(), b.dt(), b.step_count());
 }
 inline void perturb(engine_dynamics& b, double f, std::vector<perturbed_axis> axes) {
+  // run_fdt refuses other axes with an engine before it starts (the user's message); this is the
+  // invariant behind it.
   if (axes.size() != 1 || axes.front().axis != 0)
-    throw std::invalid_argument("fdt: an engine is perturbed along x only (accepted: --axes x)");
+    throw std::logic_error("fdt: an engine is perturbed along x only");
   b.engine().perturb(f, 0, axes.front().eps);
 }
 

@@ -94,10 +94,12 @@ input_run read_run(const std::string& path) {
   try {
     const auto text = io::read_attribute(path, "/parameters", "axes");
     const auto* name = std::get_if<std::string>(&text);
-    if (name == nullptr || (*name != "x" && *name != "z" && *name != "xz"))
-      throw std::invalid_argument(fmt::format("pool: input '{}' records axes that are not x, z or xz", path));
-    r.axes.clear();
-    for (const char c : *name) r.axes.push_back(c == 'x' ? 0 : 2);
+    if (name == nullptr) throw std::invalid_argument(fmt::format("pool: input '{}' records axes that are not a name", path));
+    try {
+      r.axes = axes_from_name(*name);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(fmt::format("pool: input '{}': {}", path, e.what()));
+    }
   } catch (const io::io_error&) {
   }
   for (auto& s : io::read_series(path))

@@ -268,7 +268,12 @@ void write_force_result(io::trajectory_writer& w, std::size_t j, const fdt_force
       w.set_attribute(group0, "species_ratio_error_trajectories",
                       fr.by_trajectory->temperature_ratio(a.name, b.name).error);
   }
-  for (const auto& c : compare_axes(fr, species)) {
+  const auto axes = analyse_axes(fr, species);
+  for (const auto& [axis, r] : axes.species_ratio) {
+    w.set_attribute(group0, "species_ratio_" + axis, r.value);
+    w.set_attribute(group0, "species_ratio_" + axis + "_error", r.error);
+  }
+  for (const auto& c : axes.isotropy) {
     const auto group = group0 + "/isotropy/" + c.species;
     w.set_attribute(group, "T_z_over_T_x", c.ratio);
     w.set_attribute(group, "T_z_over_T_x_error", c.ratio_error);
@@ -347,19 +352,21 @@ void analyse_and_write(const std::vector<fdt_measurements>& m, const fdt_paramet
 
 }  // namespace fdt_detail
 
-std::vector<axis_comparison> compare_axes(const fdt_force_result& fr, const std::vector<std::string>& species) {
-  std::vector<axis_comparison> out;
+axis_results analyse_axes(const fdt_force_result& fr, const std::vector<std::string>& species) {
+  axis_results out;
+  const auto has = [&](const std::string& n) {
+    return std::any_of(fr.fdt.components.begin(), fr.fdt.components.end(), [&](const auto& c) { return c.name == n; });
+  };
   for (const auto& sp : species) {
-    const auto has = [&](const std::string& n) {
-      return std::any_of(fr.fdt.components.begin(), fr.fdt.components.end(), [&](const auto& c) { return c.name == n; });
-    };
-    if (!has(sp + "_x") || !has(sp + "_z")) continue;
-    // The ratio's jackknife takes the correlation of the two axes (the same branches) into account.
+    if (!has(sp + "_x") || !has(sp + "_z")) return {};
     const auto r = fr.fdt.temperature_ratio(sp + "_z", sp + "_x");
     axis_comparison c{sp, r.value, r.error, r.error > 0.0 ? (r.value - 1.0) / r.error : 0.0, true};
     c.agree = std::isfinite(c.z) && std::abs(c.z) <= 2.0;
-    out.push_back(c);
+    out.isotropy.push_back(c);
   }
+  if (species.size() >= 2)
+    for (const char* axis : {"x", "z"})
+      out.species_ratio.emplace_back(axis, fr.fdt.temperature_ratio(species[0] + "_" + axis, species[1] + "_" + axis));
   return out;
 }
 

@@ -60,13 +60,9 @@ void write_force(summary_writer& w, const std::string& at, const fdt_force_resul
     }
   }
   // Two axes: the species ratio along each axis alone, and the isotropy test T_z / T_x.
-  const auto iso = compare_axes(fr, species);
-  if (!iso.empty() && species.size() >= 2)
-    for (const char* axis : {"x", "z"}) {
-      const auto r = fr.fdt.temperature_ratio(species[0] + "_" + axis, species[1] + "_" + axis);
-      w.value_error(at + "/species_ratio_by_axis/" + axis, r.value, r.error);
-    }
-  for (const auto& c : iso) {
+  const auto axes = analyse_axes(fr, species);
+  for (const auto& [axis, r] : axes.species_ratio) w.value_error(at + "/species_ratio_by_axis/" + axis, r.value, r.error);
+  for (const auto& c : axes.isotropy) {
     w.value_error(at + "/isotropy/" + c.species + "/t_z_over_t_x", c.ratio, c.ratio_error);
     w.number(at + "/isotropy/" + c.species + "/z", c.z);
     w.flag(at + "/isotropy/" + c.species + "/agree_2_sigma", c.agree);
@@ -181,15 +177,13 @@ std::string format_summary(const fdt_summary& s) {
       };
       scatter_lines(pf.trajectories, "trajectories");
       scatter_lines(pf.runs, "runs");
-      const auto iso = compare_axes(pf, s.species);
-      if (!iso.empty() && s.species.size() >= 2) {
+      const auto axes = analyse_axes(pf, s.species);
+      if (!axes.species_ratio.empty()) {
         t += "    each axis alone: species ratio";
-        for (const char* axis : {"x", "z"}) {
-          const auto ra_axis = pf.fdt.temperature_ratio(s.species[0] + "_" + axis, s.species[1] + "_" + axis);
+        for (const auto& [axis, ra_axis] : axes.species_ratio)
           t += fmt::format(" {} {:.3f} +- {:.3f}", axis, ra_axis.value, ra_axis.error);
-        }
         t += "; isotropy T_z / T_x:";
-        for (const auto& c : iso)
+        for (const auto& c : axes.isotropy)
           t += fmt::format(" {} {:.3f} +- {:.3f} ({})", c.species, c.ratio, c.ratio_error, c.agree ? "agree" : "differ");
         t += "\n";
       }

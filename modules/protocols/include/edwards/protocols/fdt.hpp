@@ -4,6 +4,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "edwards/analysis/fdt_analyzer.hpp"
@@ -105,14 +106,23 @@ struct fdt_force_result {
 
 // "x" or "z", the names of the measurement axes; "xz" for both.
 [[nodiscard]] std::string axes_name(const std::vector<int>& axes);
-// The isotropy test of one force: T_z / T_x per species (jackknife over the same deletions) and
-// the z-score of their difference; empty unless the run had both axes.
+// Its inverse for the accepted names x, z and xz; anything else is std::invalid_argument.
+[[nodiscard]] std::vector<int> axes_from_name(const std::string& name);
+// What a two-axis run adds at one force (both empty unless the run had x and z): the species
+// ratio T_first / T_second along each axis alone, and per species the isotropy test T_z / T_x
+// with the z-score of its distance from 1. Every ratio is a jackknife over the same deletions, so
+// the correlation of the two axes (the same branches) is counted. The HDF5 attributes, summary.json
+// and the printed summary all take their numbers from here.
 struct axis_comparison {
   std::string species;
   double ratio = 0.0, ratio_error = 0.0, z = 0.0;
   bool agree = true;  // within 2 sigma
 };
-[[nodiscard]] std::vector<axis_comparison> compare_axes(const fdt_force_result& fr, const std::vector<std::string>& species);
+struct axis_results {
+  std::vector<std::pair<std::string, resampled_estimate>> species_ratio;  // ("x", ...), ("z", ...)
+  std::vector<axis_comparison> isotropy;
+};
+[[nodiscard]] axis_results analyse_axes(const fdt_force_result& fr, const std::vector<std::string>& species);
 
 // The error test of one species at one force: the scatter of the T_dyn of independent analyses
 // (each trajectory alone, or each run alone) against their own jackknife errors. scatter /
