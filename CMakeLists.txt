@@ -42,7 +42,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(doctest REQUIRED)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Math's distributions (analysis/significance)
+find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Math (analysis/significance), Boost.Random (core/rng)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 
 # The code version recorded in every output file: modules/core writes it at every build

@@ -106,42 +106,64 @@ TEST_CASE("Scaled-down anneal: every path ends blocked (max |F_a| / <f> below th
   }
 }
 
+// (T* endpoint, E at the end of the T* stage) of the paths that branch from B, sorted by T*. The
+// T* stage of each path (T* from T*_B to its endpoint at T_aux = T_aux_A held) ends with a sample
+// at its last step.
+namespace {
+std::vector<std::pair<double, double>> endpoint_energies(const anneal_parameters& p, const anneal_summary& sum) {
+  const std::uint64_t branch_step = p.equilibrate_steps + p.anneal_steps;
+  const auto first = static_cast<long long>(branch_step + p.path_steps / 2);
+  std::vector<std::pair<double, double>> te;
+  for (const auto& r : sum.paths) {
+    if (!r.from_branch_point || r.replica) continue;
+    const auto s = io::read_series(p.output, r.name);
+    const auto it = std::find(s.step.begin(), s.step.end(), first);
+    REQUIRE(it != s.step.end());
+    const auto row = it - s.step.begin();
+    CHECK(s.values(row, 4) == doctest::Approx(r.t_star_end));  // T_star column
+    CHECK(s.values(row, 5) == doctest::Approx(p.t_aux_b));     // T_aux column
+    te.emplace_back(r.t_star_end, s.values(row, 0));
+  }
+  std::sort(te.begin(), te.end());
+  return te;
+}
+}  // namespace
+
 TEST_CASE("Scaled-down anneal: at fixed T_aux the sampled E increases with T* (Edwards measure exp(-E/T*))") {
   const auto& [dir, start, initial, ref, p, sum] = shared();
-  (void)dir, (void)start, (void)initial;
-  {
-    // In equilibrium d<E>/dT* = var(E) / T*^2 > 0. The T* stage of each path (T* from T*_B to its
-    // endpoint at T_aux = T_aux_A held) ends with a sample at its last step; its E is compared
-    // across endpoints 100 apart in T*. One configuration per endpoint is a noisy estimate of <E>,
-    // so the test asks for the mean of the two lowest endpoints below that of the two highest, and
-    // for at least 2/3 of the 21 pairs of endpoints to be in order (a random order gives 1/2 +- 0.16;
-    // six seeds of this protocol gave 0.71 to 0.95). Branches share their noise (common random
-    // numbers), which keeps neighbouring endpoints comparable.
-    // Not asserted: the same order of the final, quenched E. The anneal of T_aux ends in minima of
-    // E_block with F != 0 (non-stationary points of E), and the quench from there picks one of a
-    // few nearby blocked states whatever T* was (see the experiment's summary).
-    const std::uint64_t branch_step = p.equilibrate_steps + p.anneal_steps;
-    const auto first = static_cast<long long>(branch_step + p.path_steps / 2);
-    std::vector<std::pair<double, double>> te;  // (T* endpoint, E at the end of the T* stage)
-    for (const auto& r : sum.paths) {
-      if (!r.from_branch_point || r.replica) continue;
-      const auto s = io::read_series(p.output, r.name);
-      const auto it = std::find(s.step.begin(), s.step.end(), first);
-      REQUIRE(it != s.step.end());
-      const auto row = it - s.step.begin();
-      CHECK(s.values(row, 4) == doctest::Approx(r.t_star_end));  // T_star column
-      CHECK(s.values(row, 5) == doctest::Approx(p.t_aux_b));     // T_aux column
-      te.emplace_back(r.t_star_end, s.values(row, 0));
+  (void)initial;
+  // In equilibrium d<E>/dT* = var(E) / T*^2 > 0. The E that ends each path's T* stage is compared
+  // across 7 endpoints 100 apart in T*. One configuration per endpoint is a noisy estimate of <E>,
+  // so the test asks, in each of 4 runs (seeds 1-4), for the mean of the two lowest endpoints below
+  // that of the two highest, and, over the 4 runs' 84 pairs of endpoints, for at least 2/3 in order
+  // (a random order gives 1/2 +- 0.08). One run alone is too few: with the thermostat's ziggurat
+  // normals, seeds 1-8 gave 13, 18, 21, 17, 18, 15, 21 and 21 of 21 pairs in order (0.62 to 1; a
+  // random order, 1/2 +- 0.16). Branches share their noise (common random numbers), which keeps
+  // neighbouring endpoints comparable.
+  // Not asserted: the same order of the final, quenched E. The anneal of T_aux ends in minima of
+  // E_block with F != 0 (non-stationary points of E), and the quench from there picks one of a few
+  // nearby blocked states whatever T* was (see the experiment's summary).
+  int ordered = 0, pairs = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    INFO("seed ", seed);
+    anneal_summary other;
+    anneal_parameters q = p;
+    if (seed > 1) {
+      q.seed = seed;
+      q.output = dir.file("anneal_seed" + std::to_string(seed) + ".h5");
+      io::run_metadata meta;
+      meta.command_line = "test_anneal_experiment";
+      other = run_anneal(start, ref, q, meta);
     }
-    std::sort(te.begin(), te.end());
+    const auto te = endpoint_energies(q, seed > 1 ? other : sum);
     const auto n = te.size();
     REQUIRE(n == 7);
     CHECK(0.5 * (te[0].second + te[1].second) < 0.5 * (te[n - 1].second + te[n - 2].second));
-    int ordered = 0, pairs = 0;
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t j = i + 1; j < n; ++j, ++pairs) ordered += te[i].second < te[j].second ? 1 : 0;
-    CHECK(3 * ordered >= 2 * pairs);
   }
+  CHECK(pairs == 84);
+  CHECK(3 * ordered >= 2 * pairs);
 }
 
 TEST_CASE("Scaled-down anneal: the file holds the frames, every series, the results and every parameter") {

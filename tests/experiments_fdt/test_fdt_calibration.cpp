@@ -115,7 +115,9 @@ TEST_CASE("Forced along x and z at once (fdt --axes xz), each axis alone recover
     const double ratio = c.temperature.value / t0, error = c.temperature.error / t0;
     MESSAGE(fmt::format("{}: T_eff / T = {:.4f} +- {:.4f}", c.name, ratio, error));
     CHECK(std::abs(ratio - 1.0) < 0.03);
-    CHECK(error < 0.008);  // 3 % > 3.7 sigma along one axis
+    // 3 % > 3.5 sigma along one axis. The error bar scatters itself: 0.0076-0.0080 along one axis
+    // with the thermostat's ziggurat normals, 0.0070-0.0078 with Box-Muller's before.
+    CHECK(error < 0.0085);
   }
   // The two axes' mean is the better estimate: its error is below either axis' alone.
   for (std::size_t s = 0; s < 2; ++s)

@@ -41,6 +41,15 @@ class counter_rng {
     return n;
   }
 
+  // Three standard normals by the ziggurat (Boost.Random's normal_distribution), for the
+  // Langevin thermostat, which draws 3 per grain every step: there Box-Muller's log and sincos
+  // were about 40 % of an auxiliary-model step (perf, docs/performance.md). Still a pure function
+  // of (seed, step, grain, stream): the words are Philox blocks {step, grain, stream, b}, b = 0,
+  // 1, ... as the ziggurat asks (one block nearly always; a rejection takes a word more). Other
+  // draws keep normal4, so their streams are those of the measured campaigns.
+  struct normal_triple { double z[3]; };
+  [[nodiscard]] normal_triple ziggurat_normal3(std::uint64_t step, std::uint64_t grain, std::uint64_t stream) const;
+
  private:
   static double to_open_unit(std::uint64_t x) {
     // 53 random bits, shifted by half a unit so 0 and 1 never occur.

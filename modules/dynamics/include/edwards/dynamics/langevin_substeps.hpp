@@ -21,14 +21,15 @@ inline void drift(particle_state& s, double h) { s.x.noalias() += h * s.v; }
 
 // O: v <- c v + sqrt((1 - c^2) kT / m) xi, c = exp(-gamma h), the exact solution over h of
 // dv = -gamma v dt + sqrt(2 gamma kT / m) dW. gamma is per unit mass. The normals come from
-// (seed, step, grain id, rng_stream::langevin), so the result does not depend on loop order.
+// (seed, step, grain id, rng_stream::langevin), so the result does not depend on loop order; they
+// are the ziggurat's (counter_rng::ziggurat_normal3), the cheap draw for this every-step loop.
 inline void thermostat(particle_state& s, double gamma, double kT, double h, const counter_rng& rng,
                        std::uint64_t step) {
   const double c = std::exp(-gamma * h);
   // 1 - c^2 as -expm1(-2 gamma h): no cancellation for tiny gamma h.
   const double noise = std::sqrt(-std::expm1(-2.0 * gamma * h) * kT);
   for (Eigen::Index i = 0; i < s.n(); ++i) {
-    const auto z = rng.normal4(step, static_cast<std::uint64_t>(s.id[static_cast<std::size_t>(i)]), rng_stream::langevin);
+    const auto z = rng.ziggurat_normal3(step, static_cast<std::uint64_t>(s.id[static_cast<std::size_t>(i)]), rng_stream::langevin);
     const double sigma = noise / std::sqrt(s.mass[i]);
     s.v.col(i) = c * s.v.col(i) + sigma * vec3(z.z[0], z.z[1], z.z[2]);
   }
