@@ -7,6 +7,8 @@
 #include "edwards/forces/pair_force_field.hpp"
 #include "small_packing.hpp"
 
+#include <vector>
+
 using namespace edwards;
 
 namespace {
@@ -25,6 +27,29 @@ int missed_contacts(const particle_state& s, const lees_edwards_box& box, const 
       if (std::find(b, e, static_cast<std::int32_t>(j)) == e) ++missed;
     }
   return missed;
+}
+
+// The list's rows against all pairs: row i must be exactly the j > i within R_i + R_j + skin of i at
+// the last build's positions, in increasing order (the cell search finds no pair twice or
+// beyond the cutoff, and misses none).
+void check_rows_exact(const neighbor_list& list, const Eigen::ArrayXd& radius, const lees_edwards_box& box) {
+  const auto& x = list.positions_at_build();
+  const lees_edwards_box at_build(box.length(), 0.0, list.strain_at_build());
+  const auto& start = list.row_start();
+  const auto& nbr = list.neighbors();
+  int wrong_rows = 0;
+  for (Eigen::Index i = 0; i < x.cols(); ++i) {
+    std::vector<std::int32_t> want;
+    for (Eigen::Index j = i + 1; j < x.cols(); ++j) {
+      const double cut = radius[i] + radius[j] + list.skin();
+      if (at_build.minimum_image(vec3(x.col(i) - x.col(j))).squaredNorm() < cut * cut)
+        want.push_back(static_cast<std::int32_t>(j));
+    }
+    const std::vector<std::int32_t> have(nbr.begin() + start[static_cast<std::size_t>(i)],
+                                         nbr.begin() + start[static_cast<std::size_t>(i) + 1]);
+    if (have != want) ++wrong_rows;
+  }
+  CHECK(wrong_rows == 0);
 }
 
 }  // namespace
@@ -51,6 +76,7 @@ TEST_CASE("Neighbour list holds every contact during a sheared run, for cells an
         md.step();
         // Every step for the small system; every third for the large one (all pairs is O(N^2)).
         if (grains < 100 || k % 3 == 0) missed += missed_contacts(md.state(), md.box(), md.field().list());
+        if (k % 500 == 0) check_rows_exact(md.field().list(), md.state().radius, md.box());
       }
       CHECK(md.box().strain() * md.box().length() > md.box().length());
       CHECK(missed == 0);

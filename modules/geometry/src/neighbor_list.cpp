@@ -105,6 +105,7 @@ void neighbor_list::build_all_pairs(const coords& x, const Eigen::ArrayXd& radiu
 void neighbor_list::build_cells(const coords& x, const Eigen::ArrayXd& radius, const lees_edwards_box& box,
                                 int cells) {
   const auto n = x.cols();
+  const auto nu = static_cast<std::size_t>(n);
   const double reach = 2.0 * radius.maxCoeff() + skin_;
   const double inv_cell = cells / box.length();
   auto cell_of = [&](double c) {
@@ -112,58 +113,63 @@ void neighbor_list::build_cells(const coords& x, const Eigen::ArrayXd& radius, c
     return std::clamp(k, 0, cells - 1);
   };
   auto index = [cells](int a, int b, int c) { return (c * cells + b) * cells + a; };
+  const auto wrap = [cells](int k) { return ((k % cells) + cells) % cells; };
   const auto total = static_cast<std::size_t>(cells) * cells * cells;
   cell_head_.assign(total, -1);
-  cell_next_.assign(static_cast<std::size_t>(n), -1);
-  std::vector<std::array<int, 3>> where(static_cast<std::size_t>(n));
+  cell_next_.assign(nu, -1);
+  cell_where_.resize(nu);
   for (Eigen::Index i = n - 1; i >= 0; --i) {
     const std::array<int, 3> c{cell_of(x(0, i)), cell_of(x(1, i)), cell_of(x(2, i))};
-    where[static_cast<std::size_t>(i)] = c;
+    cell_where_[static_cast<std::size_t>(i)] = c;
     auto& head = cell_head_[static_cast<std::size_t>(index(c[0], c[1], c[2]))];
     cell_next_[static_cast<std::size_t>(i)] = head;
     head = static_cast<std::int32_t>(i);
   }
-  const auto wrap = [cells](int k) { return ((k % cells) + cells) % cells; };
 
-  row_start_.assign(static_cast<std::size_t>(n) + 1, 0);
-  neighbors_.clear();
-  std::vector<int> visit;
-  visit.reserve(64);
-  std::vector<std::int32_t> row;
+  // Each pair is found once, from a half stencil: the grain's own cell (later grains of its chain),
+  // then the 13 cells "after" it (dx = 1 at dy = dz = 0; dy = 1 at dz = 0; every dx, dy at dz = 1).
+  // Across the top z face the dz = 1 cells are those around where the sheared image of this grain's
+  // y falls (the images move with the offset); the bottom layer never looks down, so a pair across
+  // the face is found from its upper grain only. With three or more cells per side no cell is
+  // visited twice. The pair (a, b) goes to row min(a, b); rows are then sorted.
+  found_.clear();
+  auto test = [&](Eigen::Index i, std::int32_t j) {
+    const double cut = radius[i] + radius[j] + skin_;
+    if (box.minimum_image(vec3(x.col(i) - x.col(j))).squaredNorm() < cut * cut) {
+      const auto a = static_cast<std::int32_t>(i);
+      found_.push_back(a < j ? std::pair{a, j} : std::pair{j, a});
+    }
+  };
+  auto scan = [&](Eigen::Index i, int cell) {
+    for (auto j = cell_head_[static_cast<std::size_t>(cell)]; j >= 0; j = cell_next_[static_cast<std::size_t>(j)]) test(i, j);
+  };
   for (Eigen::Index i = 0; i < n; ++i) {
-    row_start_[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(neighbors_.size());
-    const auto& c = where[static_cast<std::size_t>(i)];
-    // The set of cells to visit: the 27 around; for the rows across a z face, the three y cells
-    // around where the sheared image of this grain's y falls (it moves with the offset).
-    visit.clear();
-    for (int dz = -1; dz <= 1; ++dz) {
-      const int zc = c[2] + dz;
-      int ylo = c[1] - 1;
-      int yhi = c[1] + 1;
-      if (zc < 0 || zc >= cells) {
-        const double y = x(1, i) + (zc >= cells ? -box.offset() : box.offset());
-        ylo = static_cast<int>(std::floor((y - reach) * inv_cell));
-        yhi = static_cast<int>(std::floor((y + reach) * inv_cell));
-      }
-      for (int yc = ylo; yc <= yhi; ++yc)
-        for (int dx = -1; dx <= 1; ++dx)
-          visit.push_back(index(wrap(c[0] + dx), wrap(yc), wrap(zc)));
+    const auto& c = cell_where_[static_cast<std::size_t>(i)];
+    for (auto j = cell_next_[static_cast<std::size_t>(i)]; j >= 0; j = cell_next_[static_cast<std::size_t>(j)]) test(i, j);
+    scan(i, index(wrap(c[0] + 1), c[1], c[2]));
+    for (int dx = -1; dx <= 1; ++dx) scan(i, index(wrap(c[0] + dx), wrap(c[1] + 1), c[2]));
+    int ylo = c[1] - 1;
+    int yhi = c[1] + 1;
+    if (c[2] + 1 >= cells) {
+      const double y = x(1, i) - box.offset();
+      ylo = static_cast<int>(std::floor((y - reach) * inv_cell));
+      yhi = static_cast<int>(std::floor((y + reach) * inv_cell));
     }
-    std::sort(visit.begin(), visit.end());
-    visit.erase(std::unique(visit.begin(), visit.end()), visit.end());
-    row.clear();
-    for (int cell : visit) {
-      for (auto j = cell_head_[static_cast<std::size_t>(cell)]; j >= 0; j = cell_next_[static_cast<std::size_t>(j)]) {
-        if (j <= i) continue;
-        const double cut = radius[i] + radius[j] + skin_;
-        if (box.minimum_image(vec3(x.col(i) - x.col(j))).squaredNorm() < cut * cut) row.push_back(j);
-      }
-    }
-    // Sorted rows make the history carry-over a merge and the memory walk forward-only.
-    std::sort(row.begin(), row.end());
-    neighbors_.insert(neighbors_.end(), row.begin(), row.end());
+    const int zc = wrap(c[2] + 1);
+    for (int yc = ylo; yc <= yhi; ++yc)
+      for (int dx = -1; dx <= 1; ++dx) scan(i, index(wrap(c[0] + dx), wrap(yc), zc));
   }
-  row_start_[static_cast<std::size_t>(n)] = static_cast<std::int32_t>(neighbors_.size());
+
+  // Compressed rows: count, prefix sums, fill, then sort each row (forward-only memory walks, and
+  // the history carry-over is a merge).
+  row_start_.assign(nu + 1, 0);
+  for (const auto& [a, b] : found_) ++row_start_[static_cast<std::size_t>(a) + 1];
+  for (std::size_t i = 0; i < nu; ++i) row_start_[i + 1] += row_start_[i];
+  neighbors_.resize(found_.size());
+  cell_fill_.assign(row_start_.begin(), row_start_.end() - 1);
+  for (const auto& [a, b] : found_) neighbors_[static_cast<std::size_t>(cell_fill_[static_cast<std::size_t>(a)]++)] = b;
+  for (std::size_t i = 0; i < nu; ++i)
+    std::sort(neighbors_.begin() + row_start_[i], neighbors_.begin() + row_start_[i + 1]);
 }
 
 }  // namespace edwards

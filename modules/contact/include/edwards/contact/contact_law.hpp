@@ -115,6 +115,17 @@ concept contact_law = std::default_initializable<typename L::history> &&
       { L::has_history } -> std::convertible_to<bool>;
     };
 
+// Whether a law (or a tangential part) can give a tangential force, and so needs the grains' spins
+// and v_t and gives torques. A part says no with `static constexpr bool tangential_forces = false`
+// (frictionless); without the member, yes. The pair loop then skips that work.
+template <class L>
+[[nodiscard]] constexpr bool has_tangential_forces() {
+  if constexpr (requires { L::tangential_forces; })
+    return L::tangential_forces;
+  else
+    return true;
+}
+
 // A law the pair loop can evaluate over blocks of contacts on plain doubles (its history packed
 // into lane_state doubles). The pair loop requires it; granular_law provides it whenever its
 // parts do.

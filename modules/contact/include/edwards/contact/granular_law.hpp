@@ -18,6 +18,7 @@ struct granular_law {
 
   using history = typename Tangential::history;
   static constexpr bool has_history = Tangential::has_history;
+  static constexpr bool tangential_forces = has_tangential_forces<Tangential>();
   static constexpr std::size_t lane_state = Tangential::lane_state;
   static void pack(const history& h, double* state) { Tangential::pack(h, state); }
   static void unpack(const double* state, history& h) { Tangential::unpack(state, h); }

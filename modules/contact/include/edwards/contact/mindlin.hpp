@@ -10,6 +10,7 @@ namespace edwards {
 struct frictionless {
   struct history {};
   static constexpr bool has_history = false;
+  static constexpr bool tangential_forces = false;
   static constexpr std::size_t lane_state = 0;
   [[nodiscard]] vec3 force(const contact_geometry&, const normal_response&, double, double, history&) const {
     return vec3::Zero();

@@ -47,8 +47,8 @@ struct contact_block {
 };
 
 // Contact c of a block, its geometry computed from r: the same arithmetic as the loop one
-// contact at a time had.
-template <class Block>
+// contact at a time had. Without tangential forces v_t is left at zero (the spins are not gathered).
+template <bool Tangential, class Block>
 [[gnu::always_inline]] inline contact_lane block_geometry(const Block& b, int c, double dt) {
   const double d = std::sqrt(b.d2[c]);
   const double inv_d = 1.0 / d;  // one division, not three
@@ -64,12 +64,16 @@ template <class Block>
   const double ux = b.ux[c], uy = b.uy[c], uz = b.uz[c];
   const double nx = g.n[0], ny = g.n[1], nz = g.n[2];
   const double vn = ux * nx + uy * ny + uz * nz;
-  // v_t = u - v_n n - (R_i w_i + R_j w_j) x n
-  const double ax = b.ax[c], ay = b.ay[c], az = b.az[c];
   g.v_n = vn;
-  g.v_t[0] = ux - vn * nx - (ay * nz - az * ny);
-  g.v_t[1] = uy - vn * ny - (az * nx - ax * nz);
-  g.v_t[2] = uz - vn * nz - (ax * ny - ay * nx);
+  if constexpr (Tangential) {
+    // v_t = u - v_n n - (R_i w_i + R_j w_j) x n
+    const double ax = b.ax[c], ay = b.ay[c], az = b.az[c];
+    g.v_t[0] = ux - vn * nx - (ay * nz - az * ny);
+    g.v_t[1] = uy - vn * ny - (az * nx - ax * nz);
+    g.v_t[2] = uz - vn * nz - (ax * ny - ay * nx);
+  } else {
+    g.v_t[0] = g.v_t[1] = g.v_t[2] = 0.0;
+  }
   g.dt = dt;
   return g;
 }
@@ -82,8 +86,9 @@ template <lane_contact_law Law>
 [[gnu::always_inline]] inline void evaluate_block_lanes(const Law& law, contact_block<Law>& b, double dt) {
   constexpr std::size_t S = Law::lane_state;
   const int m = b.count;
+  constexpr bool tangential = has_tangential_forces<Law>();
   for (int c = 0; c < m; ++c) {
-    const contact_lane g = block_geometry(b, c, dt);
+    const contact_lane g = block_geometry<tangential>(b, c, dt);
     const double nx = g.n[0], ny = g.n[1], nz = g.n[2];
     double st[S > 0 ? S : 1];
     for (std::size_t s = 0; s < S; ++s) st[s] = b.state[s][c];
@@ -92,10 +97,12 @@ template <lane_contact_law Law>
     b.fx[c] = out.force[0];
     b.fy[c] = out.force[1];
     b.fz[c] = out.force[2];
-    const double tx = out.tangential[0], ty = out.tangential[1], tz = out.tangential[2];
-    b.cx[c] = ny * tz - nz * ty;
-    b.cy[c] = nz * tx - nx * tz;
-    b.cz[c] = nx * ty - ny * tx;
+    if constexpr (tangential) {
+      const double tx = out.tangential[0], ty = out.tangential[1], tz = out.tangential[2];
+      b.cx[c] = ny * tz - nz * ty;
+      b.cy[c] = nz * tx - nx * tz;
+      b.cz[c] = nx * ty - ny * tx;
+    }
     b.energy[c] = out.energy;
   }
 }
@@ -128,7 +135,7 @@ template <lane_contact_law Law>
 template <contact_law Law>
 void evaluate_block_generic(const Law& law, contact_block<Law>& b, double dt) {
   for (int c = 0; c < b.count; ++c) {
-    const contact_lane l = block_geometry(b, c, dt);
+    const contact_lane l = block_geometry<has_tangential_forces<Law>()>(b, c, dt);
     contact_geometry g;
     g.n = vec3(l.n[0], l.n[1], l.n[2]);
     g.delta = l.delta;

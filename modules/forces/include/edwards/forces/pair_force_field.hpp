@@ -285,15 +285,17 @@ class pair_force_field {
       }
       const double* vi = in.v + 3 * i;
       const double* vj = in.v + 3 * j;
-      const double* wi = in.w + 3 * i;
-      const double* wj = in.w + 3 * j;
       const double kz = b.kz[c];
       b.ux[c] = vi[0] - vj[0];
       b.uy[c] = vi[1] - vj[1] - kz * in.jump;
       b.uz[c] = vi[2] - vj[2];
-      b.ax[c] = ri * wi[0] + rj * wj[0];
-      b.ay[c] = ri * wi[1] + rj * wj[1];
-      b.az[c] = ri * wi[2] + rj * wj[2];
+      if constexpr (has_tangential_forces<Law>()) {  // frictionless: no spins in the law
+        const double* wi = in.w + 3 * i;
+        const double* wj = in.w + 3 * j;
+        b.ax[c] = ri * wi[0] + rj * wj[0];
+        b.ay[c] = ri * wi[1] + rj * wj[1];
+        b.az[c] = ri * wi[2] + rj * wj[2];
+      }
     }
     evaluate_block(law_, b, in.dt, wide_);
     // Local copies of the running sums, so that they stay in registers (the stores to f and
@@ -314,7 +316,7 @@ class pair_force_field {
       fj[0] -= fx;
       fj[1] -= fy;
       fj[2] -= fz;
-      if constexpr (Law::has_history) {
+      if constexpr (has_tangential_forces<Law>()) {
         // Torques -R n x F_t on both grains.
         const double ri = b.r_i[c], rj = b.r_j[c];
         const double cx = b.cx[c], cy = b.cy[c], cz = b.cz[c];
@@ -325,6 +327,8 @@ class pair_force_field {
         tj[0] -= rj * cx;
         tj[1] -= rj * cy;
         tj[2] -= rj * cz;
+      }
+      if constexpr (Law::has_history) {
         history& h = history_[static_cast<std::size_t>(b.k[c])];
         if constexpr (lane_contact_law<Law>) {
           double st[Law::lane_state];

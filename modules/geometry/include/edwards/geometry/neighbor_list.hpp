@@ -1,4 +1,5 @@
 #pragma once
+#include <array>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -91,7 +92,9 @@ class neighbor_list {
   std::vector<std::uint8_t> image_code_;
   bool images_fixed_ = false;
   // Scratch kept between builds to avoid reallocations.
-  std::vector<std::int32_t> cell_head_, cell_next_;
+  std::vector<std::int32_t> cell_head_, cell_next_, cell_fill_;
+  std::vector<std::array<int, 3>> cell_where_;
+  std::vector<std::pair<std::int32_t, std::int32_t>> found_;
 };
 
 }  // namespace edwards
