@@ -40,7 +40,7 @@ struct reproduce_options {
   std::uint64_t seed = 1;
   int jobs = 2;
   int grains = 200;
-  int pooled_packings = 0;  // 0: the plan's (8 full, 4 quick)
+  int pooled_packings = 0;  // 0: the plan's (12 full, 4 quick)
 };
 
 // Runs a stage's children (at most `jobs` at a time); a failure stops the run, naming the
@@ -121,7 +121,7 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
       ->check(CLI::Range(1, 64));
   sub->add_option("--grains", opt->grains, "grains in the packing")->capture_default_str()->check(CLI::Range(8, 100000));
   sub->add_option("--pooled-packings", opt->pooled_packings,
-                  "independent packings of the pooled stage (0: 8, quick 4); the species ratio's error falls as "
+                  "independent packings of the pooled stage (0: 12, quick 4); the species ratio's error falls as "
                   "1 / sqrt of it, the stage's time grows with it (docs/tutorial.md 3)")
       ->capture_default_str()
       ->check(CLI::Validator(

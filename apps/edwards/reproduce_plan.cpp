@@ -78,9 +78,10 @@ stage_plan reproduce_plan(bool quick) {
   // trajectories). Many packings of few trajectories rather than few of many: trajectories of
   // one packing share an offset of T_dyn (its volume and structure), so the pool's errors delete
   // one packing at a time, which needs at least 4 of them (docs/tutorial.md 3, "Errors over
-  // packings"). Full: 8 packings x 9 trajectories x 16 origins of 0.5 strain, the frictionless
-  // stage's three forces (72 trajectories, as the 3 x 24 before; 48 trajectories of one packing
-  // took 22-26 min on 2 cores and gave the ratio to 0.026 at f = 1e-4, 0.032 at 7.6e-5); quick:
+  // packings"). Full: 12 packings x 9 trajectories x 16 origins of 0.5 strain, the frictionless
+  // stage's three forces (108 trajectories; 8 packings' 72 before, as the 3 x 24 before them; 48
+  // trajectories of one packing took 22-26 min on 2 cores and gave the ratio to 0.026 at f = 1e-4,
+  // 0.032 at 7.6e-5); quick:
   // 4 packings x 1 trajectory x 3 origins of 0.1 strain (a smoke run of the grouping by packing;
   // its servo shears 0.5 strain instead of 2: the quick run took 92 s instead of 102).
   // The pooled stage measures along x and z at once (fdt --axes xz): the same steps give the
@@ -91,7 +92,10 @@ stage_plan reproduce_plan(bool quick) {
   // the x-only runs' 0.025, 0.070 and 0.037, for the same 138 s per packing. T_z exceeds T_x by
   // 5-13 % (2.4-4.1 sigma at 1e-4), so the mean is the mean of two axes, not the temperature of either.
   const pooled_stage pooled_quick{4, {3, 20, 1, 0.1, 0.1, {"1e-4"}, "xz"}, 0.5};
-  const pooled_stage pooled_full{8, {16, 100, 9, 0.5, 1.0, {"1e-4", "5e-5", "7.6e-5"}, "xz"}};
+  // 12 packings, not 8, since the engine got 1.17 times faster (0d40ff2: the full run 25.3 min with
+  // 8): seeds 11-22 of the campaign above give 0.019, 0.056 and 0.054 (8: 0.027, 0.079, 0.064; 16:
+  // 0.018, 0.046, 0.050, about 33 min), and the run stays inside 30 minutes.
+  const pooled_stage pooled_full{12, {16, 100, 9, 0.5, 1.0, {"1e-4", "5e-5", "7.6e-5"}, "xz"}};
   // The anneal (the paper's protocol, stage 4): quick at 0.1 of its length (357,000 sampler
   // steps, a smoke run; 0.15 held the quick run's stage 4 at ~25 s against the frames' shear's ~15).
   if (quick)
