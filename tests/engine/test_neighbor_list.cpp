@@ -55,7 +55,8 @@ void check_rows_exact(const neighbor_list& list, const Eigen::ArrayXd& radius, c
 }  // namespace
 
 TEST_CASE("Neighbour list holds every contact during a sheared run, for cells and for all pairs") {
-  for (const int grains : {64, 300}) {
+  // 24 grains: 2 cells per side (all pairs); 64: 3, the fewest the half stencil allows; 300: 5.
+  for (const int grains : {24, 64, 300}) {
     CAPTURE(grains);
     packing_parameters pp;
     pp.grains = grains;
@@ -71,6 +72,8 @@ TEST_CASE("Neighbour list holds every contact during a sheared run, for cells an
       dem_dynamics<pair_force_field<decltype(law)>> md(pk.state, lees_edwards_box(pk.box.length(), rate), 
                                                        pair_force_field<decltype(law)>(law, 0.1), dt);
       md.impose_streaming_profile();
+      const int cells = static_cast<int>(std::floor(md.box().length() / (2.0 * pk.state.radius.maxCoeff() + 0.1)));
+      CHECK(cells == (grains == 24 ? 2 : grains == 64 ? 3 : 5));
       int missed = 0;
       for (int k = 0; k < 4000; ++k) {
         md.step();

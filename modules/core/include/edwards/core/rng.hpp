@@ -15,13 +15,20 @@ class counter_rng {
   explicit counter_rng(std::uint64_t seed = 0) : seed_(seed) {}
   [[nodiscard]] std::uint64_t seed() const { return seed_; }
 
+  // The Philox block {step, grain, stream, block}: four random 64-bit words. Every draw below is
+  // made of these (block 0 for uniform4 and normal4; 0, 1, ... for the ziggurat).
+  [[nodiscard]] r123::Philox4x64::ctr_type words4(std::uint64_t step, std::uint64_t grain, std::uint64_t stream,
+                                                  std::uint64_t block = 0) const {
+    using gen = r123::Philox4x64;
+    const gen::ctr_type ctr = {{step, grain, stream, block}};
+    const gen::key_type key = {{seed_, 0x9e3779b97f4a7c15ULL}};
+    return gen{}(ctr, key);
+  }
+
   // Four independent uniforms in (0, 1).
   struct four { double u[4]; };
   [[nodiscard]] four uniform4(std::uint64_t step, std::uint64_t grain, std::uint64_t stream) const {
-    using gen = r123::Philox4x64;
-    const gen::ctr_type ctr = {{step, grain, stream, 0}};
-    const gen::key_type key = {{seed_, 0x9e3779b97f4a7c15ULL}};
-    const auto r = gen{}(ctr, key);
+    const auto r = words4(step, grain, stream);
     four out{};
     for (int k = 0; k < 4; ++k) out.u[k] = to_open_unit(r.v[k]);
     return out;
