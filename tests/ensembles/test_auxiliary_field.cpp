@@ -232,6 +232,33 @@ TEST_CASE("The blocked contact pass gives the bits of one contact at a time, on 
   }
 }
 
+TEST_CASE("Between list builds, listed images and wrapped grains give the bits of the minimum image") {
+  // The contact pass subtracts each listed pair's image shift from the build instead of rounding
+  // (image_shifts.hpp); a grain wrapped across a face since the build is rounded again.
+  auto p = testing::random_packing(400, 0.65, 13, 0.37);
+  auto field = auxiliary_field::from_material(1.0, 0.2);
+  field.evaluate(p.state, p.box);
+  const auto builds = field.list().build_count();
+  // A drift well inside the skin (0.2) that carries the grains near the faces across them.
+  const vec3 drift(0.03, -0.02, 0.04);
+  Eigen::Index wrapped = 0;
+  for (Eigen::Index i = 0; i < p.state.n(); ++i) {
+    const Eigen::Vector3i before = p.state.image.col(i);
+    p.state.x.col(i) += drift;
+    p.box.wrap(p.state.x.col(i), p.state.v.col(i), p.state.image.col(i));
+    if (p.state.image.col(i) != before) ++wrapped;
+  }
+  REQUIRE(wrapped > 0);
+  field.evaluate(p.state, p.box);
+  REQUIRE(field.list().build_count() == builds);  // the same list: listed images are in use
+  REQUIRE(field.list().images_fixed());
+  const auto ref = one_at_a_time(field, p.state, p.box);
+  CHECK(field.contacts().size() == ref.contacts);
+  CHECK(std::memcmp(&field.totals().energy, &ref.energy, sizeof(double)) == 0);
+  CHECK(field.totals().virial == ref.virial);
+  CHECK(field.grain_forces() == ref.force);
+}
+
 TEST_CASE("A descent evaluation gives evaluate_energy's E and F_a bits and records nothing else") {
   auto p = testing::random_packing(400, 0.65, 9, 0.37);
   auto field = auxiliary_field::from_material(1.0, 0.2);

@@ -7,6 +7,7 @@
 
 #include "edwards/ensembles/pair_jacobian.hpp"
 #include "edwards/forces/contact_block.hpp"
+#include "edwards/geometry/image_shifts.hpp"
 
 namespace edwards {
 
@@ -117,8 +118,13 @@ force_totals auxiliary_field::evaluate_descent(const particle_state& s, const le
 }
 
 void auxiliary_field::compute(const particle_state& s, const lees_edwards_box& box, bool block_gradient, bool records) {
-  list_.update(s.x, s.radius, box);
   const auto n = s.n();
+  const auto nu = static_cast<std::size_t>(n);
+  // moved_[i]: grain i wrapped since the build, so its listed image shifts no longer apply.
+  if (list_.needs_rebuild(s.x, box, moved_)) {
+    list_.build(s.x, s.radius, box);
+    moved_.assign(nu, 0);
+  }
   if (grain_force_.cols() != n) {
     grain_force_.resize(3, n);
     block_force_.resize(3, n);
@@ -126,13 +132,13 @@ void auxiliary_field::compute(const particle_state& s, const lees_edwards_box& b
     column_bound_.resize(n);
     inv_sqrt_mass_.resize(n);
   }
-  inv_sqrt_mass_ = s.mass.rsqrt();
   grain_force_.setZero();
   block_force_.setZero();
   if (records) {
+    inv_sqrt_mass_ = s.mass.rsqrt();
     stiffness_sum_.setZero();
     column_bound_.setZero();
-    z_.assign(static_cast<std::size_t>(n), 0);
+    z_.assign(nu, 0);
   } else {
     z_.clear();
   }
@@ -140,23 +146,39 @@ void auxiliary_field::compute(const particle_state& s, const lees_edwards_box& b
   totals_ = force_totals{};
 
   // Pass 1: contacts, F_a, E, the virial and the curvature bound.
-  const auto& nbr = list_.neighbors();
-  const auto& start = list_.row_start();
+  const std::int32_t* nbr = list_.neighbors().data();
+  const std::int32_t* start = list_.row_start().data();
+  const std::uint8_t* code = list_.image_codes().data();
+  const bool codes_valid = list_.images_fixed() && moved_.size() == nu;
+  const image_shifts shifts(box);
+  const double* x = s.x.data();
+  const double* radius = s.radius.data();
+  double* force = grain_force_.data();
   double force_sum = 0.0;
   std::size_t touching = 0;
   touching_block b;
+  double energy = 0.0;
   const auto add_block = [&] {
     (wide_ ? hertz_avx2 : hertz_baseline)(law_.k_n, b);
+    // Local copies of the running sums, so that they stay in registers (the stores to the forces
+    // could otherwise alias them); the same additions in the same order.
+    double e = energy, f_sum = force_sum;
     for (int c = 0; c < b.count; ++c) {
       const Eigen::Index i = b.i[c], j = b.j[c];
-      const vec3 r(b.rx[c], b.ry[c], b.rz[c]), unit(b.ux[c], b.uy[c], b.uz[c]);
-      const vec3 fij = b.force[c] * unit;
-      grain_force_.col(i) += fij;
-      grain_force_.col(j) -= fij;
-      totals_.energy += b.energy[c];
-      force_sum += b.force[c];
+      const double fx = b.force[c] * b.ux[c], fy = b.force[c] * b.uy[c], fz = b.force[c] * b.uz[c];
+      double* fi = force + 3 * i;
+      double* fj = force + 3 * j;
+      fi[0] += fx;
+      fi[1] += fy;
+      fi[2] += fz;
+      fj[0] -= fx;
+      fj[1] -= fy;
+      fj[2] -= fz;
+      e += b.energy[c];
+      f_sum += b.force[c];
       if (!records) continue;
-      totals_.virial.noalias() += r * fij.transpose();
+      const vec3 r(b.rx[c], b.ry[c], b.rz[c]), unit(b.ux[c], b.uy[c], b.uz[c]);
+      totals_.virial.noalias() += r * vec3(fx, fy, fz).transpose();
       contacts_.push_back({b.i[c], b.j[c], unit, b.force[c], b.stiffness[c], b.f_over_d[c]});
       // Curvature bounds (header): s = |pair block| enters the diagonal blocks of i and j and
       // the off-diagonal block (i, j) of K.
@@ -168,33 +190,48 @@ void auxiliary_field::compute(const particle_state& s, const lees_edwards_box& b
       ++z_[static_cast<std::size_t>(i)];
       ++z_[static_cast<std::size_t>(j)];
     }
+    energy = e;
+    force_sum = f_sum;
     touching += static_cast<std::size_t>(b.count);
     b.count = 0;
   };
+  // Every listed pair is written to the block's next slot, which advances only when the pair
+  // touches: no branch on contact, which a packing's neighbours take about half the time. The
+  // count is kept in a register (b's int arrays could alias it) and stored for the flush.
+  int count = 0;
   for (Eigen::Index i = 0; i < n; ++i) {
-    const vec3 xi = s.x.col(i);
-    const double ri = s.radius[i];
-    const auto row_end = start[static_cast<std::size_t>(i) + 1];
-    for (auto k = start[static_cast<std::size_t>(i)]; k < row_end; ++k) {
-      const auto j = static_cast<Eigen::Index>(nbr[static_cast<std::size_t>(k)]);
-      const vec3 r = box.minimum_image(vec3(xi - s.x.col(j)));
-      const double rj = s.radius[j];
+    const double* xi = x + 3 * i;
+    const double ri = radius[i];
+    const bool i_fixed = codes_valid && !moved_[static_cast<std::size_t>(i)];
+    const auto row_end = start[i + 1];
+    for (auto k = start[i]; k < row_end; ++k) {
+      const std::int32_t j = nbr[k];
+      const double* xj = x + 3 * j;
+      double r[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
+      shifts.separate(box, i_fixed && !moved_[static_cast<std::size_t>(j)], code[k], r);
+      const double rj = radius[j];
       const double sum = ri + rj;
-      const double d2 = r.squaredNorm();
-      if (d2 >= sum * sum) continue;
-      const int c = b.count++;
+      const double d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+      const int c = count;
       b.i[c] = static_cast<std::int32_t>(i);
-      b.j[c] = static_cast<std::int32_t>(j);
-      b.rx[c] = r.x();
-      b.ry[c] = r.y();
-      b.rz[c] = r.z();
+      b.j[c] = j;
+      b.rx[c] = r[0];
+      b.ry[c] = r[1];
+      b.rz[c] = r[2];
       b.d2[c] = d2;
       b.sum[c] = sum;
       b.rr[c] = ri * rj;
-      if (b.count == block_size) add_block();
+      count = c + static_cast<int>(!(d2 >= sum * sum));
+      if (count == block_size) {
+        b.count = count;
+        add_block();
+        count = 0;
+      }
     }
   }
+  b.count = count;
   add_block();
+  totals_.energy = energy;
   totals_.contacts = touching;
   // kappa: Gershgorin on M^-1/2 K M^-1/2, rows S_a / m_a + sum_b s_ab / sqrt(m_a m_b).
   // B = M^-1/2 K: ||B||_inf = max_a 2 S_a / sqrt(m_a), ||B||_1 = max_a (S_a / sqrt(m_a) + sum_b s_ab / sqrt(m_b)).

@@ -115,6 +115,7 @@ class auxiliary_field {
   Eigen::ArrayXd stiffness_sum_, column_bound_, inv_sqrt_mass_;
   std::vector<auxiliary_contact> contacts_;
   std::vector<int> z_;
+  std::vector<std::uint8_t> moved_;  // grains wrapped since the list was built (neighbor_list::needs_rebuild)
 };
 
 static_assert(force_field<auxiliary_field>);

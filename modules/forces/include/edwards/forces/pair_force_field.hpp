@@ -9,6 +9,7 @@
 #include "edwards/contact/contact_law.hpp"
 #include "edwards/forces/contact_block.hpp"
 #include "edwards/forces/force_field.hpp"
+#include "edwards/geometry/image_shifts.hpp"
 #include "edwards/geometry/neighbor_list.hpp"
 
 namespace edwards {
@@ -168,20 +169,7 @@ class pair_force_field {
                          box.velocity_jump(),
                          dt};
     const std::int32_t* start = list_.row_start().data();
-    // The listed image shifts, by code: kx L, ky L, kz L, kz D and kz, each product exact
-    // (|k| <= 2), so subtracting them is subtracting what the code stands for; zero for no shift.
-    double shift[45][5];
-    for (int c = 0; c < 45; ++c) {
-      const double kx = static_cast<double>(c % 3) - 1.0;
-      const double ky = static_cast<double>((c / 3) % 5) - 2.0;
-      const double kz = static_cast<double>(c / 15) - 1.0;
-      const double length = box.length(), offset = box.offset();
-      shift[c][0] = kx != 0.0 ? kx * length : 0.0;
-      shift[c][1] = ky != 0.0 ? ky * length : 0.0;
-      shift[c][2] = kz != 0.0 ? kz * length : 0.0;
-      shift[c][3] = kz != 0.0 ? kz * offset : 0.0;
-      shift[c][4] = kz;
-    }
+    const image_shifts shifts(box);
     block_totals out;
     row_sums row;
     block_t b;
@@ -195,23 +183,7 @@ class pair_force_field {
         const std::int32_t j = in.nbr[k];
         const double* xj = in.x + 3 * j;
         double r[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
-        double kz = 0.0;
-        if (i_fixed && !in.moved[j]) {
-          // The image found at the build, applied with the arithmetic of minimum_image.
-          const double* sh = shift[in.code[k]];
-          r[2] -= sh[2];
-          r[1] -= sh[3];
-          r[1] -= sh[1];
-          r[0] -= sh[0];
-          kz = sh[4];
-        } else {
-          int nz = 0;
-          const vec3 mi = box.minimum_image(vec3(r[0], r[1], r[2]), nz);
-          r[0] = mi.x();
-          r[1] = mi.y();
-          r[2] = mi.z();
-          kz = nz;
-        }
+        const double kz = shifts.separate(box, i_fixed && !in.moved[j], in.code[k], r);
         const double sum = ri + in.radius[j];
         const double d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
         const bool touching = !(d2 >= sum * sum);
