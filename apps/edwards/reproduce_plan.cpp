@@ -53,19 +53,23 @@ stage_plan reproduce_plan(bool quick) {
   // where E does not hold x0 (the hot levels) a trial makes many such moves for the price of one
   // FIRE, so the sheared start's hot chains forget their frames in tens of sweeps instead of the
   // thousands one move per trial needs (4c, "Runs of single-grain moves"). The cost is FIRE from
-  // every trial x0 (FIRE 2.0: about 6,600 steps each at the servoed packing; the full stage's
-  // 19,212 trials took 732 s on 2 threads, FIRE 1's 22,900 steps each 2,359 s). Quick: 3 ladders of 3 levels, 6 sweeps (a smoke run of
-  // ~110 trials, ~10 s), the step starting at its largest, 2 smaller radii, so that the 3 sweeps
-  // of burn-in can double the hot level's moves per trial (from 0.5 it never got there). Full: 6 ladders of 10 levels from T_dyn / 30 to 120 T_dyn (the issue's
-  // T_dyn / 30 .. 30 T_dyn, and the hot end where the shear's inherent structures sit, 20-30
-  // T_dyn), 160 sweeps: 19,200 trials.
+  // every trial x0 (FIRE 2.0: about 6,000 steps each at the servoed packing; 160 sweeps, 19,212
+  // trials, took 640 s on 2 threads, FIRE 1's 22,900 steps each 2,359 s). Quick: 3 ladders of 3
+  // levels, 6 sweeps (a smoke run of ~110 trials, ~10 s), the step starting at its largest, 2
+  // smaller radii, so that the 3 sweeps of burn-in can double the hot level's moves per trial
+  // (from 0.5 it never got there). Full: 6 ladders of 10 levels from T_dyn / 30 to 120 T_dyn (the
+  // issue's T_dyn / 30 .. 30 T_dyn, and the hot end where the shear's inherent structures sit,
+  // 20-30 T_dyn), 180 sweeps: 21,600 trials. The coldest level is the slowest to forget its start
+  // (docs/tutorial.md 4c: the starts differed there at 160 sweeps), so the 1.2 times faster FIRE
+  // evaluation (febf28c) went into 20 more sweeps rather than into the pooled stage, where one
+  // more packing would not move its error measurably (docs/tutorial.md 3).
   const std::vector<std::string> exchange_common{"--no-paper-paths", "--no-hessian", "--exchange-move", "grains",
                                                  "--shear-after-strain", "1"};
   std::vector<std::string> exchange_quick{"--replicas", "3", "--curve-points", "3", "--exchange-sweeps", "6",
                                           "--curve-span", "100", "--shear-frames", "8", "--bootstrap", "100",
                                           "--exchange-step", "2"};
   std::vector<std::string> exchange_full{"--replicas", "6", "--curve-points", "10", "--curve-centre", "2",
-                                         "--curve-span", "60", "--exchange-sweeps", "160", "--shear-frames", "128",
+                                         "--curve-span", "60", "--exchange-sweeps", "180", "--shear-frames", "128",
                                          "--exchange-step", "0.5"};
   exchange_quick.insert(exchange_quick.end(), exchange_common.begin(), exchange_common.end());
   exchange_full.insert(exchange_full.end(), exchange_common.begin(), exchange_common.end());
