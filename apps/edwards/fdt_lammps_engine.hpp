@@ -25,8 +25,8 @@ class lammps_engine final : public fdt_engine {
   [[nodiscard]] std::unique_ptr<fdt_engine> fork() const override {
     return std::make_unique<lammps_engine>(d_.fork());
   }
-  void perturb(double f, int axis, std::vector<double> eps) override {
-    d_.set_perturbation(f, axis, std::move(eps), d_.step_count());
+  void perturb(double f, std::vector<perturbed_axis> axes) override {
+    d_.set_perturbation(f, std::move(axes), d_.step_count());
   }
   [[nodiscard]] int rank() const override { return d_.rank(); }
   [[nodiscard]] int ranks() const override { return d_.ranks(); }

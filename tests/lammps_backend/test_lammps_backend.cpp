@@ -263,10 +263,13 @@ TEST_CASE("bad input is refused with the field, the value and the accepted range
   lammps_dynamics lmp(start.state, start.box, options_for(0.0, false, false));
   std::vector<double> eps(start.state.size(), 0.0);
   eps[0] = 1.0;
-  CHECK_THROWS_WITH_AS(lmp.set_perturbation(1e-4, 0, eps, 0), doctest::Contains("sum of perturbation signs = 1"),
+  CHECK_THROWS_WITH_AS(lmp.set_perturbation(1e-4, 0, eps, 0), doctest::Contains("sum of eps = 1.000000 along axis 0"),
                        std::invalid_argument);
   CHECK_THROWS_WITH_AS(lmp.set_perturbation(1e-4, 3, balanced_signs(start.state, 1, 0), 0),
-                       doctest::Contains("perturbation axis = 3"), std::invalid_argument);
+                       doctest::Contains("axis = 3 (accepted: 0 = x, 1 = y, 2 = z)"), std::invalid_argument);
+  const std::vector<perturbed_axis> twice{{0, balanced_signs(start.state, 1, 0)}, {0, balanced_signs(start.state, 2, 0)}};
+  CHECK_THROWS_WITH_AS(lmp.set_perturbation(1e-4, twice, 0), doctest::Contains("axis 0 given twice"),
+                       std::invalid_argument);
   CHECK_THROWS_WITH_AS(lmp.set_perturbation(1e-4, 0, {1.0, -1.0}, 0), doctest::Contains("2 perturbation signs for 200"),
                        std::invalid_argument);
   CHECK_THROWS_WITH_AS(lmp.set_parameter("temperature", 1.0), doctest::Contains("accepted: shear_rate, dt"),

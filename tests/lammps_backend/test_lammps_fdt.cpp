@@ -72,7 +72,7 @@ class scaled_force_engine final : public fdt_engine {
   [[nodiscard]] std::unique_ptr<fdt_engine> fork() const override {
     return std::make_unique<scaled_force_engine>(e_->fork(), factor_);
   }
-  void perturb(double f, int axis, std::vector<double> eps) override { e_->perturb(factor_ * f, axis, std::move(eps)); }
+  void perturb(double f, std::vector<perturbed_axis> axes) override { e_->perturb(factor_ * f, std::move(axes)); }
   [[nodiscard]] int rank() const override { return e_->rank(); }
   [[nodiscard]] int ranks() const override { return e_->ranks(); }
 
@@ -204,6 +204,29 @@ TEST_CASE("run_fdt through the LAMMPS backend gives the native MSD and response,
   const auto w = compare(native, off, 3);
   MESSAGE(fmt::format("force x 1.1: max relative difference of mean response {:.2e}", w.chi));
   CHECK(w.chi > 1e-2);
+}
+
+TEST_CASE("run_fdt through the LAMMPS backend along x and z at once gives the native series of both axes") {
+  // fdt --axes xz: every branch feels f eps_i along x and f eps'_i along z (two sign patterns),
+  // which the backend hands to LAMMPS' fix external as one force per axis.
+  const auto start = sheared_start(0.3, 0.0);
+  auto p_native = small_run("native_xz.h5");
+  auto p_lammps = small_run("lammps_xz.h5");
+  p_native.axes = p_lammps.axes = {0, 2};
+  p_native.origins = p_lammps.origins = 4;
+  const auto native = run_fdt(start, p_native, {});
+  const auto lammps = run_fdt(start, p_lammps, {}, cli::lammps_engine_factory(options_for(0.0, true)));
+  REQUIRE(!lammps.interrupted);
+  const char* rank = std::getenv("OMPI_COMM_WORLD_RANK");
+  if (rank && std::atoi(rank) != 0) return;
+  // Each species' two-axis mean and each axis alone, x and z: 6 components.
+  REQUIRE(native.per_force.front().fdt.components.size() == 6);
+  const auto g = compare(native, lammps, 3);
+  MESSAGE(fmt::format("x and z, first 3 lags: max relative difference of mean MSD {:.2e}, of mean response {:.2e}", g.msd,
+                      g.chi));
+  CHECK(g.msd < 1e-6);
+  CHECK(g.chi < 1e-6);
+  CHECK(g.temperatures);
 }
 
 TEST_CASE("run_fdt with an engine refuses what it cannot honour") {

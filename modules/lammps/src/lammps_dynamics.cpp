@@ -12,6 +12,7 @@
 
 #include "edwards/contact/granular_law.hpp"
 #include "edwards/forces/pair_force_field.hpp"
+#include "edwards/forces/perturbation_force.hpp"
 #include "edwards/io/lammps_data.hpp"
 
 namespace edwards {
@@ -38,11 +39,9 @@ struct engine {
   void* lmp = nullptr;
   std::filesystem::path dir;  // scratch: the data file, the log
   // Read by the fix external callback (LAMMPS calls it every step on every rank).
-  bool perturbed = false;
-  double amplitude = 0.0;
-  int axis = 0;
-  std::vector<double> eps;  // by LAMMPS id - 1
-  std::uint64_t start = 0;   // toolkit step from which the force acts
+  // The native engine's perturbation object (its checks, axes and signs; signs by LAMMPS id - 1,
+  // the state's order): one force per axis, each axis with its own signs.
+  perturbation_force perturbation;
   std::int64_t offset = 0;   // toolkit step - LAMMPS timestep
   // Run bookkeeping.
   std::uint64_t lammps_step = 0;   // LAMMPS' timestep
@@ -69,10 +68,13 @@ struct engine {
 // because fix external keeps the array between calls.
 void perturbation_callback(void* ptr, std::int64_t timestep, int nlocal, int* ids, double** /*x*/, double** f) {
   const auto& e = *static_cast<const engine*>(ptr);
-  const bool on = e.perturbed && timestep + e.offset >= static_cast<std::int64_t>(e.start);
+  const auto& p = e.perturbation;
+  const std::int64_t step = timestep + e.offset;
+  const bool on = step >= 0 && p.active(static_cast<std::uint64_t>(step));
   for (int i = 0; i < nlocal; ++i) {
     f[i][0] = f[i][1] = f[i][2] = 0.0;
-    if (on) f[i][e.axis] = e.amplitude * e.eps[static_cast<std::size_t>(ids[i] - 1)];
+    if (!on) continue;
+    for (const auto& a : p.axes()) f[i][a.axis] = p.amplitude() * a.eps[static_cast<std::size_t>(ids[i] - 1)];
   }
 }
 
@@ -347,26 +349,21 @@ double lammps_dynamics::parameter(std::string_view name) const {
 }
 
 void lammps_dynamics::set_perturbation(double amplitude, int axis, std::vector<double> eps, std::uint64_t start_step) {
-  if (!std::isfinite(amplitude)) fail("perturbation amplitude", amplitude, "finite");
-  if (axis < 0 || axis > 2) fail("perturbation axis", axis, "0 = x, 1 = y, 2 = z");
-  if (eps.size() != state_.size())
-    throw std::invalid_argument(fmt::format("lammps backend: {} perturbation signs for {} grains (accepted: one per grain)",
-                                            eps.size(), state_.size()));
-  double sum = 0.0, scale = 0.0;
-  for (const double x : eps) {
-    if (!std::isfinite(x)) throw std::invalid_argument("lammps backend: perturbation signs contain a non-finite value");
-    sum += x;
-    scale += std::abs(x);
-  }
-  // A net force would accelerate the whole periodic packing forever (perturbation_force).
-  if (std::abs(sum) > 1e-12 * (scale + 1.0)) fail("sum of perturbation signs", sum, "0, so that the net force vanishes");
+  std::vector<perturbed_axis> one;
+  one.push_back({axis, std::move(eps)});
+  set_perturbation(amplitude, std::move(one), start_step);
+}
+
+void lammps_dynamics::set_perturbation(double amplitude, std::vector<perturbed_axis> axes, std::uint64_t start_step) {
+  for (const auto& a : axes)
+    if (a.eps.size() != state_.size())
+      throw std::invalid_argument(fmt::format("lammps backend: {} perturbation signs for {} grains (accepted: one per grain)",
+                                              a.eps.size(), state_.size()));
+  perturbation_force next;
+  next.set(amplitude, std::move(axes), start_step);  // the native checks: finite, each axis once, zero net force
   flush();  // the steps asked for so far run under the old force
   auto& e = *engine_;
-  e.amplitude = amplitude;
-  e.axis = axis;
-  e.eps = std::move(eps);
-  e.start = start_step;
-  e.perturbed = true;
+  e.perturbation = std::move(next);
   // A force switched on at the current step must act in its second half-kick as well, as
   // perturbation_force::accumulate adds it to the forces of the step just reached in the fdt
   // branches: add it to LAMMPS' current forces (the callback runs only in later steps).
@@ -374,7 +371,8 @@ void lammps_dynamics::set_perturbation(double amplitude, int axis, std::vector<d
     const auto n = state_.n();
     coords f(3, n);
     lammps_gather_atoms(e.lmp, const_cast<char*>("f"), 1, 3, f.data());
-    for (Eigen::Index i = 0; i < n; ++i) f(axis, i) += amplitude * e.eps[static_cast<std::size_t>(i)];
+    for (const auto& a : e.perturbation.axes())
+      for (Eigen::Index i = 0; i < n; ++i) f(a.axis, i) += amplitude * a.eps[static_cast<std::size_t>(i)];
     lammps_scatter_atoms(e.lmp, const_cast<char*>("f"), 1, 3, f.data());
     gathered_step_ = measured_step_ = ~std::uint64_t{0};
   }
@@ -382,8 +380,7 @@ void lammps_dynamics::set_perturbation(double amplitude, int axis, std::vector<d
 
 void lammps_dynamics::clear_perturbation() {
   flush();
-  engine_->perturbed = false;
-  engine_->eps.clear();
+  engine_->perturbation.clear();
 }
 
 void lammps_dynamics::set_clock(std::uint64_t step, double time) {

@@ -260,9 +260,6 @@ fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io
 fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io::run_metadata meta,
                     const fdt_engine_factory& engine) {
   p.validate();
-  if (p.axes != std::vector<int>{0})
-    throw std::invalid_argument(fmt::format("axes: {}; accepted: x with the {} backend (it perturbs along one axis)",
-                                            axes_name(p.axes), engine.name));
   if (!engine.start) throw std::logic_error("fdt: the engine '" + engine.name + "' has no start function");
   require_range("stop_after_steps", static_cast<double>(p.control.stop_after_steps), p.control.stop_after_steps == 0,
                 fmt::format("0 with the {} backend (it writes no checkpoint to continue from)", engine.name));

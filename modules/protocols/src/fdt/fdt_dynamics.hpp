@@ -66,8 +66,7 @@ inline void renew_at_origin(engine_dynamics& d) { d = branch_of(d); }
 // The force f eps_i along each axis (its own signs) from the current step on. Natively it is
 // added to the forces of step t_w, which the first half kick uses, and is in every later
 // evaluation; no re-evaluation of step t_w, so the branch shares the unperturbed run's forces
-// there, springs and damping included. The engine does the same on its side, along x only
-// (fdt_parameters::validate refuses other axes with an engine).
+// there, springs and damping included. The engine does the same on its side.
 template <contact_law Law>
 void perturb(sheared_dynamics<Law>& b, double f, std::vector<perturbed_axis> axes) {
   auto& pf = perturbation_of(b);
@@ -75,11 +74,7 @@ void perturb(sheared_dynamics<Law>& b, double f, std::vector<perturbed_axis> axe
   pf.accumulate(b.state(), b.box(), b.dt(), b.step_count());
 }
 inline void perturb(engine_dynamics& b, double f, std::vector<perturbed_axis> axes) {
-  // run_fdt refuses other axes with an engine before it starts (the user's message); this is the
-  // invariant behind it.
-  if (axes.size() != 1 || axes.front().axis != 0)
-    throw std::logic_error("fdt: an engine is perturbed along x only");
-  b.engine().perturb(f, 0, axes.front().eps);
+  b.engine().perturb(f, std::move(axes));
 }
 
 // The health check after a step: natively the O(1) totals check every step and a full check

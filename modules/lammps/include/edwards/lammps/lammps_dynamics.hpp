@@ -24,6 +24,7 @@
 #include "edwards/core/state.hpp"
 #include "edwards/dynamics/dynamics.hpp"
 #include "edwards/forces/force_field.hpp"
+#include "edwards/forces/perturbation_force.hpp"
 #include "edwards/geometry/lees_edwards_box.hpp"
 
 namespace edwards {
@@ -84,9 +85,11 @@ class lammps_dynamics {
   [[nodiscard]] double parameter(std::string_view name) const;
 
   // The response perturbation through LAMMPS (fix external, fed per local atom by id): from
-  // start_step on, a force amplitude eps_i along `axis` on grain i (state() order). The same
-  // contract and checks as perturbation_force::set.
+  // start_step on, a force amplitude eps_i along `axis` on grain i (state() order), or along
+  // several axes at once, each with its own signs (fdt --axes xz). The same contract and checks
+  // as perturbation_force::set, which holds them.
   void set_perturbation(double amplitude, int axis, std::vector<double> eps, std::uint64_t start_step);
+  void set_perturbation(double amplitude, std::vector<perturbed_axis> axes, std::uint64_t start_step);
   void clear_perturbation();
 
   // Restart support, as dem_dynamics::set_clock (LAMMPS' timestep follows).

@@ -11,6 +11,7 @@
 #include "edwards/contact/contact_parameters.hpp"
 #include "edwards/core/state.hpp"
 #include "edwards/forces/force_field.hpp"
+#include "edwards/forces/perturbation_force.hpp"
 #include "edwards/geometry/lees_edwards_box.hpp"
 #include "edwards/io/run_metadata.hpp"
 #include "edwards/io/snapshot.hpp"
@@ -202,9 +203,9 @@ class fdt_engine {
   [[nodiscard]] virtual const std::vector<int>& contact_numbers() const = 0;  // per grain, state() order
   // A new engine that continues this one from its current step as a copy would.
   [[nodiscard]] virtual std::unique_ptr<fdt_engine> fork() const = 0;
-  // The response force f eps_i along `axis` from the current step on, included in this step's
-  // forces (as perturbation_force in the native branches).
-  virtual void perturb(double f, int axis, std::vector<double> eps) = 0;
+  // The response force f eps_i along each axis (its own signs) from the current step on, included
+  // in this step's forces (as perturbation_force in the native branches).
+  virtual void perturb(double f, std::vector<perturbed_axis> axes) = 0;
   [[nodiscard]] virtual int rank() const = 0;   // of this process among the engine's (0: writes)
   [[nodiscard]] virtual int ranks() const = 0;
 };
