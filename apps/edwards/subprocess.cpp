@@ -73,7 +73,6 @@ int wait(child& c) {
 }
 
 std::vector<int> run_all(std::vector<child>& children, int parallel) {
-  std::vector<int> codes(children.size(), 0);
   // Children running side by side share this process's threads: each gets its part (at least
   // one), unless its arguments name a count. Results do not depend on it (docs/reliability.md);
   // without it every child would take all cores and the machine would be oversubscribed.
@@ -82,52 +81,13 @@ std::vector<int> run_all(std::vector<child>& children, int parallel) {
   for (auto& c : children)
     if (std::find(c.args.begin(), c.args.end(), "--threads") == c.args.end())
       c.args.insert(c.args.begin(), {"--threads", std::to_string(share)});
-  const std::size_t n = children.size();
-  for (std::size_t k = 0; k < n; ++k)
-    for (const auto d : children[k].after)
-      if (d >= k) throw std::logic_error("run_all: a child can wait only for children before it");
-  enum class phase : char { waiting, running, ended };
-  std::vector<phase> at(n, phase::waiting);
-  std::vector<std::size_t> running;
-  std::size_t ended = 0;
-  while (ended < n) {
-    // Start, in index order, every waiting child whose inputs are ready while slots are free; a
-    // child whose input failed ends at once, not run (its own dependents come later in the scan).
-    for (std::size_t k = 0; k < n && static_cast<int>(running.size()) < parallel; ++k) {
-      if (at[k] != phase::waiting) continue;
-      const auto& after = children[k].after;
-      const bool failed = std::any_of(after.begin(), after.end(), [&](std::size_t d) {
-        return at[d] == phase::ended && codes[d] != 0;
-      });
-      const bool ready = std::all_of(after.begin(), after.end(), [&](std::size_t d) { return at[d] == phase::ended; });
-      if (failed) {
-        codes[k] = not_run;
-        at[k] = phase::ended;
-        ++ended;
-      } else if (ready) {
-        start(children[k]);
-        at[k] = phase::running;
-        running.push_back(k);
-      }
-    }
-    if (running.empty()) continue;  // only children not run were decided this round
-    // Whichever child ends first frees its slot for the next at once (waiting for the oldest left
-    // a core idle while a short child's slot waited on a long one). Polled every 20 ms: children
-    // last seconds to minutes. Only this loop's own children are reaped (no waitpid(-1)).
-    for (bool one_ended = false; !one_ended;) {
-      for (auto it = running.begin(); it != running.end(); ++it)
-        if (const auto code = poll(children[*it])) {
-          codes[*it] = *code;
-          at[*it] = phase::ended;
-          ++ended;
-          running.erase(it);
-          one_ended = true;
-          break;
-        }
-      if (!one_ended) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-  }
-  return codes;
+  std::vector<std::vector<std::size_t>> after;
+  for (const auto& c : children) after.push_back(c.after);
+  // Polled every 20 ms (children last seconds to minutes); only this call's own children are
+  // reaped (no waitpid(-1)).
+  return schedule_children(
+      after, parallel, [&](std::size_t k) { start(children[k]); }, [&](std::size_t k) { return poll(children[k]); },
+      [] { std::this_thread::sleep_for(std::chrono::milliseconds(20)); });
 }
 
 }  // namespace edwards::cli

@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include "child_schedule.hpp"  // not_run, and the order run_all starts children in
+
 namespace edwards::cli {
 
 // Runs this same program with other arguments as child processes, so that independent stages
@@ -16,15 +18,12 @@ struct child {
   int pid = -1;
 };
 
-// The exit code run_all gives a child it did not start because a child it waits for failed.
-inline constexpr int not_run = 125;
-
 // Starts a child; throws std::runtime_error when it cannot.
 void start(child& c);
 // Waits for it; returns its exit code (128 + signal when killed).
 int wait(child& c);
 // Runs all, at most `parallel` at a time, each as soon as a slot is free and its `after` children
-// have ended (the first such in index order); returns the exit codes in order.
+// have ended (the first such in index order: schedule_children); returns the exit codes in order.
 std::vector<int> run_all(std::vector<child>& children, int parallel);
 
 }  // namespace edwards::cli

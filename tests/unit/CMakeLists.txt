@@ -5,3 +5,6 @@ edwards_test(test_spatial_order test_spatial_order.cpp LIBS edwards::forces)
 edwards_test(test_parallel test_parallel.cpp LIBS edwards::core)
 edwards_test(test_ranks test_ranks.cpp LIBS edwards::core)
 edwards_test(test_rng test_rng.cpp LIBS edwards::core)
+# The order run_all starts its child processes in (the program's own header).
+edwards_test(test_child_schedule test_child_schedule.cpp LIBS edwards::core)
+target_include_directories(test_child_schedule PRIVATE ${CMAKE_SOURCE_DIR}/apps/edwards)
