@@ -120,11 +120,7 @@ force_totals auxiliary_field::evaluate_descent(const particle_state& s, const le
 void auxiliary_field::compute(const particle_state& s, const lees_edwards_box& box, bool block_gradient, bool records) {
   const auto n = s.n();
   const auto nu = static_cast<std::size_t>(n);
-  // moved_[i]: grain i wrapped since the build, so its listed image shifts no longer apply.
-  if (list_.needs_rebuild(s.x, box, moved_)) {
-    list_.build(s.x, s.radius, box);
-    moved_.assign(nu, 0);
-  }
+  list_.update(s.x, s.radius, box, moved_);
   if (grain_force_.cols() != n) {
     grain_force_.resize(3, n);
     block_force_.resize(3, n);

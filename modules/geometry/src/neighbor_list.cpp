@@ -39,9 +39,11 @@ bool neighbor_list::needs_rebuild(const coords& x, const lees_edwards_box& box, 
   return false;
 }
 
-bool neighbor_list::update(const coords& x, const Eigen::ArrayXd& radius, const lees_edwards_box& box) {
-  if (!needs_rebuild(x, box)) return false;
+bool neighbor_list::update(const coords& x, const Eigen::ArrayXd& radius, const lees_edwards_box& box,
+                           std::vector<std::uint8_t>& moved) {
+  if (!needs_rebuild(x, box, moved)) return false;
   build(x, radius, box);
+  moved.assign(static_cast<std::size_t>(x.cols()), 0);
   return true;
 }
 

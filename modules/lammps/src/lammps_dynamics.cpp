@@ -73,8 +73,7 @@ void perturbation_callback(void* ptr, std::int64_t timestep, int nlocal, int* id
   const bool on = step >= 0 && p.active(static_cast<std::uint64_t>(step));
   for (int i = 0; i < nlocal; ++i) {
     f[i][0] = f[i][1] = f[i][2] = 0.0;
-    if (!on) continue;
-    for (const auto& a : p.axes()) f[i][a.axis] = p.amplitude() * a.eps[static_cast<std::size_t>(ids[i] - 1)];
+    if (on) p.add_force(static_cast<std::size_t>(ids[i] - 1), f[i]);
   }
 }
 
@@ -371,8 +370,7 @@ void lammps_dynamics::set_perturbation(double amplitude, std::vector<perturbed_a
     const auto n = state_.n();
     coords f(3, n);
     lammps_gather_atoms(e.lmp, const_cast<char*>("f"), 1, 3, f.data());
-    for (const auto& a : e.perturbation.axes())
-      for (Eigen::Index i = 0; i < n; ++i) f(a.axis, i) += amplitude * a.eps[static_cast<std::size_t>(i)];
+    for (Eigen::Index i = 0; i < n; ++i) e.perturbation.add_force(static_cast<std::size_t>(i), f.col(i).data());
     lammps_scatter_atoms(e.lmp, const_cast<char*>("f"), 1, 3, f.data());
     gathered_step_ = measured_step_ = ~std::uint64_t{0};
   }

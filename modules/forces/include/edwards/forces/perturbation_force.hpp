@@ -79,6 +79,13 @@ class perturbation_force {
   [[nodiscard]] const std::vector<double>& signs() const { return axes_.empty() ? none_ : axes_.front().eps; }
   [[nodiscard]] std::uint64_t start_step() const { return start_; }
 
+  // Adds the force on grain i (amplitude eps_i along each perturbed axis) to f[0..2], whether or
+  // not it is active: the caller decides (the LAMMPS backend's fix external, one atom at a time;
+  // accumulate below runs the same products axis by axis over all grains).
+  void add_force(std::size_t i, double* f) const {
+    for (const auto& ax : axes_) f[ax.axis] += amplitude_ * ax.eps[i];
+  }
+
   force_totals accumulate(particle_state& s, const lees_edwards_box& /*box*/, double /*dt*/, std::uint64_t step) {
     if (!active(step)) return {};
     for (const auto& ax : axes_) {

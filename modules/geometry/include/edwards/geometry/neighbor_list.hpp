@@ -19,8 +19,10 @@ class neighbor_list {
 
   [[nodiscard]] double skin() const { return skin_; }
 
-  // Rebuilds if needed; returns true when it did.
-  bool update(const coords& x, const Eigen::ArrayXd& radius, const lees_edwards_box& box);
+  // Rebuilds if needed; returns true when it did. moved as needs_rebuild's below: the grains
+  // wrapped since the build (all 0 after a rebuild), whose listed image shifts no longer apply.
+  bool update(const coords& x, const Eigen::ArrayXd& radius, const lees_edwards_box& box,
+              std::vector<std::uint8_t>& moved);
   // Unconditional rebuild.
   void build(const coords& x, const Eigen::ArrayXd& radius, const lees_edwards_box& box);
   [[nodiscard]] bool needs_rebuild(const coords& x, const lees_edwards_box& box) const;
