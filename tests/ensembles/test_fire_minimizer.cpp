@@ -18,9 +18,9 @@ TEST_CASE("FIRE takes a compressed random packing to a jammed blocked state") {
   const auto r = fire_minimize(p.state, p.box, field);
   MESSAGE("FIRE steps: ", r.steps, ", max |F_a| / <f> ", r.max_force_ratio);
   REQUIRE(r.converged);
-  // Measured: FIRE 2.0 with dt_max = 2 / sqrt(kappa) 917 steps; with 0.5 / sqrt(kappa) 2,235; FIRE 1
-  // with 0.5 / sqrt(kappa), the previous defaults, 3,905. The bound (917 and 30 % for other
-  // compilers' rounding) catches a change that loses the gain.
+  // Measured: FIRE 2.0 with dt_max = 3 / sqrt(kappa) 883 steps; 2 / sqrt(kappa) 917; 0.5 / sqrt(kappa)
+  // 2,235; FIRE 1 with 0.5 / sqrt(kappa), the defaults before it, 3,905. The bound (about 30 % above
+  // for other compilers' rounding) catches a change that loses the gain.
   CHECK(r.steps <= 1200);
   CHECK_FALSE(r.stress_free);
   CHECK(r.energy < e0);

@@ -34,15 +34,18 @@ struct fire_parameters {
   double force_tolerance = 5e-4;  // below the blocked criterion (1e-3), so converged states pass it
   double energy_floor = 1e-12;    // relative to E at the start: below it, stress-free
   // 0: 0.05 / sqrt(kappa), kappa the field's bound on the largest mass-weighted curvature of E
-  // (hessian_bound) at the start. dt_max = dt_max_factor dt_initial = 2 / sqrt(kappa), the
-  // semi-implicit Euler step's stability limit on the starting state. FIRE 1 stalled there on
-  // sampled states (max |F_a| / <f> ~ 2 for 1e5 steps) and was held to 0.5 / sqrt(kappa); FIRE 2.0's
-  // half step back and dt_min take the overshoots, and on the exchange's random-start trials
-  // 2 / sqrt(kappa) took 4056 FIRE steps per trial, 1 of 954 quenches unconverged, against 7606
-  // and 3 of 992 with 1 / sqrt(kappa) and 13991 and 16 of 932 with 0.5 / sqrt(kappa) (FIRE 1:
-  // 16350, 30 of 969; docs/performance.md).
+  // (hessian_bound) at the start. dt_max = dt_max_factor dt_initial = 3 / sqrt(kappa). kappa is a
+  // Gershgorin bound, 2 to 10 times the largest curvature itself, so this is 0.9 to 2.1 /
+  // sqrt(lambda_max), about the semi-implicit Euler step's stability limit. FIRE 1 stalled near
+  // there on sampled states (max |F_a| / <f> ~ 2 for 1e5 steps) and was held to 0.5 / sqrt(kappa);
+  // FIRE 2.0's half step back and dt_min take the overshoots. On the exchange's random-start trials
+  // 2 / sqrt(kappa) took 4056 FIRE steps per trial, 1 of 954 quenches unconverged, against 7606 and
+  // 3 of 992 with 1 / sqrt(kappa) and 13991 and 16 of 932 with 0.5 / sqrt(kappa) (FIRE 1: 16350, 30
+  // of 969). 3 / sqrt(kappa) against 2 on a 30-sweep exchange (docs/performance.md, 2026-12-24
+  // 18:00): 2172 against 2584 steps per trial from the sheared start, 2815 against 3502 from the
+  // random one, none unconverged; 3.5 / sqrt(kappa) left one trial unconverged, 4 took more steps.
   double dt_initial = 0.0;
-  double dt_max_factor = 40.0;
+  double dt_max_factor = 60.0;
   double dt_min_factor = 0.02;  // dt_min = dt_min_factor dt_initial, the paper's 0.02 dt_MD
   double max_move = 0.02;       // largest displacement per step, in units of the smallest radius
   int delay_steps = 20;         // N_delay: steps of positive power before the step may grow
