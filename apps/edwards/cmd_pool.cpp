@@ -17,9 +17,12 @@ struct pool_options_cli {
 const edwards::cli::registrar pool{{"pool", 32, [](CLI::App& app) -> std::function<int()> {
   auto opt = std::make_shared<pool_options_cli>();
   auto* sub = app.add_subcommand(
-      "pool", "pool independent fdt runs (output files of one protocol) into one T_dyn analysis, the jackknife over runs "
-              "when there are 4 or more (else over trajectories), with each run alone as the error test");
-  sub->add_option("inputs", opt->p.inputs, "fdt output files (HDF5), complete runs of one protocol")
+      "pool", "pool independent fdt runs (output files of one protocol) into one T_dyn analysis per force, each force "
+              "over the runs that ran it (their force sets may differ), the jackknife over those runs when there are 4 "
+              "or more (else over their trajectories), with each run alone as the error test");
+  sub->add_option("inputs", opt->p.inputs,
+                  "fdt output files (HDF5), complete runs of one protocol; the pool's forces are the union of theirs, in "
+                  "order of first appearance (forces within 1e-3 relative are one)")
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_option("-o,--output", opt->p.output,

@@ -1,7 +1,8 @@
 // edwards::pool_fdt on small fdt runs: one input gives its run's own numbers bit for bit (the
 // rows read back, the twin difference and the analyzer are the run's), two runs pool into one
-// analysis grouped by trajectory whose per-run analyses are each run's own, and runs that do
-// not share a protocol, interrupted runs and repeated inputs are refused naming what differs.
+// analysis grouped by trajectory whose per-run analyses are each run's own, runs with different
+// force sets pool per force over the runs that ran it, and runs that do not share a protocol,
+// interrupted runs and repeated inputs are refused naming what differs.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -173,8 +174,11 @@ TEST_CASE("pool_fdt refuses runs of another protocol, interrupted runs and repea
   scratch_dir dir;
   run_fdt(small_packing(), small_run(dir.file("a.h5"), 11), meta_of("fdt"));
   auto other = small_run(dir.file("c.h5"), 13);
-  other.forces = {1.7e-5, 5e-5};
+  other.shear_rate = 2e-4;  // other forces pool (per force); another rate does not
   run_fdt(small_packing(), other, meta_of("fdt"));
+  auto twice = small_run(dir.file("d.h5"), 15);
+  twice.forces = {1.7e-5, 1.7e-5 * (1.0 + 1e-4)};  // two forces of the run, one force of a pool
+  run_fdt(small_packing(), twice, meta_of("fdt"));
   auto stopped = small_run(dir.file("s.h5"), 14);
   stopped.control.stop_after_steps = 3000;
   REQUIRE(run_fdt(small_packing(), stopped, meta_of("fdt")).interrupted);
@@ -192,7 +196,8 @@ TEST_CASE("pool_fdt refuses runs of another protocol, interrupted runs and repea
     CHECK_MESSAGE(what.find(says) != std::string::npos, "expected '" << says << "' in: " << what);
     if (output != dir.file("a.h5")) CHECK_FALSE(std::filesystem::exists(output));
   };
-  refuse({dir.file("a.h5"), dir.file("c.h5")}, dir.file("p.h5"), "force_1");
+  refuse({dir.file("a.h5"), dir.file("c.h5")}, dir.file("p.h5"), "differ in shear_rate");
+  refuse({dir.file("a.h5"), dir.file("d.h5")}, dir.file("p.h5"), "force_0 = 1.7e-05 and force_1 = 1.70017e-05");
   refuse({dir.file("a.h5"), dir.file("s.h5")}, dir.file("p.h5"), "interrupted");
   refuse({dir.file("a.h5"), dir.file("a.h5")}, dir.file("p.h5"), "named twice");
   refuse({dir.file("a.h5")}, dir.file("a.h5"), "also an input");
@@ -258,4 +263,116 @@ TEST_CASE("pool_fdt: four runs or more are the jackknife groups, the trajectory 
         p.per_force[0].by_trajectory->components[0].error_by_group);
   CHECK(f0.contains("species_ratio_by_trajectory"));
   CHECK(std::get<std::int64_t>(io::read_attribute(dir.file("pairs.h5"), "/results/f0", "error_over_runs")) == 1);
+}
+
+TEST_CASE("pool_fdt: runs with different forces pool per force, each over the runs that ran it, under their own index") {
+  scratch_dir dir;
+  // Forces a and b; the runs {a}, {a, b}, {b, a} (b first: its series f0_ are b's), {b}, {b}.
+  // So a is pooled over 3 runs (by trajectory) and b over 4 (by run) that are not the first 4
+  // inputs. Every per-run analysis must be that run's own at the force (read under the run's own
+  // index: reading the pool's index would give run 2 its b at a, and run 3 no series at b).
+  const double fa = 1.7e-5, fb = 2.6e-5;
+  const std::vector<std::vector<double>> sets{{fa}, {fa, fb}, {fb, fa}, {fb}, {fb}};
+  std::vector<std::string> files;
+  std::vector<fdt_summary> alone;
+  for (std::size_t r = 0; r < sets.size(); ++r) {
+    auto p = small_run(dir.file(fmt::format("r{}.h5", r)), 40 + r);
+    p.forces = sets[r];
+    alone.push_back(run_fdt(small_packing(), p, meta_of("fdt")));
+    files.push_back(p.output);
+  }
+  // The run's own analysis at force f (its index of f in its own order).
+  const auto own = [&](std::size_t r, double f) -> const fdt_result& {
+    for (const auto& fr : alone[r].per_force)
+      if (fr.force == f) return fr.fdt;
+    FAIL("run ", r, " has no force ", f);
+    return alone[r].per_force.front().fdt;
+  };
+  const auto pooled = [&](const std::vector<std::size_t>& which, const std::string& output) {
+    fdt_pool_parameters pp;
+    for (const auto r : which) pp.inputs.push_back(files[r]);
+    pp.output = dir.file(output);
+    return pool_fdt(pp, meta_of("pool"));
+  };
+
+  const auto p = pooled({0, 1, 2, 3, 4}, "p.h5");
+  REQUIRE(p.per_force.size() == 2);
+  CHECK(p.runs == 5);
+  CHECK(p.trajectories == 10);
+  const auto& a = p.per_force[0];  // the first input's force first
+  const auto& b = p.per_force[1];
+  CHECK(a.force == fa);
+  CHECK(b.force == fb);
+  CHECK(a.pooled_runs == 3);
+  CHECK(b.pooled_runs == 4);
+  CHECK_FALSE(a.groups_are_runs());  // 3 runs: errors over their 6 trajectories
+  CHECK(a.fdt.groups == 6);
+  CHECK(a.fdt.realisations == 18);
+  CHECK(a.trajectories.size() == 6);
+  REQUIRE(b.groups_are_runs());  // 4 runs, numbered 0-3 though they are inputs 1-4
+  CHECK(b.fdt.groups == 4);
+  CHECK(b.by_trajectory->groups == 8);
+  CHECK(b.fdt.realisations == 24);
+  REQUIRE(a.runs.size() == 3);
+  REQUIRE(b.runs.size() == 4);
+  for (std::size_t k = 0; k < 3; ++k) check_same(a.runs[k], own(k, fa));
+  for (std::size_t k = 0; k < 4; ++k) check_same(b.runs[k], own(k + 1, fb));
+
+  // b's pool is the pool of the four runs that have it: run 0 (a alone) adds nothing to it.
+  const auto q = pooled({1, 2, 3, 4}, "q.h5");
+  REQUIRE(q.per_force.size() == 2);
+  check_same(q.per_force[1].fdt, b.fdt);
+  check_same(*q.per_force[1].by_trajectory, *b.by_trajectory);
+  // Another input order, another order of the pool's forces (b first: run 2's own order), the
+  // same rows at each force: the same estimates (to rounding: the rows come in another order).
+  const auto o = pooled({2, 1, 0, 3, 4}, "o.h5");
+  REQUIRE(o.per_force.size() == 2);
+  CHECK(o.per_force[0].force == fb);
+  CHECK(o.per_force[1].force == fa);
+  for (const auto& [x, y] : {std::pair{&o.per_force[1], &a}, std::pair{&o.per_force[0], &b}}) {
+    CHECK(x->pooled_runs == y->pooled_runs);
+    CHECK(x->fdt.realisations == y->fdt.realisations);
+    for (std::size_t c = 0; c < y->fdt.components.size(); ++c) {
+      CHECK(x->fdt.components[c].temperature.value ==
+            doctest::Approx(y->fdt.components[c].temperature.value).epsilon(1e-9));
+      CHECK(x->fdt.components[c].temperature.error ==
+            doctest::Approx(y->fdt.components[c].temperature.error).epsilon(1e-9));
+    }
+  }
+
+  // The counts per force, in the file and in summary.json.
+  const auto attr = [&](const std::string& object, const std::string& name) {
+    return std::get<std::int64_t>(io::read_attribute(dir.file("p.h5"), object, name));
+  };
+  CHECK(attr("/results/f0", "runs") == 3);
+  CHECK(attr("/results/f0", "trajectories") == 6);
+  CHECK(attr("/results/f0", "error_over_trajectories") == 1);
+  CHECK(attr("/results/f1", "runs") == 4);
+  CHECK(attr("/results/f1", "trajectories") == 8);
+  CHECK(attr("/results/f1", "error_over_runs") == 1);
+  CHECK(attr("/results", "inputs") == 5);
+  CHECK(io::read_series(dir.file("p.h5"), "f0_fdt_runs").samples() == 3);
+  CHECK(io::read_series(dir.file("p.h5"), "f1_fdt_runs").samples() == 4);
+  const auto js = nlohmann::json::parse(std::ifstream(summary_path(dir.file("p.h5"))));
+  CHECK(js["parameters"]["inputs"] == 5);
+  CHECK(js["forces"][0]["runs"] == 3);
+  CHECK(js["forces"][0]["trajectories"] == 6);
+  CHECK(js["forces"][0]["error_over"] == "trajectories");
+  CHECK(js["forces"][1]["runs"] == 4);
+  CHECK(js["forces"][1]["trajectories"] == 8);
+  CHECK(js["forces"][1]["error_over"] == "runs");
+  CHECK(js["forces"][0]["species"][p.species[0]]["run_scatter"]["count"] == 3);
+  const auto text = format_summary(p);
+  CHECK_MESSAGE(text.find("errors over 6 trajectories of 3 runs") != std::string::npos, text);
+  CHECK_MESSAGE(text.find("errors over 4 runs") != std::string::npos, text);
+  CHECK_MESSAGE(text.find("f = 1.7e-05 3 runs (6 trajectories), f = 2.6e-05 4 runs (8 trajectories)") != std::string::npos,
+                text);
+
+  // A force of a single run pools too: that run's own numbers.
+  const auto one = pooled({0, 3}, "one.h5");
+  REQUIRE(one.per_force.size() == 2);
+  CHECK(one.per_force[0].pooled_runs == 1);
+  CHECK(one.per_force[0].runs.empty());
+  check_same(one.per_force[0].fdt, own(0, fa));
+  check_same(one.per_force[1].fdt, own(3, fb));
 }

@@ -2,6 +2,7 @@
 // read back from the raw per-origin series each run wrote (fdt_results.cpp, write_raw_series)
 // and go through the same twin difference and analyzer as in the run itself, so that pooling
 // one file gives that run's own numbers.
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -135,24 +136,51 @@ void check_compatible(const input_run& a, const input_run& b, bool ignore_fit_wi
   if (!ignore_fit_window && !close(a.protocol.at("fit_t_min"), b.protocol.at("fit_t_min")))
     differ("fit_t_min", fmt::format("{:g}", a.protocol.at("fit_t_min")), fmt::format("{:g}", b.protocol.at("fit_t_min")));
   if (a.axes != b.axes) differ("axes", axes_name(a.axes), axes_name(b.axes));
-  if (a.forces.size() != b.forces.size()) differ("the number of forces", fmt::format("{}", a.forces.size()),
-                                                 fmt::format("{}", b.forces.size()));
-  for (std::size_t j = 0; j < a.forces.size(); ++j)
-    if (!close(a.forces[j], b.forces[j]))
-      differ(fmt::format("force_{}", j), fmt::format("{:g}", a.forces[j]), fmt::format("{:g}", b.forces[j]));
   if (a.species != b.species)
     differ("species", fmt::format("{}", fmt::join(a.species, ",")), fmt::format("{}", fmt::join(b.species, ",")));
   if (a.lag.size() != b.lag.size()) differ("lags", fmt::format("{}", a.lag.size()), fmt::format("{}", b.lag.size()));
 }
 
+constexpr std::size_t absent = static_cast<std::size_t>(-1);
+
+// One force of the pool. Runs may differ in their forces (a campaign runs its best resolved force
+// on a few packings only, reproduce_plan.cpp): the pool's forces are the union of the inputs',
+// in order of first appearance (so the first input's order is kept: its force_0 stays the
+// pool's), two forces being one when they agree to 1e-3 relative. Each is pooled over exactly
+// the runs that ran it, each run's series read under its own index of that force.
+struct pooled_force {
+  double force = 0.0;              // as the first run having it recorded it
+  std::vector<std::size_t> index;  // per input run: its index j of this force (series f<j>_...), or absent
+  std::vector<std::size_t> runs;   // the runs having it, in input order
+};
+
+std::vector<pooled_force> union_of_forces(const std::vector<input_run>& runs) {
+  std::vector<pooled_force> out;
+  for (std::size_t r = 0; r < runs.size(); ++r)
+    for (std::size_t j = 0; j < runs[r].forces.size(); ++j) {
+      const double f = runs[r].forces[j];
+      auto it = std::find_if(out.begin(), out.end(), [&](const pooled_force& pf) { return close(pf.force, f); });
+      if (it == out.end()) it = out.insert(out.end(), {f, std::vector<std::size_t>(runs.size(), absent), {}});
+      // Two of one run's forces as one force of the pool would pool that run's rows twice.
+      if (it->index[r] != absent)
+        throw std::invalid_argument(fmt::format("pool: input '{}' has force_{} = {:g} and force_{} = {:g}, one force to "
+                                                "1e-3 relative; accepted: forces that differ by more within a run",
+                                                runs[r].path, it->index[r], runs[r].forces[it->index[r]], j, f));
+      it->index[r] = j;
+      it->runs.push_back(r);
+    }
+  return out;
+}
+
 enum class grouping { trajectory, run };
 
-// The rows of force j from the trajectories `which` ((run, trajectory) pairs), grouped by their
-// position in `which` (one group per trajectory) or by their run (`which` holding every run, in
-// order), with the twin difference done over exactly those rows (as run_fdt's force_data does
-// over its trajectories).
+// The rows of one force from the trajectories `which` ((run, trajectory) pairs; every run of
+// them has the force, at its own index force_index[run]), grouped by their position in `which`
+// (one group per trajectory) or by their run (numbered in order of appearance: `which` holding
+// every run that has the force, in order), with the twin difference done over exactly those
+// rows (as run_fdt's force_data does over its trajectories).
 fdt_data rows_of(const std::vector<input_run>& runs, const std::vector<std::pair<std::size_t, std::size_t>>& which,
-                 std::size_t j, grouping by = grouping::trajectory) {
+                 const std::vector<std::size_t>& force_index, grouping by = grouping::trajectory) {
   const input_run& ref = runs.at(which.front().first);
   const auto cols = static_cast<Eigen::Index>(ref.lag.size());
   Eigen::Index rows = 0;
@@ -165,9 +193,17 @@ fdt_data rows_of(const std::vector<input_run>& runs, const std::vector<std::pair
       data.components.push_back(
           {fdt_detail::component_name(sp, a, n_axes), Eigen::MatrixXd(rows, cols), Eigen::MatrixXd(rows, cols)});
   std::vector<Eigen::MatrixXd> unperturbed(data.components.size(), Eigen::MatrixXd(rows, cols));
+  // The analyzer wants groups 0 .. G - 1: runs by order of appearance (a force's runs need not
+  // be the first G inputs).
+  std::vector<std::size_t> run_group(runs.size(), absent);
+  std::size_t groups = 0;
   Eigen::Index row = 0;
   for (std::size_t g = 0; g < which.size(); ++g) {
     const auto& run = runs[which[g].first];
+    const std::size_t j = force_index.at(which[g].first);
+    if (j == absent)
+      throw std::logic_error(fmt::format("pool: input '{}' asked for a force it did not run", run.path));
+    if (run_group[which[g].first] == absent) run_group[which[g].first] = groups++;
     const auto pre = fdt_detail::trajectory_prefix(which[g].second);
     for (std::size_t k = 0; k < run.origins; ++k, ++row) {
       const auto at = fmt::format("origin_{}", k);
@@ -185,7 +221,7 @@ fdt_data rows_of(const std::vector<input_run>& runs, const std::vector<std::pair
           if (chi0) unperturbed[index].row(row) = chi0->values.col(c).head(cols).transpose();
         }
       }
-      data.group.push_back(by == grouping::run ? which[g].first : g);
+      data.group.push_back(by == grouping::run ? run_group[which[g].first] : g);
     }
   }
   if (ref.twin()) fdt_detail::subtract_twin(data, unperturbed, ref.control_variate());
@@ -224,7 +260,8 @@ fdt_summary pool_fdt(const fdt_pool_parameters& p, io::run_metadata meta) {
   meta.seed = static_cast<std::uint64_t>(ref.seed);
   for (const auto* key : protocol_keys) meta.set(key, io::read_attribute(ref.path, "/parameters", key));  // as recorded
   meta.set("fit_t_min", t_min).set("axes", axes_name(ref.axes));
-  for (std::size_t j = 0; j < ref.forces.size(); ++j) meta.set(fmt::format("force_{}", j), ref.forces[j]);
+  const auto forces = union_of_forces(runs);
+  for (std::size_t j = 0; j < forces.size(); ++j) meta.set(fmt::format("force_{}", j), forces[j].force);
   std::size_t total = 0;
   for (std::size_t r = 0; r < runs.size(); ++r) {
     meta.set(fmt::format("input_{}", r), runs[r].path);
@@ -239,47 +276,60 @@ fdt_summary pool_fdt(const fdt_pool_parameters& p, io::run_metadata meta) {
   sum.trajectories = total;
   sum.runs = runs.size();
   sum.dt = ref.protocol.at("dt");
-  std::vector<std::pair<std::size_t, std::size_t>> all;
-  for (std::size_t r = 0; r < runs.size(); ++r)
-    for (std::size_t t = 0; t < runs[r].trajectories; ++t) all.emplace_back(r, t);
   // Independent runs are the jackknife groups once there are enough of them for the analyzer to
   // use groups (4): trajectories of one packing share its volume and structure, and with them an
   // offset of T_dyn common to both species (measured: across 16 packings the two species' T_dyn
   // correlate 0.67 and scatter 1.4 times as much as 16 trajectories of one packing; their ratio
   // scatters the same), so a jackknife over trajectories gives the error of these packings'
-  // T_dyn, not of the packing ensemble's. With fewer runs the groups stay the trajectories.
-  const bool by_run = runs.size() >= 4;
-  if (!by_run && runs.size() >= 2)
+  // T_dyn, not of the packing ensemble's. With fewer runs the groups stay the trajectories. Per
+  // force: the runs that have it.
+  const auto by_run = [](const pooled_force& pf) { return pf.runs.size() >= 4; };
+  std::string few;  // the forces whose errors miss the spread between packings
+  std::size_t n_few = 0;
+  for (const auto& pf : forces)
+    if (!by_run(pf) && pf.runs.size() >= 2)
+      few += fmt::format("{}f = {:g} ({} runs)", n_few++ == 0 ? "" : ", ", pf.force, pf.runs.size());
+  const bool uniform =
+      std::all_of(forces.begin(), forces.end(), [&](const auto& pf) { return pf.runs.size() == runs.size(); });
+  if (!few.empty() && uniform)
     spdlog::warn("pool: {} runs, fewer than 4: errors over trajectories, which miss the spread between packings "
                  "(pool 4 or more independent packings for the packing ensemble's error)", runs.size());
-  for (std::size_t j = 0; j < ref.forces.size(); ++j) {
-    const auto grouped = rows_of(runs, all, j, by_run ? grouping::run : grouping::trajectory);
-    fdt_force_result fr{ref.forces[j], analyzer.analyze(grouped), {}, {}, std::nullopt};
-    if (by_run) fr.by_trajectory = analyzer.analyze(rows_of(runs, all, j));
+  else if (!few.empty())
+    spdlog::warn("pool: {}: fewer than 4 runs, so errors over trajectories at {}, which miss the spread between "
+                 "packings (pool 4 or more independent packings at a force for the packing ensemble's error)",
+                 few, n_few == 1 ? "that force" : "those forces");
+  for (const auto& pf : forces) {
+    std::vector<std::pair<std::size_t, std::size_t>> all;  // the force's trajectories
+    for (const auto r : pf.runs)
+      for (std::size_t t = 0; t < runs[r].trajectories; ++t) all.emplace_back(r, t);
+    const auto grouped = rows_of(runs, all, pf.index, by_run(pf) ? grouping::run : grouping::trajectory);
+    fdt_force_result fr{pf.force, analyzer.analyze(grouped), {}, {}, std::nullopt, pf.runs.size()};
+    if (by_run(pf)) fr.by_trajectory = analyzer.analyze(rows_of(runs, all, pf.index));
     if (all.size() >= 2)
       for (const auto& rt : all)
-        if (runs[rt.first].origins >= 2) fr.trajectories.push_back(analyzer.analyze(rows_of(runs, {rt}, j)));
-    if (runs.size() >= 2)
-      for (std::size_t r = 0; r < runs.size(); ++r) {
+        if (runs[rt.first].origins >= 2) fr.trajectories.push_back(analyzer.analyze(rows_of(runs, {rt}, pf.index)));
+    if (pf.runs.size() >= 2)
+      for (const auto r : pf.runs) {
         std::vector<std::pair<std::size_t, std::size_t>> mine;
         for (const auto& rt : all)
           if (rt.first == r) mine.push_back(rt);
-        fr.runs.push_back(analyzer.analyze(rows_of(runs, mine, j)));
+        fr.runs.push_back(analyzer.analyze(rows_of(runs, mine, pf.index)));
       }
     sum.per_force.push_back(std::move(fr));
   }
-  // Background means: the runs' own, weighted by their trajectories. Their errors: as the T_dyn
-  // errors, over the runs when they are the groups (the spread between packings: 8 packings sheared
-  // at 6.9-17 MPa, while each run's own error of its pressure was ~0.1 MPa), else from the runs'
-  // own errors as independent runs.
+  // Background means: the runs' own (every run's, whichever forces it ran), weighted by their
+  // trajectories. Their errors: as the T_dyn errors, over the runs when there are 4 or more (the
+  // spread between packings: 8 packings sheared at 6.9-17 MPa, while each run's own error of its
+  // pressure was ~0.1 MPa), else from the runs' own errors as independent runs.
   const auto weighted = [&](auto value) {
     double v = 0.0;
     for (const auto& r : runs) v += value(r) * static_cast<double>(r.trajectories);
     return v / static_cast<double>(total);
   };
+  const bool background_by_run = runs.size() >= 4;  // every run has a background
   const auto weighted_error_of = [&](auto value, auto error) {
     double v = 0.0;
-    if (by_run) {
+    if (background_by_run) {
       const double mean = weighted(value);
       for (const auto& r : runs) v += std::pow((value(r) - mean) * static_cast<double>(r.trajectories), 2);
       v *= static_cast<double>(runs.size()) / static_cast<double>(runs.size() - 1);

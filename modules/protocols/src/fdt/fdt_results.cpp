@@ -251,7 +251,8 @@ void write_force_result(io::trajectory_writer& w, std::size_t j, const fdt_force
   w.set_attribute(group0, "realisations", static_cast<std::int64_t>(fr.fdt.realisations));
   const int trajectories = fr.by_trajectory ? fr.by_trajectory->groups : fr.fdt.groups;
   w.set_attribute(group0, "trajectories", static_cast<std::int64_t>(trajectories));
-  if (fr.groups_are_runs()) w.set_attribute(group0, "runs", static_cast<std::int64_t>(fr.fdt.groups));
+  // pool_fdt: the runs pooled at this force (the groups when there are 4 or more).
+  if (fr.pooled_runs > 0) w.set_attribute(group0, "runs", static_cast<std::int64_t>(fr.pooled_runs));
   w.set_attribute(group0, "error_over_trajectories",
                   static_cast<std::int64_t>(fr.fdt.error_over_groups && !fr.groups_are_runs()));
   w.set_attribute(group0, "error_over_runs", static_cast<std::int64_t>(fr.fdt.error_over_groups && fr.groups_are_runs()));

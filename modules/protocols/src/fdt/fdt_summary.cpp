@@ -22,7 +22,8 @@ void write_force(summary_writer& w, const std::string& at, const fdt_force_resul
   w.integer(at + "/realisations", fr.fdt.realisations);
   w.integer(at + "/trajectories", fr.by_trajectory ? fr.by_trajectory->groups : fr.fdt.groups);
   w.text(at + "/error_over", !fr.fdt.error_over_groups ? "origins" : fr.groups_are_runs() ? "runs" : "trajectories");
-  if (fr.groups_are_runs()) w.integer(at + "/runs", fr.fdt.groups);
+  // pool: the runs that ran this force (the groups when there are 4 or more).
+  if (fr.pooled_runs > 0) w.integer(at + "/runs", static_cast<std::int64_t>(fr.pooled_runs));
   for (std::size_t c = 0; c < fr.fdt.components.size(); ++c) {
     const auto& comp = fr.fdt.components[c];
     const std::string sp = at + "/species/" + comp.name;
@@ -127,6 +128,14 @@ std::string format_summary(const fdt_summary& s) {
   std::string t = s.runs > 0 ? fmt::format("pool: {} fdt runs, {} trajectories (dt = {:.4g})\n", s.runs, s.trajectories, s.dt)
                              : fmt::format("fdt: {} steps (dt = {:.4g}), {} trajectories, in {:.1f} s{}\n", s.steps_total,
                                            s.dt, s.trajectories, s.seconds, s.interrupted ? " (interrupted)" : "");
+  // Runs that differ in their forces: how many runs (and trajectories) each force pooled.
+  if (std::any_of(s.per_force.begin(), s.per_force.end(), [&](const auto& pf) { return pf.pooled_runs != s.runs; })) {
+    t += "  forces pooled over the runs that ran them:";
+    for (const auto& pf : s.per_force)
+      t += fmt::format(" f = {:.3g} {} runs ({} trajectories){}", pf.force, pf.pooled_runs,
+                       pf.by_trajectory ? pf.by_trajectory->groups : pf.fdt.groups, &pf == &s.per_force.back() ? "" : ",");
+    t += "\n";
+  }
   t += fmt::format("  <E> during shear {:.4e} (sd {:.2e}; paper units {:.4e}), pressure {:.4e} G\n", s.energy_mean,
                    s.energy_sd, unit_system::convert(s.energy_mean, "energy", unit_system{}, paper), s.pressure);
   t += "  reduced units R_u = R1 (0.105 mm) | paper units R_u = R1 + R2 (0.18 mm); T_dyn over the fixed late window,\n"
@@ -157,6 +166,7 @@ std::string format_summary(const fdt_summary& s) {
                        pf.force, fp(pf.force), a.name, b.name, r.value, r.error, ra.value, ra.error,
                        !pf.fdt.error_over_groups ? fmt::format("{} origins", pf.fdt.realisations)
                        : pf.groups_are_runs()      ? fmt::format("{} runs", pf.fdt.groups)
+                       : pf.pooled_runs > 0        ? fmt::format("{} trajectories of {} runs", pf.fdt.groups, pf.pooled_runs)
                                                  : fmt::format("{} trajectories", pf.fdt.groups));
       if (pf.by_trajectory) {
         const auto rt = pf.by_trajectory->temperature_ratio(a.name, b.name);

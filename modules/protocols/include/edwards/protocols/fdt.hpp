@@ -102,6 +102,9 @@ struct fdt_force_result {
   // trajectory jackknife cannot see (docs/tutorial.md 3, "Errors over packings"); the same rows
   // grouped by trajectory beside it. Present exactly when the groups are the runs.
   std::optional<fdt_result> by_trajectory;
+  // pool_fdt only: the input runs that ran this force, over which alone it is pooled (runs may
+  // differ in their forces); 0 in run_fdt. The groups are the runs when it is 4 or more.
+  std::size_t pooled_runs = 0;
   [[nodiscard]] bool groups_are_runs() const { return by_trajectory.has_value(); }
 };
 
@@ -157,8 +160,11 @@ struct fdt_summary {
 // gives its run's own numbers. Each run alone and each trajectory alone are analysed too: the
 // scatter of the runs' T_dyn against their own errors tests the error bars across independent
 // packings and seeds (fdt_force_result::runs). The runs must share the protocol (contact law,
-// rate, dt to 1e-3, window, lags, forces, twin, control variate, Einstein factor, fit window);
-// an interrupted run is refused. The background means (E, pressure, T_kin) are the runs' means
+// rate, dt to 1e-3, window, lags, axes, species, twin, control variate, Einstein factor, fit
+// window); an interrupted run is refused. Their forces may differ: the pool's forces are the
+// union of the inputs' in order of first appearance (forces within 1e-3 relative are one), each
+// pooled over the runs that have it alone (fdt_force_result::pooled_runs), its grouping by run
+// or by trajectory decided by their number. The background means (E, pressure, T_kin) are the runs' means
 // weighted by their trajectories, errors combined as independent. Writes `output` (the /results
 // layout of an fdt output, without frames) and its summary.json.
 struct fdt_pool_parameters {
