@@ -74,9 +74,11 @@ def fdt_rows(s, label, paper):
         return rows
     for fr in s.get("forces", []):
         f = fr["force"]
+        pooled = s.get("subcommand") == "pool"
         over = {"runs": f"jackknife over {fr.get('runs')} packings (runs)",
                 "trajectories": f"jackknife over {fr['trajectories']} trajectories"
-                                + ("" if s.get("subcommand") == "pool" else " of one packing: this packing's T_dyn, "
+                                + (f" of {fr['runs']} packings (fewer than 4 ran this force)" if pooled and "runs" in fr
+                                   else "" if pooled else " of one packing: this packing's T_dyn, "
                                    "whose offset from other packings' the pooled rows include")}.get(
                     fr.get("error_over"), f"jackknife over {fr['realisations']} origins")
         axes = s.get("axes", "x")
@@ -281,6 +283,16 @@ STAGES = [("packing", "packing.h5"), ("packing_frictional", "packing_frictional.
           ("population", "population.h5"), ("exchange", "exchange.h5"), ("rate_sweep", "rate_sweep/sweep.h5")]
 
 
+def pooled_label(s):
+    """The pooled stage's label: its packings, and the packings of every force that fewer of them ran
+    (`edwards pool` pools each force over the runs that have it: the full run's first packings alone
+    run 1e-4), e.g. "frictionless, 17 packings pooled (f = 0.0001: 4)"."""
+    runs = (s.get("parameters") or {}).get("inputs", "independent")
+    fewer = [f"f = {fr['force']:.2g}: {fr['runs']}" for fr in s.get("forces", [])
+             if "runs" in fr and str(fr["runs"]) != str(runs)]
+    return f"frictionless, {runs} packings pooled" + (f" ({', '.join(fewer)})" if fewer else "")
+
+
 def pressure_rows(pk, name):
     """A packing's pressure: at rest, and under shear when its volume was found by the sheared servo."""
     if "sheared_pressure_mpa" not in pk:
@@ -311,8 +323,7 @@ def main(out):
     rows += fdt_rows(stage(summary, "fdt_frictional"), "frictional (mu = 0.3)", PAPER["T_dyn_frictional"])
     pooled = stage(summary, "pooled")
     if pooled:
-        runs = (pooled.get("parameters") or {}).get("inputs", "independent")
-        rows += fdt_rows(pooled, f"frictionless, {runs} packings pooled", PAPER["T_dyn_frictionless"])
+        rows += fdt_rows(pooled, pooled_label(pooled), PAPER["T_dyn_frictionless"])
     rows += anneal_rows(stage(summary, "anneal"))
     paths = anneal_paths(stage(summary, "anneal"))
     rows += population_rows(out)

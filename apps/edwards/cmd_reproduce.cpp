@@ -40,7 +40,7 @@ struct reproduce_options {
   std::uint64_t seed = 1;
   int jobs = 2;
   int grains = 200;
-  int pooled_packings = 0;  // 0: the plan's (12 full, 4 quick)
+  int pooled_packings = 0;  // 0: the plan's (17 full, 4 quick)
 };
 
 // Runs a stage's children (at most `jobs` at a time); a failure stops the run, naming the
@@ -120,9 +120,15 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
   sub->add_option("-j,--jobs", opt->jobs, "stages run in parallel (independent ones)")->capture_default_str()
       ->check(CLI::Range(1, 64));
   sub->add_option("--grains", opt->grains, "grains in the packing")->capture_default_str()->check(CLI::Range(8, 100000));
+  // The help from the plan itself, so that it cannot drift from the plan's numbers.
+  const auto full = edwards::cli::reproduce_plan(false).pooled, quick = edwards::cli::reproduce_plan(true).pooled;
   sub->add_option("--pooled-packings", opt->pooled_packings,
-                  "independent packings of the pooled stage (0: 12, quick 4); the species ratio's error falls as "
-                  "1 / sqrt of it, the stage's time grows with it (docs/tutorial.md 3)")
+                  fmt::format("independent packings N of the pooled stage (0: {}, quick {}), all at f = {} and the "
+                              "first min({}, N) at {} too (quick: all at {}); the species ratio's error falls as 1 / "
+                              "sqrt of the packings at a force, the stage's time grows with them (docs/tutorial.md 3)",
+                              full.packings, quick.packings, fmt::join(full.fdt.forces, ", "),
+                              full.larger_force_packings, fmt::join(full.larger_forces, ", "),
+                              fmt::join(quick.fdt.forces, ", ")))
       ->capture_default_str()
       ->check(CLI::Validator(
           [](std::string& v) {
@@ -202,10 +208,15 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
     fmt::print(stderr,
                "reproduce: 2-3/7 frictionless shear ({} trajectories x {} origins, window {} strain), frictional shear "
                "({} origins) and {} independent packings (volumes servoed over {} strain of shear; {} trajector{} x {} "
-               "origins each, pooled), logs in {}\n",
+               "origins each at f = {}{}, pooled per force), logs in {}\n",
                p.frictionless.trajectories, p.frictionless.origins, p.frictionless.window, p.frictional.origins,
                p.pooled.packings, p.pooled.servo_strain, p.pooled.fdt.trajectories,
-               p.pooled.fdt.trajectories == 1 ? "y" : "ies", p.pooled.fdt.origins, opt->dir);
+               p.pooled.fdt.trajectories == 1 ? "y" : "ies", p.pooled.fdt.origins, fmt::join(p.pooled.fdt.forces, ", "),
+               p.pooled.larger_packings() > 0 && !p.pooled.larger_forces.empty()
+                   ? fmt::format(", the first {} also at {}", p.pooled.larger_packings(),
+                                 fmt::join(p.pooled.larger_forces, ", "))
+                   : std::string(),
+               opt->dir);
     // The pooled packings by `edwards pack`, --jobs at a time (the same bits as in-process: every
     // other option at its default, as in pp; exit 3, not converged, stops the run).
     std::vector<edwards::cli::child> packs, runs;
@@ -217,7 +228,11 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
                         fmt::format("{:.17g}", pp.target_pressure), "--shear-servo-strain",
                         fmt::format("{}", p.pooled.servo_strain), "-o", at(name + "_packing.h5")},
                        at(name + "_packing.log")});
-      runs.push_back({dt_arg(fdt_args(name + "_packing.h5", name + ".h5", p.pooled.fdt, "0", seed)), at(name + ".log")});
+      // Packing k's forces: the paper's two, and 1e-4 ahead of them on the first few (pool's input
+      // order is k's, so the first packing's force order is the pool's).
+      auto st = p.pooled.fdt;
+      st.forces = p.pooled.forces_of(k);
+      runs.push_back({dt_arg(fdt_args(name + "_packing.h5", name + ".h5", st, "0", seed)), at(name + ".log")});
       pool.args.push_back(at(name + ".h5"));
     }
     run_stage(packs, opt->jobs);
@@ -314,6 +329,8 @@ const edwards::cli::registrar reproduce{{"reproduce", 50, [](CLI::App& app) -> s
       rm.set("quick", static_cast<std::int64_t>(opt->quick)).set("grains", static_cast<std::int64_t>(opt->grains));
       rm.set("jobs", static_cast<std::int64_t>(opt->jobs)).set("output_dir", opt->dir);
       rm.set("pooled_packings", static_cast<std::int64_t>(p.pooled.packings));
+      rm.set("pooled_larger_force_packings",
+             static_cast<std::int64_t>(p.pooled.larger_forces.empty() ? 0 : p.pooled.larger_packings()));
       edwards::summary_writer w(rm);
       w.flag("/quick", opt->quick);
       for (const auto& [stage, file] : std::vector<std::pair<std::string, std::string>>{

@@ -82,12 +82,11 @@ stage_plan reproduce_plan(bool quick) {
   // trajectories). Many packings of few trajectories rather than few of many: trajectories of
   // one packing share an offset of T_dyn (its volume and structure), so the pool's errors delete
   // one packing at a time, which needs at least 4 of them (docs/tutorial.md 3, "Errors over
-  // packings"). Full: 12 packings x 9 trajectories x 16 origins of 0.5 strain, the frictionless
-  // stage's three forces (108 trajectories; 8 packings' 72 before, as the 3 x 24 before them; 48
-  // trajectories of one packing took 22-26 min on 2 cores and gave the ratio to 0.026 at f = 1e-4,
-  // 0.032 at 7.6e-5); quick:
-  // 4 packings x 1 trajectory x 3 origins of 0.1 strain (a smoke run of the grouping by packing;
-  // its servo shears 0.5 strain instead of 2: the quick run took 92 s instead of 102).
+  // packings"). Full: 9 trajectories x 16 origins of 0.5 strain per packing (48 trajectories of
+  // one packing took 22-26 min on 2 cores and gave the ratio to 0.026 at f = 1e-4, 0.032 at
+  // 7.6e-5), the paper's two forces on every packing and 1e-4 on the first few (below); quick:
+  // 4 packings x 1 trajectory x 3 origins of 0.1 strain at 1e-4 (a smoke run of the grouping by
+  // packing; its servo shears 0.5 strain instead of 2: the quick run took 92 s instead of 102).
   // The pooled stage measures along x and z at once (fdt --axes xz): the same steps give the
   // species ratio of the two axes' mean curves, x alone (the paper's axis), z alone and the isotropy
   // test T_z / T_x. Over the 20 packings of seeds 11-30 (docs/tutorial.md 3, "Two axes at once"),
@@ -95,11 +94,21 @@ stage_plan reproduce_plan(bool quick) {
   // the two axes' mean took the ratio to 0.019, 0.036 and 0.040 at 1e-4, 5e-5 and 7.6e-5 against
   // the x-only runs' 0.025, 0.070 and 0.037, for the same 138 s per packing. T_z exceeds T_x by
   // 5-13 % (2.4-4.1 sigma at 1e-4), so the mean is the mean of two axes, not the temperature of either.
-  const pooled_stage pooled_quick{4, {3, 20, 1, 0.1, 0.1, {"1e-4"}, "xz"}, 0.5};
-  // 12 packings, not 8, since the engine got 1.17 times faster (0d40ff2: the full run 25.3 min with
-  // 8): seeds 11-22 of the campaign above give 0.019, 0.056 and 0.054 (8: 0.027, 0.079, 0.064; 16:
-  // 0.018, 0.046, 0.050, about 33 min), and the run stays inside 30 minutes.
-  const pooled_stage pooled_full{12, {16, 100, 9, 0.5, 1.0, {"1e-4", "5e-5", "7.6e-5"}, "xz"}};
+  const pooled_stage pooled_quick{4, 0, {3, 20, 1, 0.1, 0.1, {"1e-4"}, "xz"}, {}, 0.5};
+  // The statistics go where the errors are. With every packing at all three forces, seeds 11-22
+  // of the campaign above gave the species ratio to 0.019, 0.056 and 0.054 at 1e-4, 5e-5 and
+  // 7.6e-5 (8 packings: 0.027, 0.079, 0.064; 16: 0.018, 0.046, 0.050, a full run of about 33
+  // min): 1e-4 far inside the target 0.05, the paper's two forces outside it. Over the
+  // campaign's seeds 11 to N (`edwards pool` of those runs) the paper's forces reach 0.046 /
+  // 0.050 with 16 packings, 0.043 / 0.047 with 17, 0.040 / 0.045 with 18, 0.036 / 0.040 with 20,
+  // while 1e-4 gets 0.046 from 4 packings and 0.028 from 6. So 17 packings run the paper's forces
+  // and the first 4 of them 1e-4 as well (pooled per force: 0.046 at 1e-4, 0.043 / 0.047 at the
+  // paper's, from the campaign's runs of seeds 11-14 with three forces and of 15-27 with their
+  // 1e-4 series removed). The cost, in strain per trajectory: 1 of transient + 16 origins x 0.5
+  // x (forces + the unperturbed window), 33 at three forces, 25 at two; over the packings 4 x 33
+  // + 13 x 25 = 457 against 12 x 33 = 396 before (1.15 times) and 16 x 33 = 528. The full run's
+  // time with this plan has not been measured.
+  const pooled_stage pooled_full{17, 4, {16, 100, 9, 0.5, 1.0, {"5e-5", "7.6e-5"}, "xz"}, {"1e-4"}};
   // The anneal (the paper's protocol, stage 4): quick at 0.1 of its length (357,000 sampler
   // steps, a smoke run; 0.15 held the quick run's stage 4 at ~25 s against the frames' shear's ~15).
   if (quick)

@@ -1,6 +1,7 @@
 #pragma once
 // The stages of `edwards reproduce` and their lengths, full and quick (cmd_reproduce.cpp runs
 // them). Why each length is what it is: the comments of reproduce_plan() in reproduce_plan.cpp.
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -32,15 +33,30 @@ struct sweep_stage {
 // Independent packings pooled (issue 11, item 1): the species ratio to 0.05 needs about 20 times
 // the statistics of the frictionless stage, and the error test across packings as well as across
 // trajectories (docs/tutorial.md 3, "The species ratio resolved"). One fdt run per packing,
-// then `edwards pool`.
+// then `edwards pool`, which pools each force over the packings that ran it.
 struct pooled_stage {
   int packings;
-  fdt_stage fdt;
+  // The first min(larger_force_packings, packings) packings also run `larger_forces`, ahead of
+  // fdt.forces: a force whose ratio is resolved with few packings need not cost a window per
+  // origin on all of them (reproduce_plan.cpp). Ahead, so that the pool's first force (its
+  // order is that of the first input) is the larger force, as in the other fdt stages.
+  int larger_force_packings;
+  fdt_stage fdt;                           // every packing's; fdt.forces: the forces all of them run
+  std::vector<std::string> larger_forces;  // empty: every packing runs fdt.forces alone
   // The packings' volumes are found under shear (`pack --shear-servo-strain`), so that every
   // packing shears at the target pressure: compressed at rest, 8 packings sheared at 6.9-17 MPa
   // and their T_dyn followed that pressure (correlation 0.93 large, 0.99 small), an offset that
   // the servo removes (docs/tutorial.md 3, "Errors over packings").
   double servo_strain = 2.0;
+
+  [[nodiscard]] int larger_packings() const { return std::min(larger_force_packings, packings); }
+  // The forces of packing k (0 .. packings - 1): larger_forces then fdt.forces for the first
+  // larger_packings(), fdt.forces for the others.
+  [[nodiscard]] std::vector<std::string> forces_of(int k) const {
+    std::vector<std::string> f = k < larger_packings() ? larger_forces : std::vector<std::string>{};
+    f.insert(f.end(), fdt.forces.begin(), fdt.forces.end());
+    return f;
+  }
 };
 
 struct stage_plan {

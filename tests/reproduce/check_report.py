@@ -52,17 +52,30 @@ for st in ("packing", "anneal", "shear_frames", "population", "exchange"):
 pooled_runs = (stage("pooled").get("parameters") or {}).get("inputs")
 if not pooled_runs or int(pooled_runs) < 2:
     failures.append(f"pooled stage: {pooled_runs} independent runs (expected >= 2)")
-# Four or more independent packings: the pool's errors delete one packing (run) at a time.
-if pooled_runs and int(pooled_runs) >= 4:
-    for k, fr in enumerate(stage("pooled").get("forces", [])):
-        if fr.get("error_over") != "runs" or int(fr.get("runs") or 0) != int(pooled_runs):
-            failures.append(f"pooled stage, force {k}: errors over {fr.get('error_over')} ({fr.get('runs')} runs), "
-                            f"expected over its {pooled_runs} runs")
-    with h5py.File(os.path.join(out, "pooled.h5"), "r") as f:
-        if int(f["results/f0"].attrs.get("error_over_runs", 0)) != 1:
-            failures.append("pooled.h5: /results/f0 error_over_runs is not 1")
+# Each force is pooled over the packings (runs) that ran it (the full run's first packings alone
+# run 1e-4), as many as pooled.h5's /results/f<k> runs; where there are four or more, the pool's
+# errors at that force delete one packing at a time.
+fewer = []  # the forces fewer packings ran, as the report's label names them
+with h5py.File(os.path.join(out, "pooled.h5"), "r") as f:
+    if int(f["results"].attrs.get("inputs", -1)) != int(pooled_runs or 0):
+        failures.append(f"pooled.h5: /results inputs {f['results'].attrs.get('inputs')}, summary.json {pooled_runs}")
+    forces = stage("pooled").get("forces", [])
+    for k, fr in enumerate(forces):
+        a = f[f"results/f{k}"].attrs if f"results/f{k}" in f else {}
+        runs = int(a.get("runs", 0))
+        if runs != int(fr.get("runs") or 0) or not 1 <= runs <= int(pooled_runs or 0):
+            failures.append(f"pooled stage, force {k}: {fr.get('runs')} runs in summary.json, {runs} in pooled.h5, "
+                            f"of {pooled_runs} inputs")
+        if (fr.get("error_over") == "runs") != (runs >= 4) or int(a.get("error_over_runs", 0)) != int(runs >= 4):
+            failures.append(f"pooled stage, force {k}: errors over {fr.get('error_over')} with {runs} runs "
+                            "(expected over the runs exactly when there are 4 or more)")
+        if runs != int(pooled_runs or 0):
+            fewer.append(f"f = {float(a['force']):.2g}: {runs}")
+    if int(pooled_runs or 0) >= 4 and not any(int(fr.get("runs") or 0) >= 4 for fr in forces):
+        failures.append(f"pooled stage: {pooled_runs} packings, but no force pooled over 4 or more of them")
+pooled_label = f"frictionless, {pooled_runs} packings pooled" + (f" ({', '.join(fewer)})" if fewer else "")
 for name, label in (("fdt_frictionless.h5", "frictionless"), ("fdt_frictional.h5", "frictional (mu = 0.3)"),
-                    ("pooled.h5", f"frictionless, {pooled_runs} packings pooled")):
+                    ("pooled.h5", pooled_label)):
     js = stage(name[:-3])
     with h5py.File(os.path.join(out, name), "r") as f:
         r = f["results"].attrs

@@ -8,3 +8,7 @@ edwards_test(test_rng test_rng.cpp LIBS edwards::core)
 # The order run_all starts its child processes in (the program's own header).
 edwards_test(test_child_schedule test_child_schedule.cpp LIBS edwards::core)
 target_include_directories(test_child_schedule PRIVATE ${CMAKE_SOURCE_DIR}/apps/edwards)
+# The forces of reproduce's pooled packings (the program's own plan).
+edwards_test(test_reproduce_plan test_reproduce_plan.cpp)
+target_sources(test_reproduce_plan PRIVATE ${CMAKE_SOURCE_DIR}/apps/edwards/reproduce_plan.cpp)
+target_include_directories(test_reproduce_plan PRIVATE ${CMAKE_SOURCE_DIR}/apps/edwards)
