@@ -106,8 +106,10 @@ stage_plan reproduce_plan(bool quick) {
   // paper's, from the campaign's runs of seeds 11-14 with three forces and of 15-27 with their
   // 1e-4 series removed). The cost, in strain per trajectory: 1 of transient + 16 origins x 0.5
   // x (forces + the unperturbed window), 33 at three forces, 25 at two; over the packings 4 x 33
-  // + 13 x 25 = 457 against 12 x 33 = 396 before (1.15 times) and 16 x 33 = 528. The full run's
-  // time with this plan has not been measured.
+  // + 13 x 25 = 457 against 12 x 33 = 396 before (1.15 times) and 16 x 33 = 528. Measured, the
+  // full run at d4bcfd1: 29.4 min (the queue 1,032 s against 904; the exchange, with FIRE's larger
+  // step, 528 s against 650), and the pool gives exactly the numbers above: a run's branches at
+  // one force do not depend on its other forces (the signs are drawn per trajectory and axis).
   const pooled_stage pooled_full{17, 4, {16, 100, 9, 0.5, 1.0, {"5e-5", "7.6e-5"}, "xz"}, {"1e-4"}};
   // The anneal (the paper's protocol, stage 4): quick at 0.1 of its length (357,000 sampler
   // steps, a smoke run; 0.15 held the quick run's stage 4 at ~25 s against the frames' shear's ~15).
