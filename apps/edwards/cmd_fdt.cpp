@@ -74,8 +74,8 @@ const edwards::cli::registrar fdt{{"fdt", 30, [](CLI::App& app) -> std::function
   sub->add_option("--t-min", opt->t_min, "start of the fit window in lag time (0: automatic rule)")
       ->capture_default_str();
   sub->add_option("--backend", opt->backend,
-                  "dynamics: native, or lammps (LAMMPS through its library, frictionless; under mpirun -np K its "
-                  "domain decomposition; no checkpoints; docs/lammps.md)")
+                  "dynamics: native, or lammps (LAMMPS through its library; damping none or viscoelastic; under mpirun "
+                  "-np K its domain decomposition; no checkpoints; docs/lammps.md)")
       ->capture_default_str()->check(CLI::IsMember({"native", "lammps"}));
   edwards::cli::add_run_options(sub, opt->p.checkpoint, opt->restart, opt->p.control, opt->p.health);
   sub->add_flag("!--no-figures", opt->figures, "do not draw the PNG figures");

@@ -38,13 +38,6 @@ fdt_summary fdt_with_lammps(const std::string& input, const fdt_parameters& p, c
     throw std::invalid_argument(fmt::format(
         "--stop-after = {} with --backend lammps (accepted: 0; a stopped run could not be continued: no checkpoints)",
         p.control.stop_after_steps));
-  // A branch is a new LAMMPS instance from the gathered state: tangential springs would restart
-  // from zero at every origin, so frictional runs are refused rather than silently changed.
-  if (p.contact.friction != 0.0)
-    throw std::invalid_argument(fmt::format(
-        "friction = {:g} with --backend lammps (accepted: 0; fdt's branches start new LAMMPS instances, which "
-        "would lose the tangential springs; use the native backend for frictional runs)",
-        p.contact.friction));
   lammps_options o;
   o.contact = p.contact;
   o.dt = 1.0;  // a placeholder for the check: the run's dt is chosen from the packing

@@ -12,8 +12,11 @@ if(NOT TARGET LAMMPS::lammps)
   return()
 endif()
 message(STATUS "edwards: LAMMPS backend enabled (${LAMMPS_DIR})")
-add_library(edwards_lammps src/lammps_dynamics.cpp)
+# Visible to tests/lammps_backend too (its restart_route_probe includes LAMMPS' headers).
+set_target_properties(LAMMPS::lammps PROPERTIES IMPORTED_GLOBAL TRUE)
+add_library(edwards_lammps src/lammps_dynamics.cpp src/lammps_springs.cpp)
 add_library(edwards::lammps ALIAS edwards_lammps)
 target_include_directories(edwards_lammps PUBLIC include)
-# LAMMPS' headers (library.h) stay private: the public header exposes no LAMMPS type.
+# LAMMPS' headers (library.h; the C++ classes in src/lammps_springs.cpp only) stay private: the
+# public header exposes no LAMMPS type.
 target_link_libraries(edwards_lammps PUBLIC edwards::dynamics edwards::io PRIVATE LAMMPS::lammps fmt::fmt edwards_warnings)

@@ -17,6 +17,11 @@ edwards_test(test_lammps_fdt test_lammps_fdt.cpp
 set_tests_properties(test_lammps_fdt PROPERTIES LABELS "oracle;integration")
 target_compile_definitions(test_lammps_fdt PRIVATE ORACLE_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/oracle/data")
 target_include_directories(test_lammps_fdt PRIVATE ${CMAKE_SOURCE_DIR}/apps/edwards)
+# Not a test: the measurements behind the choice not to fork through write_restart / read_restart
+# (docs/lammps.md, "The forks carry the tangential springs"); run it by hand.
+add_executable(restart_route_probe restart_route_probe.cpp)
+target_include_directories(restart_route_probe PRIVATE ${CMAKE_SOURCE_DIR}/modules/lammps/src)
+target_link_libraries(restart_route_probe PRIVATE edwards::lammps LAMMPS::lammps edwards_warnings)
 # The program through the backend: `edwards shear --backend lammps` on the oracle's packing, on one
 # rank and under mpirun on two (rank 0 alone prints the summary, once).
 set(shear_args shear -i ${CMAKE_SOURCE_DIR}/tests/oracle/data/packing-200.data --rate 1e-3 --steps 400
@@ -36,9 +41,10 @@ set(fdt_args fdt -i ${CMAKE_SOURCE_DIR}/tests/oracle/data/packing-200.data --rat
 add_test(NAME test_lammps_backend_fdt_cli COMMAND edwards ${fdt_args} -o ${CMAKE_CURRENT_BINARY_DIR}/fdt-1.h5)
 set_tests_properties(test_lammps_backend_fdt_cli PROPERTIES LABELS "oracle;integration" TIMEOUT 120
   PASS_REGULAR_EXPRESSION "backend +LAMMPS on 1 MPI rank")
+# Frictional: the forks carry the tangential springs (lammps_dynamics::fork), so --mu is run, not refused.
 add_test(NAME test_lammps_backend_fdt_cli_friction COMMAND edwards ${fdt_args} --mu 0.3 -o ${CMAKE_CURRENT_BINARY_DIR}/fdt-f.h5)
 set_tests_properties(test_lammps_backend_fdt_cli_friction PROPERTIES LABELS "oracle;integration" TIMEOUT 120
-  PASS_REGULAR_EXPRESSION "friction = 0.3 with --backend lammps \\(accepted: 0")
+  PASS_REGULAR_EXPRESSION "backend +LAMMPS on 1 MPI rank")
 add_test(NAME test_lammps_backend_fdt_cli_checkpoint COMMAND edwards ${fdt_args} --checkpoint-every 100
   -o ${CMAKE_CURRENT_BINARY_DIR}/fdt-c.h5)
 set_tests_properties(test_lammps_backend_fdt_cli_checkpoint PROPERTIES LABELS "oracle;integration" TIMEOUT 120

@@ -3,11 +3,15 @@
 // program uses) and natively on the same packing: the same MSD and response series at short lags
 // (the dynamics agree to round-off before chaos amplifies it) and the same T_dyn within the
 // combined error. A backend that applied the wrong force amplitude fails the same comparison.
+// With friction a fork must carry its parent's tangential springs (exactly: they are compared)
+// and continue it to round-off; run_fdt's frictional series then agree with the native ones to
+// the size of the engines' frictional conventions (docs/lammps.md).
 #include <doctest/doctest.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <memory>
 
 #include <unistd.h>
@@ -156,9 +160,87 @@ TEST_CASE("a fork continues its parent: no setup force, tilt lag removed, two fo
   MESSAGE(fmt::format("fork of a fork after 200 more steps: max |dx| = {:.2e}", h.x));
   CHECK(h.x < 1e-11);
   CHECK_THROWS_WITH_AS(a.set_parameter("shear_rate", 2e-3), doctest::Contains("on a fork"), std::invalid_argument);
-  const lammps_dynamics frictional(start.state, start.box, options_for(0.3, true));
-  CHECK_THROWS_WITH_AS((void)frictional.fork(), doctest::Contains("contact.friction = 0.3 (accepted: 0"),
-                       std::invalid_argument);
+}
+
+TEST_CASE("a frictional fork carries the springs: it continues its parent to round-off, two forks are identical") {
+  const double mu = 0.3;
+  const auto start = sheared_start(0.3, rate);
+  const lammps_dynamics plain(start.state, start.box, options_for(mu, true));
+  // As the fdt engine starts (fdt_lammps_engine.hpp): a fork, without the tilt lag, then sheared
+  // to strain 0.03 so that the springs are loaded and many contacts slide.
+  auto parent = plain.fork();
+  parent.advance(1500);
+  const auto springs = parent.tangential_springs();
+  const auto& s = parent.state();
+  const contact_parameters c = law(mu, true);
+  std::size_t loaded = 0, at_cap = 0;
+  double most = 0.0;
+  for (const auto& sp : springs) {
+    const vec3 r = parent.box().minimum_image(
+        vec3(s.x.col(static_cast<Eigen::Index>(sp.i)) - s.x.col(static_cast<Eigen::Index>(sp.j))));
+    const double ri = s.radius[sp.i], rj = s.radius[sp.j];
+    const double delta = ri + rj - r.norm();
+    if (delta <= 0.0 || sp.xi.norm() == 0.0) continue;
+    ++loaded;
+    // The spring's force against the Coulomb bound of the elastic normal force (damping moves
+    // the bound a little either way): near 1 for a sliding contact.
+    const double a = std::sqrt(ri * rj / (ri + rj) * delta);
+    const double ratio = c.k_t() * a * sp.xi.norm() / (mu * c.k_n() * a * delta);
+    most = std::max(most, ratio);
+    if (ratio > 0.95) ++at_cap;
+  }
+  MESSAGE(fmt::format("parent after 1500 frictional steps: {} spring entries (both sides of each contact), {} loaded "
+                      "in overlapping pairs, {} within 5 % of the Coulomb bound or beyond (largest ratio {:.3f})",
+                      springs.size(), loaded, at_cap, most));
+  CHECK(loaded > 100);
+  CHECK(at_cap > 10);
+  // One spring per contact (newton on): each entry is its partner's exact opposite.
+  std::map<std::pair<std::size_t, std::size_t>, vec3> by_pair;
+  for (const auto& sp : springs) by_pair[{sp.i, sp.j}] = sp.xi;
+  std::size_t unmatched = 0;
+  for (const auto& [k, xi] : by_pair) {
+    const auto it = by_pair.find({k.second, k.first});
+    if (it == by_pair.end() || xi != -it->second) ++unmatched;
+  }
+  CHECK(unmatched == 0);
+
+  auto a = parent.fork();
+  auto b = parent.fork();
+  // What a fork was given is the parent's, exactly; and what LAMMPS made of it: after a run of no
+  // steps (LAMMPS copies the neighbour list's histories back at its end), still the parent's.
+  const auto same = [](const std::vector<lammps_dynamics::tangential_spring>& x,
+                       const std::vector<lammps_dynamics::tangential_spring>& y) {
+    if (x.size() != y.size()) return false;
+    for (std::size_t k = 0; k < x.size(); ++k)
+      if (x[k].i != y[k].i || x[k].j != y[k].j || x[k].xi != y[k].xi) return false;
+    return true;
+  };
+  CHECK(same(a.tangential_springs(), springs));
+  auto listed = parent.fork();
+  listed.command("run 0 pre no post no");
+  CHECK(same(listed.tangential_springs(), springs));
+  CHECK((a.state().f.array() == parent.state().f.array()).all());
+  CHECK((a.state().torque.array() == parent.state().torque.array()).all());
+
+  const std::uint64_t more = 500;
+  parent.advance(more);
+  a.advance(more);
+  b.advance(more / 2);
+  (void)b.state();
+  b.advance(more / 2);
+  const auto g = gap(parent.state(), a.state(), parent.box());
+  const double dw = (parent.state().w - a.state().w).cwiseAbs().maxCoeff();
+  MESSAGE(fmt::format("fork vs its parent {} frictional steps after the fork: max |dx| = {:.2e}, max |dv| = {:.2e}, "
+                      "max |dw| = {:.2e}",
+                      more, g.x, g.v, dw));
+  CHECK(g.x < 1e-10);
+  CHECK(g.v < 1e-10 * parent.box().velocity_jump());
+  CHECK(dw < 1e-10 * parent.box().velocity_jump() / s.radius.minCoeff());
+  // The twin requirement: two forks of one instance are the same run to the bit.
+  CHECK((a.state().x.array() == b.state().x.array()).all());
+  CHECK((a.state().v.array() == b.state().v.array()).all());
+  CHECK((a.state().w.array() == b.state().w.array()).all());
+  CHECK(same(a.tangential_springs(), b.tangential_springs()));
 }
 
 TEST_CASE("run_fdt through the LAMMPS backend gives the native MSD and response, and T_dyn within errors") {
@@ -206,6 +288,41 @@ TEST_CASE("run_fdt through the LAMMPS backend gives the native MSD and response,
   CHECK(w.chi > 1e-2);
 }
 
+TEST_CASE("run_fdt through the LAMMPS backend with friction: the native series within the conventions' difference") {
+  // mu = 0.3, viscoelastic: every origin's unperturbed window and branches are forks, which carry
+  // the tangential springs. With friction the engines differ by documented conventions that the
+  // run cannot bridge (docs/lammps.md): pair granular's torque arm R - delta/2 against edwards'
+  // R, at every step, and the spring increment of the first force evaluation (edwards' adds
+  // v_t dt, LAMMPS' setup none), at the start. The first lags' series agree to the size of those
+  // (1.0e-2 and 2.1e-2 measured), not to round-off as without friction. The bounds leave a
+  // factor 3 and 2; forks that dropped the springs give 1.03 for the MSD (and 4.8e-2 for the
+  // response, which the fork test above catches exactly).
+  const double mu = 0.3;
+  const auto start = sheared_start(0.3, 0.0);
+  auto p_native = small_run("native_mu.h5");
+  auto p_lammps = small_run("lammps_mu.h5");
+  p_native.contact = p_lammps.contact = law(mu, true);
+  const auto native = run_fdt(start, p_native, {});
+  const auto lammps = run_fdt(start, p_lammps, {}, cli::lammps_engine_factory(options_for(mu, true)));
+  REQUIRE(!native.interrupted);
+  REQUIRE(!lammps.interrupted);
+  CHECK(lammps.steps_total == native.steps_total);
+  const char* rank = std::getenv("OMPI_COMM_WORLD_RANK");
+  if (rank && std::atoi(rank) != 0) return;
+  const auto g = compare(native, lammps, 3);
+  MESSAGE(fmt::format("mu = {}, first 3 lags: max relative difference of mean MSD {:.2e}, of mean response {:.2e}", mu,
+                      g.msd, g.chi));
+  const auto late = compare(native, lammps, 10);
+  MESSAGE(fmt::format("mu = {}, all 10 lags: max relative difference of mean MSD {:.2e}, of mean response {:.2e}", mu,
+                      late.msd, late.chi));
+  MESSAGE(fmt::format("mu = {}: pressure native {:.8g}, LAMMPS {:.8g}; T_kin,x of {} native {:.8g}, LAMMPS {:.8g}", mu,
+                      native.pressure, lammps.pressure, native.species.front(), native.kinetic_temperature_x.front(),
+                      lammps.kinetic_temperature_x.front()));
+  CHECK(g.msd < 3e-2);
+  CHECK(g.chi < 4e-2);
+  CHECK(g.temperatures);
+}
+
 TEST_CASE("run_fdt through the LAMMPS backend along x and z at once gives the native series of both axes") {
   // fdt --axes xz: every branch feels f eps_i along x and f eps'_i along z (two sign patterns),
   // which the backend hands to LAMMPS' fix external as one force per axis.
@@ -236,7 +353,8 @@ TEST_CASE("run_fdt with an engine refuses what it cannot honour") {
   CHECK_THROWS_WITH_AS(run_fdt(start, p, {}, cli::lammps_engine_factory()), doctest::Contains("stop_after_steps = 100"),
                        std::invalid_argument);
   p.control.stop_after_steps = 0;
-  p.contact.friction = 0.3;
-  CHECK_THROWS_WITH_AS(run_fdt(start, p, {}, cli::lammps_engine_factory()), doctest::Contains("contact.friction = 0.3"),
+  p.contact.damping = "constant";
+  CHECK_THROWS_WITH_AS(run_fdt(start, p, {}, cli::lammps_engine_factory()),
+                       doctest::Contains("contact.damping = 'constant' (accepted: none, viscoelastic"),
                        std::invalid_argument);
 }

@@ -2,10 +2,12 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
+#include <tuple>
 
 #include <fmt/core.h>
 #include <library.h>
@@ -14,6 +16,7 @@
 #include "edwards/forces/pair_force_field.hpp"
 #include "edwards/forces/perturbation_force.hpp"
 #include "edwards/io/lammps_data.hpp"
+#include "lammps_springs.hpp"
 
 namespace edwards {
 
@@ -146,7 +149,13 @@ void lammps_dynamics::start(const particle_state& s, const lees_edwards_box& cel
   e.command("atom_modify map array");
   e.command("boundary p p p");
   e.command("comm_modify vel yes");  // ghost velocities: the damping and Mindlin forces need them
-  e.command("newton off");
+  // Frictional: newton on, so that LAMMPS keeps one tangential spring per contact, as edwards
+  // does. With newton off a pair through a periodic boundary (or between two ranks) is computed
+  // from both sides, each with its own spring; the two drift apart by round-off (or more, when
+  // one side sees the contact open for a step and resets its spring), and a new neighbour list
+  // that makes such a pair an interior one (a fork's, or the instance's own next one) keeps
+  // only one of them. Frictionless, the springs never act: newton off, as before.
+  e.command(options_.contact.friction != 0.0 ? "newton on" : "newton off");
   e.command("read_data " + data);
   if (lammps_get_natoms(e.lmp) != static_cast<double>(s.size()))
     throw std::runtime_error(fmt::format("lammps backend: LAMMPS read {} atoms of {} (log: {})",
@@ -180,14 +189,21 @@ void lammps_dynamics::start(const particle_state& s, const lees_edwards_box& cel
 lammps_dynamics::lammps_dynamics(const lammps_dynamics& parent, fork_tag)
     : options_(parent.options_), box_(parent.box_), state_(parent.state()), forked_(true) {
   const auto& totals = parent.totals();
+  // The parent's springs, as LAMMPS holds them after its last run (state() ran the pending
+  // steps). Frictionless, they never act (the Coulomb cap is zero): not carried.
+  const bool springs = options_.contact.friction != 0.0;
+  lammps_detail::spring_records records;
+  if (springs) records = lammps_detail::gather_springs(parent.engine_->lmp, state_.size());
   lees_edwards_box cell = box_;
   cell.advance(options_.dt);  // one step ahead: fix deform sets the tilt at the end of a step
   start(state_, cell);
   tilt_lead_ = box_.shear_rate() * options_.dt * box_.length();
   set_clock(parent.step_, parent.time_);
+  auto& e = *engine_;
+  // After the setup (which would have cleared or rescaled them) and before the first step.
+  if (springs) lammps_detail::scatter_springs(e.lmp, records);
   // The parent's forces of this step replace those of the setup (run ... pre no: no setup
   // before the next step, so the first half-kick uses them).
-  auto& e = *engine_;
   coords f = state_.f, torque = state_.torque;
   lammps_scatter_atoms(e.lmp, const_cast<char*>("f"), 1, 3, f.data());
   lammps_scatter_atoms(e.lmp, const_cast<char*>("torque"), 1, 3, torque.data());
@@ -198,11 +214,34 @@ lammps_dynamics::lammps_dynamics(const lammps_dynamics& parent, fork_tag)
   contact_numbers_ = parent.contact_numbers();
 }
 
-lammps_dynamics lammps_dynamics::fork() const {
-  if (options_.contact.friction != 0.0)
-    fail("contact.friction", options_.contact.friction,
-         "0 for a fork (the branches of fdt): LAMMPS' tangential springs are not carried to a new instance");
-  return lammps_dynamics(*this, fork_tag{});
+lammps_dynamics lammps_dynamics::fork() const { return lammps_dynamics(*this, fork_tag{}); }
+
+std::vector<lammps_dynamics::tangential_spring> lammps_dynamics::tangential_springs() const {
+  flush();
+  const auto r = lammps_detail::gather_springs(engine_->lmp, state_.size());
+  std::vector<tangential_spring> out;
+  const auto width = static_cast<std::size_t>(r.values) + 1;  // partner id, then the values
+  for (std::size_t i = 0; i < r.by_atom.size(); ++i) {
+    const auto& rec = r.by_atom[i];
+    if (rec.empty()) continue;
+    const auto partners = static_cast<std::size_t>(rec[0]);
+    if (partners > 0 && r.values < 3)
+      throw std::runtime_error(fmt::format(
+          "lammps backend: {} history values per contact (accepted: >= 3, the Mindlin displacement first)",
+          r.values));
+    for (std::size_t k = 0; k < partners; ++k) {
+      const double* p = rec.data() + 1 + k * width;
+      tangential_spring s;
+      s.i = i;
+      s.j = static_cast<std::size_t>(p[0]) - 1;
+      s.xi = vec3(p[1], p[2], p[3]);
+      out.push_back(s);
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const tangential_spring& a, const tangential_spring& b) {
+    return std::tie(a.i, a.j) < std::tie(b.i, b.j);
+  });
+  return out;
 }
 
 lammps_dynamics::~lammps_dynamics() = default;

@@ -14,6 +14,7 @@
 //
 // Collective: on several ranks every call that runs or gathers must happen on every rank in the
 // same order (as it does when every rank runs the same program).
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -22,6 +23,7 @@
 
 #include "edwards/contact/contact_parameters.hpp"
 #include "edwards/core/state.hpp"
+#include "edwards/core/types.hpp"
 #include "edwards/dynamics/dynamics.hpp"
 #include "edwards/forces/force_field.hpp"
 #include "edwards/forces/perturbation_force.hpp"
@@ -102,12 +104,28 @@ class lammps_dynamics {
   // instance would take (the setup's own evaluation, at full-step velocities and without the
   // history update, is discarded). Its cell starts one step ahead of the box, which removes fix
   // deform's tilt lag: from then on the force of step n sees the strain of step n, as in
-  // dem_dynamics. Two forks of one instance are the same LAMMPS run to the bit.
-  // Not carried: the tangential springs (refused when contact.friction > 0: they would restart
-  // from zero) and the perturbation (set it again). A fork refuses set_parameter: its one-step
-  // lead is tied to the rate and time step it started with. Collective under MPI.
+  // dem_dynamics. With friction it gets this instance's tangential springs exactly (every
+  // contact's Mindlin displacement, as tangential_springs() lists them), put into its neighbour
+  // list after its setup, so a frictional fork continues its parent to round-off (with mu = 0
+  // the springs never act and nothing is carried). Two forks of one instance are the same
+  // LAMMPS run to the bit. Not carried: the perturbation (set it again). This instance is not
+  // changed (nothing is run or written in it). A fork refuses set_parameter: its one-step lead
+  // is tied to the rate and time step it started with. Collective under MPI.
   [[nodiscard]] lammps_dynamics fork() const;
   [[nodiscard]] bool forked() const { return tilt_lead_ != 0.0 || forked_; }
+
+  // The tangential springs of pair granular's contact history (LAMMPS' fix NEIGH_HISTORY_GRANULAR):
+  // one entry per grain i and contact partner j, with j's view of the same contact listed under
+  // j (its xi opposite), sorted by (i, j); grains by state() index. xi is the Mindlin
+  // displacement (F_t = -K_t a xi - gamma_t v_t, capped). As LAMMPS holds them at the end of the
+  // last `run` (it copies the neighbour list's histories there at the end of every run), after
+  // the pending steps are run; in a fork that has not run since, what it was given. For tests
+  // and diagnostics. Collective under MPI.
+  struct tangential_spring {
+    std::size_t i = 0, j = 0;
+    vec3 xi = vec3::Zero();
+  };
+  [[nodiscard]] std::vector<tangential_spring> tangential_springs() const;
 
   // MPI_COMM_WORLD as LAMMPS sees it (0 and 1 without mpirun).
   [[nodiscard]] int rank() const;
