@@ -75,7 +75,7 @@ const edwards::cli::registrar fdt{{"fdt", 30, [](CLI::App& app) -> std::function
       ->capture_default_str();
   sub->add_option("--backend", opt->backend,
                   "dynamics: native, or lammps (LAMMPS through its library; damping none or viscoelastic; under mpirun "
-                  "-np K its domain decomposition; no checkpoints; docs/lammps.md)")
+                  "-np K its domain decomposition; checkpoints at origin-window boundaries; docs/lammps.md)")
       ->capture_default_str()->check(CLI::IsMember({"native", "lammps"}));
   edwards::cli::add_run_options(sub, opt->p.checkpoint, opt->restart, opt->p.control, opt->p.health);
   sub->add_flag("!--no-figures", opt->figures, "do not draw the PNG figures");
@@ -88,8 +88,7 @@ const edwards::cli::registrar fdt{{"fdt", 30, [](CLI::App& app) -> std::function
     meta.set("input", opt->input);
     meta.set("input_units", opt->units);
     const bool lammps = opt->backend == "lammps";
-    const edwards::cli::fdt_lammps_request request{
-        opt->restart, sub->count("--checkpoint") + sub->count("--checkpoint-every") + sub->count("--checkpoint-seconds") > 0};
+    const edwards::cli::fdt_lammps_request request{opt->restart};
     const auto summary = lammps                 ? edwards::cli::fdt_with_lammps(opt->input, opt->p, request, meta)
                          : opt->restart.empty() ? edwards::run_fdt(edwards::io::read_packing(opt->input), opt->p, meta)
                                                 : edwards::resume_fdt(opt->restart, opt->p, meta);

@@ -1,11 +1,9 @@
 // `edwards fdt --backend lammps` (fdt_lammps.hpp): the checks of what the backend cannot honour,
-// then run_fdt with the LAMMPS engine (fdt_lammps_engine.hpp). Registers no subcommand of its
-// own: cmd_fdt.cpp calls it.
+// then run_fdt (or resume_fdt, --restart) with the LAMMPS engine (fdt_lammps_engine.hpp).
+// Registers no subcommand of its own: cmd_fdt.cpp calls it.
 #include "fdt_lammps.hpp"
 
 #include <stdexcept>
-
-#include <fmt/core.h>
 
 #include "edwards/io/snapshot.hpp"
 #ifdef EDWARDS_HAVE_LAMMPS
@@ -27,21 +25,13 @@ fdt_summary fdt_with_lammps(const std::string&, const fdt_parameters&, const fdt
 fdt_summary fdt_with_lammps(const std::string& input, const fdt_parameters& p, const fdt_lammps_request& r,
                             io::run_metadata meta) {
   p.validate();
-  if (!r.restart.empty())
-    throw std::invalid_argument("--restart = " + r.restart +
-                                " with --backend lammps (accepted: no restart; the LAMMPS backend writes no checkpoints)");
-  if (r.checkpoint_options)
-    throw std::invalid_argument(
-        "--checkpoint, --checkpoint-every or --checkpoint-seconds with --backend lammps (accepted: none of them; the "
-        "LAMMPS backend writes no checkpoints)");
-  if (p.control.stop_after_steps > 0)
-    throw std::invalid_argument(fmt::format(
-        "--stop-after = {} with --backend lammps (accepted: 0; a stopped run could not be continued: no checkpoints)",
-        p.control.stop_after_steps));
   lammps_options o;
   o.contact = p.contact;
   o.dt = 1.0;  // a placeholder for the check: the run's dt is chosen from the packing
   o.validate();
+  // Checkpoints, --stop-after and --restart: run_fdt / resume_fdt with the engine, which writes
+  // them at origin-window boundaries (fdt.hpp; docs/lammps.md, "Checkpoints and restarts").
+  if (!r.restart.empty()) return resume_fdt(r.restart, p, std::move(meta), lammps_engine_factory());
   return run_fdt(io::read_packing(input), p, std::move(meta), lammps_engine_factory());
 }
 

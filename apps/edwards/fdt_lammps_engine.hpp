@@ -2,14 +2,99 @@
 // The LAMMPS backend as run_fdt's engine (fdt.hpp: fdt_engine): a lammps_dynamics behind the
 // interface, and the factory `edwards fdt --backend lammps` passes to run_fdt. Header-only so that
 // tests/lammps_backend runs run_fdt through exactly this. Only with the backend built.
+#include <cstdint>
 #include <memory>
+#include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
+#include <fmt/core.h>
+
 #include "edwards/lammps/lammps_dynamics.hpp"
+#include "edwards/observables/archive.hpp"
 #include "edwards/protocols/fdt.hpp"
+#include "edwards/protocols/sheared_checkpoint.hpp"
 
 namespace edwards::cli {
+
+// The backend's fork data (lammps_fork_data) in a checkpoint's archive, under `key`: the
+// kinematics (x, v, w, f, torque, image: 3 x N), the box and clock (key.scalars: length, rate,
+// strain, time), the step, the totals, the contact numbers and the tangential springs (every
+// grain's contact-history record, concatenated: key.springs.lengths, one length per grain;
+// key.springs.records, 1 x their sum; key.springs.values). Doubles as they are: bit-exact.
+inline void save_fork_data(const lammps_fork_data& d, archive& a, const std::string& key) {
+  const auto& s = d.state;
+  a.put(key + ".x", Eigen::MatrixXd(s.x));
+  a.put(key + ".v", Eigen::MatrixXd(s.v));
+  a.put(key + ".w", Eigen::MatrixXd(s.w));
+  a.put(key + ".f", Eigen::MatrixXd(s.f));
+  a.put(key + ".torque", Eigen::MatrixXd(s.torque));
+  a.put(key + ".image", Eigen::MatrixXd(s.image.cast<double>()));
+  Eigen::MatrixXd scalars(1, 4);
+  scalars << d.box.length(), d.box.shear_rate(), d.box.strain(), d.time;
+  a.put(key + ".scalars", std::move(scalars));
+  a.put_integers(key + ".step", {static_cast<std::int64_t>(d.step)});
+  a.put(key + ".totals", totals_matrix(d.totals));
+  a.put_integers(key + ".contact_numbers", {d.contact_numbers.begin(), d.contact_numbers.end()});
+  std::vector<std::int64_t> lengths;
+  std::size_t total = 0;
+  for (const auto& r : d.springs) {
+    lengths.push_back(static_cast<std::int64_t>(r.size()));
+    total += r.size();
+  }
+  Eigen::MatrixXd records(1, static_cast<Eigen::Index>(total));
+  Eigen::Index at = 0;
+  for (const auto& r : d.springs)
+    for (const double v : r) records(0, at++) = v;
+  a.put_integers(key + ".springs.values", {d.spring_values});
+  if (!lengths.empty()) {  // frictionless: none
+    a.put_integers(key + ".springs.lengths", lengths);
+    a.put(key + ".springs.records", std::move(records));
+  }
+}
+
+// Back, onto `base` (the checkpoint's packing: species, radii, masses, ids of the same grains).
+inline lammps_fork_data load_fork_data(const particle_state& base, const archive& a, const std::string& key) {
+  lammps_fork_data d;
+  d.state = base;
+  auto& s = d.state;
+  const auto n = s.n();
+  s.x = a.matrix(key + ".x", 3, n);
+  s.v = a.matrix(key + ".v", 3, n);
+  s.w = a.matrix(key + ".w", 3, n);
+  s.f = a.matrix(key + ".f", 3, n);
+  s.torque = a.matrix(key + ".torque", 3, n);
+  s.image = a.matrix(key + ".image", 3, n).cast<int>();
+  const auto& scalars = a.matrix(key + ".scalars", 1, 4);
+  d.box = lees_edwards_box(scalars(0, 0), scalars(0, 1), scalars(0, 2));
+  d.time = scalars(0, 3);
+  const auto step = a.get_integers(key + ".step");
+  if (step.size() != 1 || step[0] < 0) throw std::invalid_argument("checkpoint: '" + key + ".step' is not one step >= 0");
+  d.step = static_cast<std::uint64_t>(step[0]);
+  d.totals = totals_from(a.matrix(key + ".totals"), key + ".totals");
+  for (const auto c : a.get_integers(key + ".contact_numbers")) d.contact_numbers.push_back(static_cast<int>(c));
+  const auto values = a.get_integers(key + ".springs.values");
+  if (values.size() != 1 || values[0] < 0)
+    throw std::invalid_argument("checkpoint: '" + key + ".springs.values' is not one count >= 0");
+  d.spring_values = static_cast<int>(values[0]);
+  if (!a.contains(key + ".springs.lengths")) return d;  // frictionless
+  const auto lengths = a.get_integers(key + ".springs.lengths");
+  const auto& records = a.matrix(key + ".springs.records");
+  Eigen::Index at = 0;
+  for (const auto len : lengths) {
+    if (len < 0 || records.rows() != 1 || at + len > records.cols())
+      throw std::invalid_argument(fmt::format("checkpoint: '{}.springs.lengths' does not fit its {} x {} records", key,
+                                              records.rows(), records.cols()));
+    std::vector<double> r(static_cast<std::size_t>(len));
+    for (auto& v : r) v = records(0, at++);
+    d.springs.push_back(std::move(r));
+  }
+  if (at != records.cols())
+    throw std::invalid_argument(fmt::format("checkpoint: '{}.springs.records' has {} values, its lengths sum to {}", key,
+                                            records.cols(), at));
+  return d;
+}
 
 class lammps_engine final : public fdt_engine {
  public:
@@ -30,6 +115,9 @@ class lammps_engine final : public fdt_engine {
   }
   [[nodiscard]] int rank() const override { return d_.rank(); }
   [[nodiscard]] int ranks() const override { return d_.ranks(); }
+  // Checkpoints: the fork data (run_fdt saves only where the run continues in a fork anyway).
+  [[nodiscard]] bool saves() const override { return true; }
+  void save(archive& a, const std::string& key) const override { save_fork_data(d_.fork_data(), a, key); }
   [[nodiscard]] const lammps_dynamics& dynamics() const { return d_; }
 
  private:
@@ -50,6 +138,14 @@ inline fdt_engine_factory lammps_engine_factory(const lammps_options& options) {
             lammps_dynamics first(s, box, o);
             first.set_clock(step, time);
             return std::make_unique<lammps_engine>(first.fork());
+          },
+          // A restart: the fork the saved data makes (the same path as fork()).
+          [options](const particle_state& base, const archive& a, const std::string& key,
+                    const contact_parameters& contact, double dt) -> std::unique_ptr<fdt_engine> {
+            lammps_options o = options;
+            o.contact = contact;
+            o.dt = dt;
+            return std::make_unique<lammps_engine>(lammps_dynamics::from_fork_data(load_fork_data(base, a, key), o));
           }};
 }
 

@@ -17,6 +17,10 @@ edwards_test(test_lammps_fdt test_lammps_fdt.cpp
 set_tests_properties(test_lammps_fdt PROPERTIES LABELS "oracle;integration")
 target_compile_definitions(test_lammps_fdt PRIVATE ORACLE_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/oracle/data")
 target_include_directories(test_lammps_fdt PRIVATE ${CMAKE_SOURCE_DIR}/apps/edwards)
+# The restart checks compare every dataset of two result files (tests/reliability's helper, HDF5).
+target_include_directories(test_lammps_fdt SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(test_lammps_fdt PRIVATE ${HDF5_LIBRARIES})
+target_compile_definitions(test_lammps_fdt PRIVATE EDWARDS_BIN="$<TARGET_FILE:edwards>")
 # Not a test: the measurements behind the choice not to fork through write_restart / read_restart
 # (docs/lammps.md, "The forks carry the tangential springs"); run it by hand.
 add_executable(restart_route_probe restart_route_probe.cpp)
@@ -45,10 +49,16 @@ set_tests_properties(test_lammps_backend_fdt_cli PROPERTIES LABELS "oracle;integ
 add_test(NAME test_lammps_backend_fdt_cli_friction COMMAND edwards ${fdt_args} --mu 0.3 -o ${CMAKE_CURRENT_BINARY_DIR}/fdt-f.h5)
 set_tests_properties(test_lammps_backend_fdt_cli_friction PROPERTIES LABELS "oracle;integration" TIMEOUT 120
   PASS_REGULAR_EXPRESSION "backend +LAMMPS on 1 MPI rank")
-add_test(NAME test_lammps_backend_fdt_cli_checkpoint COMMAND edwards ${fdt_args} --checkpoint-every 100
+# Checkpoints at window boundaries: the one due at step 100 is taken at the end of the transient
+# (step 500), where the run also stops (--stop-after 150 is past); a fresh process continues it.
+add_test(NAME test_lammps_backend_fdt_cli_checkpoint COMMAND edwards ${fdt_args} --checkpoint-every 100 --stop-after 150
   -o ${CMAKE_CURRENT_BINARY_DIR}/fdt-c.h5)
 set_tests_properties(test_lammps_backend_fdt_cli_checkpoint PROPERTIES LABELS "oracle;integration" TIMEOUT 120
-  PASS_REGULAR_EXPRESSION "with --backend lammps \\(accepted: none of them")
+  FIXTURES_SETUP lammps_fdt_checkpoint PASS_REGULAR_EXPRESSION "after 500 steps: checkpoint .*continue with --restart .*fdt-c.ckpt.h5")
+add_test(NAME test_lammps_backend_fdt_cli_restart COMMAND edwards ${fdt_args} --restart
+  ${CMAKE_CURRENT_BINARY_DIR}/fdt-c.ckpt.h5 -o ${CMAKE_CURRENT_BINARY_DIR}/fdt-c.h5)
+set_tests_properties(test_lammps_backend_fdt_cli_restart PROPERTIES LABELS "oracle;integration" TIMEOUT 120
+  FIXTURES_REQUIRED lammps_fdt_checkpoint PASS_REGULAR_EXPRESSION "restarting from .*fdt-c.ckpt.h5.*lammps backend")
 
 # The same cross-checks with LAMMPS' domain decomposition over two MPI ranks (every rank runs the
 # test program; LAMMPS splits the box between them). OpenMPI refuses root without the two

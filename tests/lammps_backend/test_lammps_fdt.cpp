@@ -20,6 +20,7 @@
 #include "edwards/lammps/lammps_dynamics.hpp"
 #include "edwards/protocols/fdt.hpp"
 #include "fdt_lammps_engine.hpp"
+#include "reliability/reliability_support.hpp"
 
 using namespace edwards;
 using namespace edwards::backend_test;
@@ -253,7 +254,8 @@ TEST_CASE("run_fdt through the LAMMPS backend gives the native MSD and response,
       "lammps", [&](const particle_state& s, const lees_edwards_box& box, const contact_parameters& contact,
                     double step_dt, std::uint64_t step, double time) -> std::unique_ptr<fdt_engine> {
         return std::make_unique<scaled_force_engine>(factory.start(s, box, contact, step_dt, step, time), 1.1);
-      }};
+      },
+      {}};
   const auto off = run_fdt(start, small_run("wrong.h5"), {}, wrong);
   REQUIRE(!native.interrupted);
   REQUIRE(!lammps.interrupted);
@@ -349,12 +351,132 @@ TEST_CASE("run_fdt through the LAMMPS backend along x and z at once gives the na
 TEST_CASE("run_fdt with an engine refuses what it cannot honour") {
   const auto start = sheared_start(0.3, 0.0);
   auto p = small_run("refused.h5");
+  // An engine that writes no checkpoints (the test's scaled one) cannot stop and continue.
+  const auto factory = cli::lammps_engine_factory();
+  const fdt_engine_factory unsaved{
+      "scaled", [&](const particle_state& s, const lees_edwards_box& box, const contact_parameters& contact,
+                    double step_dt, std::uint64_t step, double time) -> std::unique_ptr<fdt_engine> {
+        return std::make_unique<scaled_force_engine>(factory.start(s, box, contact, step_dt, step, time), 1.0);
+      },
+      {}};
   p.control.stop_after_steps = 100;
-  CHECK_THROWS_WITH_AS(run_fdt(start, p, {}, cli::lammps_engine_factory()), doctest::Contains("stop_after_steps = 100"),
+  CHECK_THROWS_WITH_AS(run_fdt(start, p, {}, unsaved), doctest::Contains("stop_after_steps = 100"),
                        std::invalid_argument);
   p.control.stop_after_steps = 0;
   p.contact.damping = "constant";
   CHECK_THROWS_WITH_AS(run_fdt(start, p, {}, cli::lammps_engine_factory()),
                        doctest::Contains("contact.damping = 'constant' (accepted: none, viscoelastic"),
+                       std::invalid_argument);
+}
+
+TEST_CASE("a fork is from_fork_data(fork_data()): the same bits, springs included") {
+  const auto start = sheared_start(0.3, 0.0);
+  lees_edwards_box box = start.box;
+  box.set_shear_rate(rate);
+  lammps_dynamics parent(start.state, box, options_for(0.3, true));
+  parent.advance(300);
+  auto a = parent.fork();
+  auto b = lammps_dynamics::from_fork_data(parent.fork_data(), parent.options());
+  const auto data = a.fork_data();  // a fork that has not stepped gives back what it was made from
+  const auto given = parent.fork_data();
+  CHECK(data.springs == given.springs);
+  CHECK(data.spring_values == given.spring_values);
+  CHECK((data.state.x.array() == given.state.x.array()).all());
+  CHECK((data.state.f.array() == given.state.f.array()).all());
+  CHECK(data.contact_numbers == given.contact_numbers);
+  a.advance(400);
+  b.advance(400);
+  CHECK((a.state().x.array() == b.state().x.array()).all());
+  CHECK((a.state().v.array() == b.state().v.array()).all());
+  CHECK((a.state().w.array() == b.state().w.array()).all());
+  CHECK(a.totals().virial == b.totals().virial);
+  const auto sa = a.tangential_springs(), sb = b.tangential_springs();
+  REQUIRE(sa.size() == sb.size());
+  CHECK(!sa.empty());
+  for (std::size_t k = 0; k < sa.size(); ++k) {
+    CHECK(sa[k].i == sb[k].i);
+    CHECK(sa[k].j == sb[k].j);
+    CHECK((sa[k].xi.array() == sb[k].xi.array()).all());
+  }
+}
+
+namespace {
+
+// A short experiment for the restart checks: windows of 200 steps (8 lags of 25), 3 origins,
+// one force, twin runs, a 100-step transient: 1300 steps per trajectory.
+fdt_parameters restart_run(double mu, const std::string& output) {
+  auto p = small_run(output);
+  p.contact = law(mu, true);
+  p.transient_strain = 100 * rate * dt;
+  p.window_strain = 200 * rate * dt;
+  p.lags = 8;
+  p.origins = 3;
+  p.health.every = 50;
+  return p;
+}
+
+bool same_number(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
+
+}  // namespace
+
+TEST_CASE("run_fdt through the LAMMPS backend: stopped and restarted, every dataset bit-identical") {
+  const char* rank = std::getenv("OMPI_COMM_WORLD_RANK");
+  const bool root = !rank || std::atoi(rank) == 0;
+  const auto start = sheared_start(0.3, 0.0);
+  for (const double mu : {0.0, 0.3}) {
+    CAPTURE(mu);
+    const auto tag = std::to_string(static_cast<int>(mu * 10));
+    auto p = restart_run(mu, "restart_whole" + tag + ".h5");
+    // Frictional: two trajectories (each runs on to its own window boundary at a stop).
+    if (mu > 0.0) p.trajectories = 2;
+    const auto engine = cli::lammps_engine_factory(options_for(mu, true));
+    const auto whole = run_fdt(start, p, {}, engine);
+    REQUIRE(!whole.interrupted);
+    CHECK(whole.steps_total == p.trajectories * (100 + 3 * 200 * 2));
+
+    // Stops asked for inside the transient (50) and then every 250 steps (inside branches and
+    // unperturbed windows): each is taken at the next window boundary, where the run continues
+    // in a fork anyway; each restart builds that fork from the checkpoint.
+    p.output = scratch("restart_part" + tag + ".h5").string();
+    p.checkpoint = scratch("restart_part" + tag + ".ckpt.h5").string();
+    p.control.stop_after_steps = 50;
+    auto part = run_fdt(start, p, {}, engine);
+    CHECK(part.interrupted);
+    CHECK(part.steps_total == p.trajectories * 100);  // the end of the transient
+    int restarts = 0;
+    while (part.interrupted && restarts < 20) {
+      p.control.stop_after_steps = 250;
+      part = resume_fdt(p.checkpoint, p, {}, engine);
+      ++restarts;
+    }
+    CHECK(restarts == (mu > 0.0 ? 7 : 4));
+    CHECK(part.steps_total == whole.steps_total);
+    if (!root) continue;
+    const auto diff = test::differing_datasets(scratch("restart_whole" + tag + ".h5").string(), p.output);
+    for (const auto& d : diff) MESSAGE("differs: " << d);
+    CHECK(diff.empty());
+    CHECK(same_number(whole.pressure, part.pressure));
+    REQUIRE(whole.per_force.size() == part.per_force.size());
+    for (std::size_t j = 0; j < whole.per_force.size(); ++j)
+      for (std::size_t c = 0; c < whole.per_force[j].fdt.components.size(); ++c) {
+        const auto& t0 = whole.per_force[j].fdt.components[c].temperature;
+        const auto& t1 = part.per_force[j].fdt.components[c].temperature;
+        CHECK(same_number(t0.value, t1.value));
+        CHECK(same_number(t0.error, t1.error));
+      }
+  }
+}
+
+TEST_CASE("resume_fdt refuses a checkpoint of the other engine") {
+  const auto start = sheared_start(0.3, 0.0);
+  auto p = restart_run(0.0, "refused_native.h5");
+  p.control.stop_after_steps = 10;
+  run_fdt(start, p, {});
+  const auto native_ckpt = default_checkpoint_path(p.output);
+  CHECK_THROWS_WITH_AS(resume_fdt(native_ckpt, p, {}, cli::lammps_engine_factory()),
+                       doctest::Contains("a native fdt checkpoint"), std::invalid_argument);
+  p.output = scratch("refused_engine.h5").string();
+  run_fdt(start, p, {}, cli::lammps_engine_factory(options_for(0.0, true)));
+  CHECK_THROWS_WITH_AS(resume_fdt(default_checkpoint_path(p.output), p, {}), doctest::Contains("written by fdt with an engine"),
                        std::invalid_argument);
 }

@@ -186,35 +186,64 @@ void lammps_dynamics::start(const particle_state& s, const lees_edwards_box& cel
   flush();
 }
 
-lammps_dynamics::lammps_dynamics(const lammps_dynamics& parent, fork_tag)
-    : options_(parent.options_), box_(parent.box_), state_(parent.state()), forked_(true) {
-  const auto& totals = parent.totals();
-  // The parent's springs, as LAMMPS holds them after its last run (state() ran the pending
-  // steps). Frictionless, they never act (the Coulomb cap is zero): not carried.
+lammps_fork_data lammps_dynamics::fork_data() const {
+  lammps_fork_data d;
+  d.state = state();  // runs the pending steps
+  d.box = box_;
+  d.step = step_;
+  d.time = time_;
+  d.totals = totals();
+  d.contact_numbers = contact_numbers();
+  // The springs as LAMMPS holds them after its last run (state() ran the pending steps).
+  // Frictionless, they never act (the Coulomb cap is zero): not carried.
+  if (options_.contact.friction != 0.0) {
+    auto r = lammps_detail::gather_springs(engine_->lmp, d.state.size());
+    d.spring_values = r.values;
+    d.springs = std::move(r.by_atom);
+  }
+  return d;
+}
+
+lammps_dynamics lammps_dynamics::from_fork_data(const lammps_fork_data& data, const lammps_options& options) {
+  return lammps_dynamics(data, options, fork_tag{});
+}
+
+lammps_dynamics lammps_dynamics::fork() const { return from_fork_data(fork_data(), options_); }
+
+lammps_dynamics::lammps_dynamics(const lammps_fork_data& data, const lammps_options& options, fork_tag)
+    : options_(options), box_(data.box), state_(data.state), forked_(true) {
+  options_.validate();
+  const auto n = data.state.size();
+  if (n == 0) throw std::invalid_argument("lammps backend: fork data of 0 grains (accepted: >= 1)");
+  if (!(data.box.length() > 0.0 && std::isfinite(data.box.length()))) fail("fork data box.length", data.box.length(), "> 0, finite");
+  if (data.contact_numbers.size() != n)
+    throw std::invalid_argument(fmt::format("lammps backend: fork data contact_numbers has {} entries for {} grains "
+                                            "(accepted: one per grain)", data.contact_numbers.size(), n));
   const bool springs = options_.contact.friction != 0.0;
-  lammps_detail::spring_records records;
-  if (springs) records = lammps_detail::gather_springs(parent.engine_->lmp, state_.size());
+  if (springs ? data.springs.size() != n : !data.springs.empty())
+    throw std::invalid_argument(fmt::format(
+        "lammps backend: fork data springs has {} records for {} grains at mu = {:g} (accepted: one per grain with "
+        "friction, none without)", data.springs.size(), n, options_.contact.friction));
+  if (options_.skin == 0.0) options_.skin = 0.1 * data.state.max_radius();
   lees_edwards_box cell = box_;
   cell.advance(options_.dt);  // one step ahead: fix deform sets the tilt at the end of a step
   start(state_, cell);
   tilt_lead_ = box_.shear_rate() * options_.dt * box_.length();
-  set_clock(parent.step_, parent.time_);
+  set_clock(data.step, data.time);
   auto& e = *engine_;
   // After the setup (which would have cleared or rescaled them) and before the first step.
-  if (springs) lammps_detail::scatter_springs(e.lmp, records);
-  // The parent's forces of this step replace those of the setup (run ... pre no: no setup
-  // before the next step, so the first half-kick uses them).
+  if (springs) lammps_detail::scatter_springs(e.lmp, {data.spring_values, data.springs});
+  // The given forces of this step replace those of the setup (run ... pre no: no setup before
+  // the next step, so the first half-kick uses them).
   coords f = state_.f, torque = state_.torque;
   lammps_scatter_atoms(e.lmp, const_cast<char*>("f"), 1, 3, f.data());
   lammps_scatter_atoms(e.lmp, const_cast<char*>("torque"), 1, 3, torque.data());
-  // The state and the totals are the parent's at this step (LAMMPS' setup virial is not: it
-  // saw the cell one step ahead).
+  // The state and the totals are the given step's (LAMMPS' setup virial is not: it saw the cell
+  // one step ahead).
   gathered_step_ = measured_step_ = step_;
-  totals_ = totals;
-  contact_numbers_ = parent.contact_numbers();
+  totals_ = data.totals;
+  contact_numbers_ = data.contact_numbers;
 }
-
-lammps_dynamics lammps_dynamics::fork() const { return lammps_dynamics(*this, fork_tag{}); }
 
 std::vector<lammps_dynamics::tangential_spring> lammps_dynamics::tangential_springs() const {
   flush();

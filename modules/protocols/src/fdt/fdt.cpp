@@ -261,8 +261,6 @@ fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io
                     const fdt_engine_factory& engine) {
   p.validate();
   if (!engine.start) throw std::logic_error("fdt: the engine '" + engine.name + "' has no start function");
-  require_range("stop_after_steps", static_cast<double>(p.control.stop_after_steps), p.control.stop_after_steps == 0,
-                fmt::format("0 with the {} backend (it writes no checkpoint to continue from)", engine.name));
   io::validate_packing(start.state, start.box, "the starting packing");
   fdt_plan plan = plan_of(start, p);
   record_run(meta, p, plan);
@@ -281,6 +279,9 @@ fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io
     if (k == 0) plan.energy_scale = traj.front().dynamics().totals().energy;
   }
   const auto& first = traj.front().dynamics();
+  require_range("stop_after_steps", static_cast<double>(p.control.stop_after_steps),
+                p.control.stop_after_steps == 0 || first.engine().saves(),
+                fmt::format("0 with the {} engine (it writes no checkpoint to continue from)", engine.name));
   meta.set("mpi_ranks", static_cast<std::int64_t>(first.engine().ranks()));
   std::optional<run_output> out;  // the engine's rank 0 only
   if (first.engine().rank() == 0)
@@ -293,6 +294,10 @@ fdt_summary resume_fdt(const std::string& checkpoint, const fdt_parameters& p, i
   const auto c = io::read_checkpoint(checkpoint);
   check_parameters(c, checkpoint, "fdt", restart_key(p));
   const archive a = archive_of(c);
+  if (a.contains("fdt.backend"))
+    throw std::invalid_argument("--restart " + checkpoint +
+                                ": written by fdt with an engine (--backend lammps) (accepted: a native fdt checkpoint; "
+                                "continue it with the same --backend)");
   const fdt_plan plan = load_plan(a);
   auto restarted = restart_output_of(c, a, checkpoint, p.output, meta.command_line);
   record_ranks(restarted.meta, "restart_mpi_ranks", p);
@@ -312,6 +317,47 @@ fdt_summary resume_fdt(const std::string& checkpoint, const fdt_parameters& p, i
     spdlog::info("fdt: restarting from {} after {} of {} steps", checkpoint, done, plan.total);
     return fdt_loop(traj, out ? &*out : nullptr, p, plan, restarted.meta);
   });
+}
+
+fdt_summary resume_fdt(const std::string& checkpoint, const fdt_parameters& p, io::run_metadata meta,
+                       const fdt_engine_factory& engine) {
+  p.validate();
+  if (!engine.restore)
+    throw std::invalid_argument("--restart " + checkpoint + " with the " + engine.name +
+                                " engine (accepted: an engine that writes checkpoints)");
+  // Every rank reads the checkpoint (the engine's ranks all build its restored instance).
+  const auto c = io::read_checkpoint(checkpoint);
+  check_parameters(c, checkpoint, "fdt", restart_key(p));
+  const archive a = archive_of(c);
+  if (!a.contains("fdt.backend"))
+    throw std::invalid_argument("--restart " + checkpoint + ": a native fdt checkpoint (accepted: one written by fdt --backend " +
+                                engine.name + "; continue it without --backend)");
+  const fdt_plan plan = load_plan(a);
+  auto restarted = restart_output_of(c, a, checkpoint, p.output, meta.command_line);
+
+  using fdt_detail::engine_dynamics;
+  std::vector<fdt_trajectory<engine_dynamics>> traj;
+  traj.reserve(p.trajectories);
+  for (std::size_t k = 0; k < p.trajectories; ++k) {
+    auto e = engine.restore(c.state, a, fdt_detail::trajectory_key(k, "engine"), p.contact, plan.dt);
+    traj.emplace_back(k, engine_dynamics(std::move(e)), p, plan);
+    traj.back().restore(a);
+  }
+  const auto& first = traj.front().dynamics();
+  const auto saved_ranks = a.get_integers("fdt.engine_ranks");
+  const auto now = static_cast<std::int64_t>(first.engine().ranks());
+  restarted.meta.set("restart_mpi_ranks", now);
+  std::optional<run_output> out;  // the engine's rank 0 only
+  if (first.engine().rank() == 0) {
+    if (saved_ranks.size() == 1 && saved_ranks[0] != now)
+      spdlog::warn("fdt: {} was written on {} MPI ranks, this restart runs on {}: it continues the run, but not bit for "
+                   "bit (the engine's domain decomposition orders its sums)", checkpoint, saved_ranks[0], now);
+    out.emplace(p.output, restarted.meta, restarted.frames, restarted.source);
+    std::uint64_t done = 0;
+    for (const auto& t : traj) done += t.position().done;
+    spdlog::info("fdt: restarting from {} after {} of {} steps ({} backend)", checkpoint, done, plan.total, engine.name);
+  }
+  return fdt_loop(traj, out ? &*out : nullptr, p, plan, restarted.meta);
 }
 
 }  // namespace edwards

@@ -1,7 +1,8 @@
 #pragma once
 // Internals of run_fdt (not installed): the few things the experiment does to its dynamics beyond
 // the `dynamics` concept, for the two kinds it runs. The native sheared_dynamics<Law> is copied
-// at an origin and checkpointed; an fdt_engine (fdt.hpp: the LAMMPS backend) is forked and is not.
+// at an origin and checkpointed at any step; an fdt_engine (fdt.hpp: the LAMMPS backend) is forked,
+// and checkpointed (if it saves) only where the run continues in a fork of it.
 // fdt_trajectory is written once against these functions.
 #include <cstdint>
 #include <memory>
@@ -39,7 +40,8 @@ class engine_dynamics {
 };
 static_assert(dynamics<engine_dynamics>);
 
-// Whether a trajectory on this dynamics saves checkpoints and travels between ranks.
+// Whether a trajectory on this dynamics is native: saved at any step and travels between ranks.
+// An engine's is saved only at fork points (fdt_trajectory::at_fork_point), if the engine saves.
 template <class D>
 inline constexpr bool checkpointable = !std::is_same_v<D, engine_dynamics>;
 

@@ -1,6 +1,7 @@
 #pragma once
 // Internal to fdt (fdt.cpp): the main loop of a run, for the native dynamics and for an engine.
 #include <algorithm>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,9 +41,11 @@ constexpr std::uint64_t round_steps = 2048;
 // A round ends exactly at the next checkpoint by steps or at stop_after_steps for one
 // trajectory; with several, each takes an equal share of the steps to that event, so the event
 // falls at the first round boundary at or after it.
-// With an engine (not checkpointable) every rank runs every trajectory, one after the other
-// (an engine decomposes its own work and its calls are collective), the engine's rank 0 is the
-// one with `out`, and no checkpoint is written.
+// With an engine every rank runs every trajectory, one after the other (an engine decomposes its
+// own work and its calls are collective) and the engine's rank 0 is the one with `out`. If the
+// engine saves, checkpoints are written at fork points only (fdt_trajectory::at_fork_point):
+// when one is due (steps, seconds, stop_after_steps, a signal) every trajectory first runs on to
+// its next fork point (settle), the same on every rank; if it does not, none is written.
 template <dynamics Dyn>
 class fdt_machine {
   static constexpr bool native = fdt_detail::checkpointable<Dyn>;
@@ -53,7 +56,7 @@ class fdt_machine {
       : traj_(traj), out_(out), p_(p), plan_(plan), meta_(meta), team_(traj.size(), !native),
         ckpt_path_(p.checkpoint.empty() ? default_checkpoint_path(p.output) : p.checkpoint),
         health_(p.health, plan.energy_scale, "fdt"), done_(team_.steps_done(traj)),
-        control_(control_options(p, out), done_, plan.total) {
+        control_(control_options(p, out), done_, plan.total), saves_(native || saves_checkpoints(traj)) {
     run_control::install_signal_handlers();
     sum_.dt = plan.dt;
     sum_.trajectories = traj.size();
@@ -97,15 +100,47 @@ class fdt_machine {
 
   // Between rounds: frames, progress, a stop (false: the run ends here) or a checkpoint when due.
   bool look() {
-    for (auto& f : traj_.front().take_frames())
-      if (out_) out_->append(f.state, f.box, f.step, f.time);
+    append_frames();
     control_.report_now(done_, traj_.front().dynamics().box().strain());
     if (team_.any(run_control::stop_requested()) || control_.stop_due(done_)) {
+      settle();
       sum_.interrupted = true;
       return false;
     }
-    if (team_.root_says(control_.checkpoint_due_now(done_))) checkpoint();
+    if (team_.root_says(control_.checkpoint_due_now(done_))) {
+      settle();
+      checkpoint();
+      // An engine's settle may have run past the stop: it ends at this checkpoint.
+      if (control_.stop_due(done_)) {
+        sum_.interrupted = true;
+        return false;
+      }
+    }
     return true;
+  }
+
+  void append_frames() {
+    for (auto& f : traj_.front().take_frames())
+      if (out_) out_->append(f.state, f.box, f.step, f.time);
+  }
+
+  // An engine that saves: every trajectory runs on to its next fork point, so that a checkpoint
+  // can be written (the frames of origins completed on the way are appended).
+  void settle() {
+    if constexpr (!native) {
+      if (!saves_) return;
+      for (const auto k : team_.mine()) traj_[k].run_to_fork_point(health_);
+      done_ = team_.steps_done(traj_);
+      append_frames();
+    }
+  }
+
+  static bool saves_checkpoints(const std::vector<fdt_trajectory<Dyn>>& traj) {
+    if constexpr (native) {
+      return true;
+    } else {
+      return traj.front().dynamics().engine().saves();
+    }
   }
 
   [[nodiscard]] std::vector<fdt_detail::fdt_measurements> measurements() const {
@@ -114,30 +149,45 @@ class fdt_machine {
     return m;
   }
 
-  // Every rank checks its trajectories; rank 0 publishes the raw series and, for a native run,
-  // gathers every trajectory and writes the checkpoint.
+  // Every rank checks its trajectories; rank 0 publishes the raw series and, for a native run or
+  // an engine that saves, writes the checkpoint (a native run gathers every trajectory first;
+  // an engine's trajectories are at fork points here: run(), look()).
   void checkpoint() {
     for (const auto k : team_.mine()) traj_[k].full_check(health_);
     if constexpr (native) team_.gather(traj_);
+    // An engine's save is collective (it gathers from the engine's ranks): every rank builds the
+    // checkpoint, rank 0 writes it. Natively rank 0 alone holds the gathered trajectories.
+    std::optional<io::checkpoint> c;
+    if (saves_ && (out_ || !native)) c = checkpoint_content();
     if (out_) {
       write_raw_series(measurements(), out_->writer(), p_);
       out_->publish();
-      if constexpr (native) write_checkpoint_file();
+      if (c) write_checkpoint_file(*c);
     }
     control_.checkpoint_written(done_);
   }
 
-  void write_checkpoint_file() {
+  [[nodiscard]] io::checkpoint checkpoint_content() const {
     io::checkpoint c;
     c.meta = meta_;
     c.seed = p_.seed;
     archive a;
     for (const auto& t : traj_) t.save(c, a);
     save_plan(plan_, a);
+    if constexpr (!native) {
+      a.put("fdt.backend", std::string("engine"));
+      a.put_integers("fdt.engine_ranks", {static_cast<std::int64_t>(traj_.front().dynamics().engine().ranks())});
+    }
+    put_archive(c, a);
+    store_parameters(c, "fdt", restart_key(p_));
+    return c;
+  }
+
+  void write_checkpoint_file(io::checkpoint& c) {
+    archive a;
     a.put_integers("output.frames", {out_->frames()});
     a.put("output.path", p_.output);
     put_archive(c, a);
-    store_parameters(c, "fdt", restart_key(p_));
     io::write_checkpoint(ckpt_path_, c);
     health_.set_last_checkpoint(ckpt_path_, traj_.front().dynamics().step_count());
   }
@@ -146,7 +196,7 @@ class fdt_machine {
     if (!out_) return;
     const std::string why = run_control::stop_signal() ? fmt::format("signal {} received", run_control::stop_signal())
                                                        : std::string("stop requested");
-    if constexpr (native)
+    if (saves_)
       spdlog::warn("fdt: {} after {} steps: checkpoint {} and output {} written; continue with --restart {}", why, done_,
                    ckpt_path_, p_.output, ckpt_path_);
     else
@@ -179,6 +229,7 @@ class fdt_machine {
   health_monitor health_;
   std::uint64_t done_;
   run_control control_;
+  bool saves_;
   fdt_summary sum_;
 };
 

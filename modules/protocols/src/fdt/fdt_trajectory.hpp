@@ -227,19 +227,31 @@ class fdt_trajectory {
     else if (next() == fdt_step::end_origin) end_origin();
   }
 
+  // Where an engine's trajectory can be saved exactly: its next dynamics is a fork of md_ made at
+  // this step (take_origin renews md_, start_branch forks it), or md_ is itself a fork that has
+  // not stepped (before the first step: the factory's start is a fork; between the windows of
+  // an origin: renewed at take_origin). Between ticks that is: no window under way, and the
+  // transient not begun or complete. A restart makes md_ from the saved fork data, which is
+  // what fork() makes it from: the run continues from the same fork input. Always true natively.
+  [[nodiscard]] bool at_fork_point() const {
+    if constexpr (checkpointable<Dyn>) return true;
+    return pos_.window_step == 0 && (pos_.transient_step == 0 || pos_.transient_step == plan_->transient);
+  }
+  // Ticks on to the next fork point (none if at one).
+  void run_to_fork_point(const health_monitor& health) {
+    while (!at_fork_point()) tick(health);
+  }
+
   void save(io::checkpoint& c, archive& a) const {
     if constexpr (!checkpointable<Dyn>) {
-      (void)c;
-      (void)a;
-      throw std::logic_error("fdt: an engine's trajectory has no checkpoint");
+      save_engine(c, a);
     } else {
       save_native(c, a);
     }
   }
   void restore(const archive& a) {
     if constexpr (!checkpointable<Dyn>) {
-      (void)a;
-      throw std::logic_error("fdt: an engine's trajectory has no checkpoint");
+      restore_engine(a);
     } else {
       restore_native(a);
     }
@@ -273,6 +285,34 @@ class fdt_trajectory {
       branch_.emplace(md_);
       restore_dynamics(*branch_, a, trajectory_key(index_, "branch"));
     }
+    ob_.restore(a, index_);
+  }
+
+  // An engine's trajectory at a fork point: the engine's fork data, the observables, the position
+  // (no branch exists there). Trajectory 0 also fills the checkpoint's packing (what read_packing
+  // and the restart's base state come from).
+  void save_engine(io::checkpoint& c, archive& a) const {
+    if (!at_fork_point() || branch_)
+      throw std::logic_error(fmt::format("fdt: trajectory {} saved off a fork point (window step {})", index_,
+                                         pos_.window_step));
+    if (index_ == 0) {
+      c.state = md_.state();
+      c.box = md_.box();
+      c.step = md_.step_count();
+      c.time = md_.time();
+      c.dt = md_.dt();
+    }
+    md_.engine().save(a, trajectory_key(index_, "engine"));
+    ob_.save(a, index_);
+    save_position(pos_, a, index_);
+  }
+  // md_ was made from the saved fork data (resume_fdt with the engine's factory); the rest here.
+  void restore_engine(const archive& a) {
+    pos_ = load_position(a, index_, *plan_, *p_);
+    if (!at_fork_point())
+      throw std::invalid_argument(fmt::format("checkpoint: trajectory {} is at window step {} (accepted: 0, an engine's "
+                                              "checkpoint is written between windows)", index_, pos_.window_step));
+    branch_.reset();
     ob_.restore(a, index_);
   }
 

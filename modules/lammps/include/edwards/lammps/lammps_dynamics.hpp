@@ -48,6 +48,27 @@ struct lammps_options {
   void validate() const;
 };
 
+// What a fork is made from (lammps_dynamics::fork_data), and what a checkpoint of the backend
+// holds: the gathered state at one step (positions in the cube [0, L)^3, velocities, spins,
+// images, that step's forces and torques), the box, the clock, that step's totals and contact
+// numbers (the observables' view of the step), and the tangential springs. lammps_dynamics::fork()
+// is exactly from_fork_data(fork_data()), so a fork made from stored data continues as the fork
+// made in memory would, to the bit.
+struct lammps_fork_data {
+  particle_state state;
+  lees_edwards_box box;
+  std::uint64_t step = 0;
+  double time = 0.0;
+  force_totals totals;
+  std::vector<int> contact_numbers;  // per grain, state order
+  // pair granular's contact-history records per grain (state order), as LAMMPS' history fix
+  // packs them for a migrating atom: {n, then per partner its LAMMPS id (grain + 1) and
+  // spring_values doubles, the Mindlin displacement first}. Empty when frictionless (mu = 0:
+  // the springs never act and nothing is carried).
+  int spring_values = 0;
+  std::vector<std::vector<double>> springs;
+};
+
 namespace lammps_detail {
 struct engine;  // the LAMMPS handle and what its callback reads (src/lammps_dynamics.cpp)
 }
@@ -112,6 +133,17 @@ class lammps_dynamics {
   // changed (nothing is run or written in it). A fork refuses set_parameter: its one-step lead
   // is tied to the rate and time step it started with. Collective under MPI.
   [[nodiscard]] lammps_dynamics fork() const;
+  // What fork() is made from (gathered now: runs the pending steps; collective), and a fork made
+  // from it, on every rank from the same data. `options` as this backend's (its skin 0 resolves
+  // to 0.1 x the largest radius, as the constructor does); the data's box carries the rate.
+  // fork() == from_fork_data(fork_data(), options()) bit for bit: it is written as exactly that.
+  // A checkpoint of the backend stores fork_data() (apps/edwards/fdt_lammps_engine.hpp), and a
+  // restart continues in from_fork_data of it: exact wherever the uninterrupted run continues in
+  // a fork of this step (fdt: at an origin, between its windows). Throws std::invalid_argument
+  // naming the field when the data does not fit (sizes, dt, the springs of a frictionless law).
+  [[nodiscard]] lammps_fork_data fork_data() const;
+  [[nodiscard]] static lammps_dynamics from_fork_data(const lammps_fork_data& data, const lammps_options& options);
+  [[nodiscard]] const lammps_options& options() const { return options_; }
   [[nodiscard]] bool forked() const { return tilt_lead_ != 0.0 || forked_; }
 
   // The tangential springs of pair granular's contact history (LAMMPS' fix NEIGH_HISTORY_GRANULAR):
@@ -139,7 +171,7 @@ class lammps_dynamics {
 
  private:
   struct fork_tag {};
-  lammps_dynamics(const lammps_dynamics& parent, fork_tag);
+  lammps_dynamics(const lammps_fork_data& data, const lammps_options& options, fork_tag);
   // LAMMPS from `s` in the cell `cell` (box_ itself, or one step ahead for a fork), up to its setup.
   void start(const particle_state& s, const lees_edwards_box& cell);
   void flush() const;   // runs the pending steps

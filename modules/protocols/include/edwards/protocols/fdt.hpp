@@ -3,6 +3,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "edwards/geometry/lees_edwards_box.hpp"
 #include "edwards/io/run_metadata.hpp"
 #include "edwards/io/snapshot.hpp"
+#include "edwards/observables/archive.hpp"
 #include "edwards/protocols/numerical_health.hpp"
 #include "edwards/protocols/run_control.hpp"
 
@@ -214,6 +216,17 @@ class fdt_engine {
   virtual void perturb(double f, std::vector<perturbed_axis> axes) = 0;
   [[nodiscard]] virtual int rank() const = 0;   // of this process among the engine's (0: writes)
   [[nodiscard]] virtual int ranks() const = 0;
+  // Checkpoints. An engine that saves writes, under `key`, what the factory's `restore` makes a
+  // fork of this step from (every rank calls save in the same order; only rank 0's archive is
+  // written). run_fdt saves it only where the run continues in a fork of it anyway (between an
+  // origin's windows, fdt_trajectory: at_fork_point), so that the restarted run continues from
+  // the same fork input as the uninterrupted one. Default: no checkpoints.
+  [[nodiscard]] virtual bool saves() const { return false; }
+  virtual void save(archive& a, const std::string& key) const {
+    (void)a;
+    (void)key;
+    throw std::logic_error("fdt: this engine writes no checkpoints");
+  }
 };
 
 struct fdt_engine_factory {
@@ -224,16 +237,32 @@ struct fdt_engine_factory {
                                             const contact_parameters& contact, double dt, std::uint64_t step,
                                             double time)>
       start;
+  // The engine saved under `key` (fdt_engine::save) back, as a fork of the saved step, on every
+  // rank; `base` is the checkpoint's packing (radii, masses, species, ids), the kinematics come
+  // from the archive. Empty: the engine writes no checkpoints.
+  std::function<std::unique_ptr<fdt_engine>(const particle_state& base, const archive& a, const std::string& key,
+                                            const contact_parameters& contact, double dt)>
+      restore;
 };
 
 // run_fdt with `engine` doing the dynamics: the same start (the profile, the kicks of
 // trajectories k >= 1), plan, observables, file, summary.json and numbers as the native run
-// within the engines' agreement. Trajectories run one after the other on every rank. No
-// checkpoints (p.control's checkpoint cadence only publishes the raw series and runs the full
-// health check; stop_after_steps refused): a stop (signal) ends the run between rounds with the
-// completed origins analysed and written.
+// within the engines' agreement. Trajectories run one after the other on every rank.
+// Checkpoints, if the engine saves: written only at fork points (every trajectory between two
+// windows of an origin, or before its first step, or finished), where the engine's trajectory
+// continues in a fork of itself; a checkpoint due elsewhere (by steps, seconds, stop_after_steps
+// or a signal) is taken at the next such point, each trajectory run on to its own. The rank
+// count must stay the same across a restart for the bits to (LAMMPS' decomposition orders its
+// sums). An engine that does not save writes none (p.control's cadence then only publishes the
+// raw series and runs the full health check), refuses stop_after_steps, and a signal ends the
+// run between rounds with the completed origins analysed and written.
 fdt_summary run_fdt(const io::loaded_packing& start, const fdt_parameters& p, io::run_metadata meta,
                     const fdt_engine_factory& engine);
+// Continues the engine run saved in `checkpoint` (by run_fdt with an engine that saves) bit for
+// bit, as resume_fdt does a native run; every rank reads the checkpoint. Refuses a native
+// checkpoint, and an engine's in resume_fdt without one.
+fdt_summary resume_fdt(const std::string& checkpoint, const fdt_parameters& p, io::run_metadata meta,
+                       const fdt_engine_factory& engine);
 
 // The summary in reduced units (R_u = R1) and in the paper's units (R_u = R1 + R2, docs/units.md).
 std::string format_summary(const fdt_summary& s);
