@@ -21,6 +21,9 @@
 #include "edwards/protocols/fdt.hpp"
 #include "fdt_lammps_engine.hpp"
 #include "reliability/reliability_support.hpp"
+#ifdef EDWARDS_TEST_MPI
+#include <mpi.h>
+#endif
 
 using namespace edwards;
 using namespace edwards::backend_test;
@@ -417,6 +420,26 @@ fdt_parameters restart_run(double mu, const std::string& output) {
 
 bool same_number(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
 
+// Files every rank reads: one directory for all ranks of one mpirun (their parent), apart from
+// a run on another rank count (ctest may run test_lammps_fdt and _mpi2 at once).
+std::string shared_file(const std::string& name) {
+  const char* size = std::getenv("OMPI_COMM_WORLD_SIZE");
+  const auto dir = std::filesystem::temp_directory_path() /
+                   fmt::format("edwards_test_lammps_restart_{}_np{}", ::getppid(), size ? size : "1");
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+// Rank 0 writes the checkpoint and the output after the last collective call of a run: the
+// other ranks wait for it before they read (in the program a restart is a new process).
+void wait_for_rank0() {
+#ifdef EDWARDS_TEST_MPI
+  int up = 0;
+  MPI_Initialized(&up);
+  if (up) MPI_Barrier(MPI_COMM_WORLD);
+#endif
+}
+
 }  // namespace
 
 TEST_CASE("run_fdt through the LAMMPS backend: stopped and restarted, every dataset bit-identical") {
@@ -437,16 +460,18 @@ TEST_CASE("run_fdt through the LAMMPS backend: stopped and restarted, every data
     // Stops asked for inside the transient (50) and then every 250 steps (inside branches and
     // unperturbed windows): each is taken at the next window boundary, where the run continues
     // in a fork anyway; each restart builds that fork from the checkpoint.
-    p.output = scratch("restart_part" + tag + ".h5").string();
-    p.checkpoint = scratch("restart_part" + tag + ".ckpt.h5").string();
+    p.output = shared_file("restart_part" + tag + ".h5");
+    p.checkpoint = shared_file("restart_part" + tag + ".ckpt.h5");
     p.control.stop_after_steps = 50;
     auto part = run_fdt(start, p, {}, engine);
+    wait_for_rank0();
     CHECK(part.interrupted);
     CHECK(part.steps_total == p.trajectories * 100);  // the end of the transient
     int restarts = 0;
     while (part.interrupted && restarts < 20) {
       p.control.stop_after_steps = 250;
       part = resume_fdt(p.checkpoint, p, {}, engine);
+      wait_for_rank0();
       ++restarts;
     }
     CHECK(restarts == (mu > 0.0 ? 7 : 4));
@@ -475,8 +500,9 @@ TEST_CASE("resume_fdt refuses a checkpoint of the other engine") {
   const auto native_ckpt = default_checkpoint_path(p.output);
   CHECK_THROWS_WITH_AS(resume_fdt(native_ckpt, p, {}, cli::lammps_engine_factory()),
                        doctest::Contains("a native fdt checkpoint"), std::invalid_argument);
-  p.output = scratch("refused_engine.h5").string();
+  p.output = shared_file("refused_engine.h5");
   run_fdt(start, p, {}, cli::lammps_engine_factory(options_for(0.0, true)));
+  wait_for_rank0();
   CHECK_THROWS_WITH_AS(resume_fdt(default_checkpoint_path(p.output), p, {}), doctest::Contains("written by fdt with an engine"),
                        std::invalid_argument);
 }
