@@ -39,7 +39,7 @@ const edwards::cli::registrar shear{{"shear", 20, [](CLI::App& app) -> std::func
   sub->add_flag("--keep-velocities", opt->p.keep_velocities, "start from the file's velocities, not the linear profile");
   sub->add_option("--backend", opt->backend,
                   "dynamics: native, or lammps (LAMMPS through its library; run under mpirun -np K for its "
-                  "domain decomposition; no checkpoints; docs/lammps.md)")
+                  "domain decomposition; checkpoints fork LAMMPS, exact restarts; docs/lammps.md)")
       ->capture_default_str()->check(CLI::IsMember({"native", "lammps"}));
   edwards::cli::add_run_options(sub, opt->p.checkpoint, opt->restart, opt->p.control, opt->p.health);
   edwards::cli::add_contact_options(sub, opt->p.contact);

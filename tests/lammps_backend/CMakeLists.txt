@@ -38,11 +38,16 @@ set(shear_args shear -i ${CMAKE_SOURCE_DIR}/tests/oracle/data/packing-200.data -
 add_test(NAME test_lammps_backend_cli COMMAND edwards ${shear_args} -o ${CMAKE_CURRENT_BINARY_DIR}/cli-1.h5)
 set_tests_properties(test_lammps_backend_cli PROPERTIES LABELS "oracle;integration" TIMEOUT 120
   PASS_REGULAR_EXPRESSION "backend +LAMMPS on 1 MPI rank")
-# --restart has no meaning without checkpoints: refused, naming the option and what is accepted.
-add_test(NAME test_lammps_backend_cli_restart COMMAND edwards ${shear_args} -o ${CMAKE_CURRENT_BINARY_DIR}/cli-r.h5
-  --restart ${CMAKE_SOURCE_DIR}/tests/oracle/data/packing-200.data)
-set_tests_properties(test_lammps_backend_cli_restart PROPERTIES LABELS "oracle;integration" TIMEOUT 120
-  PASS_REGULAR_EXPRESSION "--restart = .* with --backend lammps \\(accepted: no restart")
+# Checkpoints and restarts of `edwards shear --backend lammps`: stopped and continued in fresh
+# processes, every dataset and summary.json number as the uninterrupted run's; the other
+# backend's checkpoints refused.
+edwards_test(test_lammps_shear test_lammps_shear.cpp LIBS edwards::protocols edwards::io fmt::fmt TIMEOUT 120)
+set_tests_properties(test_lammps_shear PROPERTIES LABELS "oracle;integration")
+target_compile_definitions(test_lammps_shear PRIVATE ORACLE_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/oracle/data"
+  EDWARDS_BIN="$<TARGET_FILE:edwards>")
+target_include_directories(test_lammps_shear SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(test_lammps_shear PRIVATE ${HDF5_LIBRARIES})
+add_dependencies(test_lammps_shear edwards)
 
 # `edwards fdt --backend lammps` on a few origins (rank 0 alone prints), and what it refuses.
 set(fdt_args fdt -i ${CMAKE_SOURCE_DIR}/tests/oracle/data/packing-200.data --rate 1e-3 --dt 0.02
@@ -87,6 +92,21 @@ if(EDWARDS_MPIEXEC)
     "--test-case-exclude=*stopped and restarted*,*other engine*")
   set_tests_properties(test_lammps_fdt_mpi2 PROPERTIES LABELS "oracle;integration;mpi" TIMEOUT 300 PROCESSORS 2
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  # shear --backend lammps stopped and continued on two ranks (every rank reads the checkpoint).
+  set(shear_ckpt_args ${shear_args} --mu 0.3 --checkpoint-every 150 --checkpoint-seconds 0)
+  add_test(NAME test_lammps_backend_cli_checkpoint_mpi2 COMMAND ${EDWARDS_MPIEXEC} -np 2 --oversubscribe
+    $<TARGET_FILE:edwards> ${shear_ckpt_args} --stop-after 150 -o ${CMAKE_CURRENT_BINARY_DIR}/cli-c2.h5)
+  set_tests_properties(test_lammps_backend_cli_checkpoint_mpi2 PROPERTIES LABELS "oracle;integration;mpi"
+    TIMEOUT 120 PROCESSORS 2 FIXTURES_SETUP lammps_shear_checkpoint_mpi2
+    PASS_REGULAR_EXPRESSION "stop requested at step 150: checkpoint .*continue with --restart"
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  add_test(NAME test_lammps_backend_cli_restart_mpi2 COMMAND ${EDWARDS_MPIEXEC} -np 2 --oversubscribe
+    $<TARGET_FILE:edwards> ${shear_ckpt_args} --restart ${CMAKE_CURRENT_BINARY_DIR}/cli-c2.ckpt.h5
+    -o ${CMAKE_CURRENT_BINARY_DIR}/cli-c2.h5)
+  set_tests_properties(test_lammps_backend_cli_restart_mpi2 PROPERTIES LABELS "oracle;integration;mpi"
+    TIMEOUT 120 PROCESSORS 2 FIXTURES_REQUIRED lammps_shear_checkpoint_mpi2
+    PASS_REGULAR_EXPRESSION "restarting from .*cli-c2.ckpt.h5 at step 150 of 400.*backend +LAMMPS on 2 MPI ranks"
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   add_test(NAME test_lammps_backend_fdt_cli_mpi2 COMMAND ${EDWARDS_MPIEXEC} -np 2 --oversubscribe $<TARGET_FILE:edwards>
     ${fdt_args} -o ${CMAKE_CURRENT_BINARY_DIR}/fdt-2.h5)
   add_test(NAME test_lammps_backend_fdt_cli_checkpoint_mpi2 COMMAND ${EDWARDS_MPIEXEC} -np 2 --oversubscribe

@@ -81,10 +81,8 @@ void write_shear_summary(const std::string& path, const shear_summary& s, const 
   w.write(path);
 }
 
-namespace {
-
 // The parameters that shape the run (a restart must repeat them).
-restart_parameters restart_key(const shear_parameters& p) {
+restart_parameters shear_restart_key(const shear_parameters& p) {
   restart_parameters r;
   add_contact_parameters(r, p.contact);
   r.push_back({"shear_rate", "--rate", p.shear_rate});
@@ -99,8 +97,6 @@ restart_parameters restart_key(const shear_parameters& p) {
   r.push_back({"keep_velocities", "--keep-velocities", static_cast<std::int64_t>(p.keep_velocities)});
   return r;
 }
-
-}  // namespace
 
 observable_set make_shear_observables(const shear_parameters& p) {
   observable_set obs;
@@ -217,7 +213,7 @@ shear_summary shear_loop(sheared_dynamics<Law>& md, observable_set& obs, run_out
     a.put_integers("output.frames", {out.frames()});
     a.put("output.path", p.output);
     put_archive(c, a);
-    store_parameters(c, "shear", restart_key(p));
+    store_parameters(c, "shear", shear_restart_key(p));
     io::write_checkpoint(ckpt_path, c);
     health.set_last_checkpoint(ckpt_path, md.step_count());
     control.checkpoint_written(md.step_count());
@@ -303,8 +299,12 @@ shear_summary run_shear(const io::loaded_packing& start, const shear_parameters&
 shear_summary resume_shear(const std::string& checkpoint, const shear_parameters& p, io::run_metadata meta) {
   p.validate();
   const auto c = io::read_checkpoint(checkpoint);
-  check_parameters(c, checkpoint, "shear", restart_key(p));
+  check_parameters(c, checkpoint, "shear", shear_restart_key(p));
   const archive a = archive_of(c);
+  if (a.contains("shear.backend"))
+    throw std::invalid_argument("--restart " + checkpoint +
+                                ": written by shear --backend lammps (accepted: a native shear checkpoint; continue it "
+                                "with --backend lammps)");
   const auto plan = load_plan(a);
   const auto restarted = restart_output_of(c, a, checkpoint, p.output, meta.command_line);
   return with_contact_law(p.contact, [&](auto law) {

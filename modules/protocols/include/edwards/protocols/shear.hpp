@@ -10,6 +10,7 @@
 #include "edwards/observables/observable_set.hpp"
 #include "edwards/protocols/numerical_health.hpp"
 #include "edwards/protocols/run_control.hpp"
+#include "edwards/protocols/sheared_checkpoint.hpp"
 
 namespace edwards {
 
@@ -90,5 +91,7 @@ void write_shear_series(io::trajectory_writer& w, const observable_set& obs);
 void write_shear_results(io::trajectory_writer& w, const shear_summary& sum);
 void write_shear_summary(const std::string& path, const shear_summary& s, const shear_parameters& p,
                          const io::run_metadata& meta);
+// The parameters a shear restart must repeat (checked against the checkpoint's, both backends).
+restart_parameters shear_restart_key(const shear_parameters& p);
 
 }  // namespace edwards
