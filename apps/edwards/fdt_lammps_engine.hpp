@@ -24,13 +24,7 @@ namespace edwards::cli {
 // grain's contact-history record, concatenated: key.springs.lengths, one length per grain;
 // key.springs.records, 1 x their sum; key.springs.values). Doubles as they are: bit-exact.
 inline void save_fork_data(const lammps_fork_data& d, archive& a, const std::string& key) {
-  const auto& s = d.state;
-  a.put(key + ".x", Eigen::MatrixXd(s.x));
-  a.put(key + ".v", Eigen::MatrixXd(s.v));
-  a.put(key + ".w", Eigen::MatrixXd(s.w));
-  a.put(key + ".f", Eigen::MatrixXd(s.f));
-  a.put(key + ".torque", Eigen::MatrixXd(s.torque));
-  a.put(key + ".image", Eigen::MatrixXd(s.image.cast<double>()));
+  save_kinematics(d.state, a, key);
   Eigen::MatrixXd scalars(1, 4);
   scalars << d.box.length(), d.box.shear_rate(), d.box.strain(), d.time;
   a.put(key + ".scalars", std::move(scalars));
@@ -58,14 +52,7 @@ inline void save_fork_data(const lammps_fork_data& d, archive& a, const std::str
 inline lammps_fork_data load_fork_data(const particle_state& base, const archive& a, const std::string& key) {
   lammps_fork_data d;
   d.state = base;
-  auto& s = d.state;
-  const auto n = s.n();
-  s.x = a.matrix(key + ".x", 3, n);
-  s.v = a.matrix(key + ".v", 3, n);
-  s.w = a.matrix(key + ".w", 3, n);
-  s.f = a.matrix(key + ".f", 3, n);
-  s.torque = a.matrix(key + ".torque", 3, n);
-  s.image = a.matrix(key + ".image", 3, n).cast<int>();
+  restore_kinematics(d.state, a, key);
   const auto& scalars = a.matrix(key + ".scalars", 1, 4);
   d.box = lees_edwards_box(scalars(0, 0), scalars(0, 1), scalars(0, 2));
   d.time = scalars(0, 3);

@@ -48,34 +48,9 @@ observation observe(const lammps_dynamics& d) {
   return o;
 }
 
-// Where the run starts and ends, fixed at the start and carried by the checkpoint (the native
-// shear's shear.plan / shear.start, shear.cpp).
-struct plan {
-  double dt = 0.0;
-  std::uint64_t steps = 0, every = 1, first = 0, last = 0;
-  double start_time = 0.0, start_strain = 0.0, energy_scale = 0.0;
-};
-
-void save_plan(const plan& q, archive& a) {
-  a.put_integers("shear.plan", {static_cast<std::int64_t>(q.steps), static_cast<std::int64_t>(q.every),
-                                static_cast<std::int64_t>(q.first), static_cast<std::int64_t>(q.last)});
-  Eigen::MatrixXd m(1, 4);
-  m << q.dt, q.start_time, q.start_strain, q.energy_scale;
-  a.put("shear.start", std::move(m));
-}
-
-plan load_plan(const archive& a) {
-  const auto n = a.get_integers("shear.plan");
-  const auto& m = a.matrix("shear.start", 1, 4);
-  if (n.size() != 4 || n[0] <= 0 || n[1] <= 0 || n[2] < 0 || n[3] != n[2] + n[0])
-    throw std::invalid_argument("checkpoint: shear.plan is not [steps > 0, every > 0, first, first + steps]");
-  return {m(0, 0), static_cast<std::uint64_t>(n[0]), static_cast<std::uint64_t>(n[1]), static_cast<std::uint64_t>(n[2]),
-          static_cast<std::uint64_t>(n[3]), m(0, 1), m(0, 2), m(0, 3)};
-}
-
 // The run from wherever d stands (the start, or a restart's fork) to the plan's last step.
 int shear_loop(lammps_dynamics& d, observable_set& obs, std::optional<run_output>& out, const shear_parameters& p,
-               const plan& q, const io::run_metadata& meta) {
+               const shear_plan& q, const io::run_metadata& meta) {
   const std::string ckpt_path = p.checkpoint.empty() ? default_checkpoint_path(p.output) : p.checkpoint;
   const bool root = d.rank() == 0;
   health_monitor health(p.health, q.energy_scale, "shear");
@@ -111,7 +86,7 @@ int shear_loop(lammps_dynamics& d, observable_set& obs, std::optional<run_output
       archive a;
       save_fork_data(data, a, "engine");
       obs.save(a, "obs");
-      save_plan(q, a);
+      save_shear_plan(q, a);
       a.put("shear.backend", std::string("lammps"));
       a.put_integers("shear.engine_ranks", {static_cast<std::int64_t>(d.ranks())});
       a.put_integers("output.frames", {out->frames()});
@@ -186,7 +161,7 @@ int resume_with_lammps(const std::string& checkpoint, const shear_parameters& p,
     throw std::invalid_argument("--restart " + checkpoint +
                                 ": a native shear checkpoint (accepted: one written by shear --backend lammps; continue "
                                 "it without --backend)");
-  const plan q = load_plan(a);
+  const shear_plan q = load_shear_plan(a);
   auto restarted = restart_output_of(c, a, checkpoint, p.output, meta.command_line);
   lammps_options lo;
   lo.contact = p.contact;
@@ -217,14 +192,7 @@ int shear_with_lammps(const std::string& input, const shear_parameters& p, const
   if (!restart.empty()) return resume_with_lammps(restart, p, meta);
   const auto start = io::read_packing(input);
   io::validate_packing(start.state, start.box, "the starting packing");
-  plan q;
-  q.dt = choose_time_step(p.dt, start.state, start.box, p.contact);
-  q.steps = shear_steps(p, q.dt);
-  q.every = p.sample_every > 0 ? p.sample_every : std::max<std::uint64_t>(1, q.steps / 2000);
-  q.first = start.step;
-  q.last = start.step + q.steps;
-  q.start_time = start.time;
-  q.start_strain = start.box.strain();
+  shear_plan q = make_shear_plan(p, start);
 
   particle_state s = start.state;
   lees_edwards_box box = start.box;

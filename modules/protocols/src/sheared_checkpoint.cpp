@@ -8,6 +8,25 @@
 
 namespace edwards {
 
+void save_kinematics(const particle_state& s, archive& a, const std::string& key) {
+  a.put(key + ".x", Eigen::MatrixXd(s.x));
+  a.put(key + ".v", Eigen::MatrixXd(s.v));
+  a.put(key + ".w", Eigen::MatrixXd(s.w));
+  a.put(key + ".f", Eigen::MatrixXd(s.f));
+  a.put(key + ".torque", Eigen::MatrixXd(s.torque));
+  a.put(key + ".image", Eigen::MatrixXd(s.image.cast<double>()));
+}
+
+void restore_kinematics(particle_state& s, const archive& a, const std::string& key) {
+  const auto n = s.n();
+  s.x = a.matrix(key + ".x", 3, n);
+  s.v = a.matrix(key + ".v", 3, n);
+  s.w = a.matrix(key + ".w", 3, n);
+  s.f = a.matrix(key + ".f", 3, n);
+  s.torque = a.matrix(key + ".torque", 3, n);
+  s.image = a.matrix(key + ".image", 3, n).cast<int>();
+}
+
 Eigen::MatrixXd totals_matrix(const force_totals& t) {
   Eigen::MatrixXd m(1, 11);
   m(0, 0) = t.energy;

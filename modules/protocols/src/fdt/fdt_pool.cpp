@@ -289,12 +289,7 @@ fdt_summary pool_fdt(const fdt_pool_parameters& p, io::run_metadata meta) {
   for (const auto& pf : forces)
     if (!by_run(pf) && pf.runs.size() >= 2)
       few += fmt::format("{}f = {:g} ({} runs)", n_few++ == 0 ? "" : ", ", pf.force, pf.runs.size());
-  const bool uniform =
-      std::all_of(forces.begin(), forces.end(), [&](const auto& pf) { return pf.runs.size() == runs.size(); });
-  if (!few.empty() && uniform)
-    spdlog::warn("pool: {} runs, fewer than 4: errors over trajectories, which miss the spread between packings "
-                 "(pool 4 or more independent packings for the packing ensemble's error)", runs.size());
-  else if (!few.empty())
+  if (!few.empty())
     spdlog::warn("pool: {}: fewer than 4 runs, so errors over trajectories at {}, which miss the spread between "
                  "packings (pool 4 or more independent packings at a force for the packing ensemble's error)",
                  few, n_few == 1 ? "that force" : "those forces");

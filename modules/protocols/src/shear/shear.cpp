@@ -161,16 +161,19 @@ void write_shear_results(io::trajectory_writer& w, const shear_summary& sum) {
   }
 }
 
-namespace {
+shear_plan make_shear_plan(const shear_parameters& p, const io::loaded_packing& start) {
+  shear_plan plan;
+  plan.dt = choose_time_step(p.dt, start.state, start.box, p.contact);
+  plan.steps = shear_steps(p, plan.dt);
+  plan.every = p.sample_every > 0 ? p.sample_every : std::max<std::uint64_t>(1, plan.steps / 2000);
+  plan.first = start.step;
+  plan.last = start.step + plan.steps;
+  plan.start_time = start.time;
+  plan.start_strain = start.box.strain();
+  return plan;
+}
 
-// Where the run starts and ends: fixed at the start, carried by the checkpoint.
-struct shear_plan {
-  double dt = 0.0;
-  std::uint64_t steps = 0, every = 1, first = 0, last = 0;
-  double start_time = 0.0, start_strain = 0.0, energy_scale = 0.0;
-};
-
-void save_plan(const shear_plan& q, archive& a) {
+void save_shear_plan(const shear_plan& q, archive& a) {
   a.put_integers("shear.plan", {static_cast<std::int64_t>(q.steps), static_cast<std::int64_t>(q.every),
                                 static_cast<std::int64_t>(q.first), static_cast<std::int64_t>(q.last)});
   Eigen::MatrixXd m(1, 4);
@@ -178,7 +181,7 @@ void save_plan(const shear_plan& q, archive& a) {
   a.put("shear.start", std::move(m));
 }
 
-shear_plan load_plan(const archive& a) {
+shear_plan load_shear_plan(const archive& a) {
   const auto n = a.get_integers("shear.plan");
   const auto& m = a.matrix("shear.start", 1, 4);
   if (n.size() != 4 || n[0] <= 0 || n[1] <= 0 || n[2] < 0 || n[3] != n[2] + n[0])
@@ -186,6 +189,8 @@ shear_plan load_plan(const archive& a) {
   return {m(0, 0), static_cast<std::uint64_t>(n[0]), static_cast<std::uint64_t>(n[1]), static_cast<std::uint64_t>(n[2]),
           static_cast<std::uint64_t>(n[3]), m(0, 1), m(0, 2), m(0, 3)};
 }
+
+namespace {
 
 // The run from wherever md stands (the start, or a restored checkpoint) to the plan's last step.
 template <contact_law Law>
@@ -209,7 +214,7 @@ shear_summary shear_loop(sheared_dynamics<Law>& md, observable_set& obs, run_out
     save_dynamics(md, c);
     archive a;
     obs.save(a, "obs");
-    save_plan(plan, a);
+    save_shear_plan(plan, a);
     a.put_integers("output.frames", {out.frames()});
     a.put("output.path", p.output);
     put_archive(c, a);
@@ -262,14 +267,7 @@ shear_summary shear_loop(sheared_dynamics<Law>& md, observable_set& obs, run_out
 shear_summary run_shear(const io::loaded_packing& start, const shear_parameters& p, io::run_metadata meta) {
   p.validate();
   io::validate_packing(start.state, start.box, "the starting packing");
-  shear_plan plan;
-  plan.dt = choose_time_step(p.dt, start.state, start.box, p.contact);
-  plan.steps = shear_steps(p, plan.dt);
-  plan.every = p.sample_every > 0 ? p.sample_every : std::max<std::uint64_t>(1, plan.steps / 2000);
-  plan.first = start.step;
-  plan.last = start.step + plan.steps;
-  plan.start_time = start.time;
-  plan.start_strain = start.box.strain();
+  shear_plan plan = make_shear_plan(p, start);
   meta.subcommand = "shear";
   record_contact(meta, p.contact);
   meta.set("shear_rate", p.shear_rate).set("dt", plan.dt).set("steps", static_cast<std::int64_t>(plan.steps));
@@ -305,7 +303,7 @@ shear_summary resume_shear(const std::string& checkpoint, const shear_parameters
     throw std::invalid_argument("--restart " + checkpoint +
                                 ": written by shear --backend lammps (accepted: a native shear checkpoint; continue it "
                                 "with --backend lammps)");
-  const auto plan = load_plan(a);
+  const auto plan = load_shear_plan(a);
   const auto restarted = restart_output_of(c, a, checkpoint, p.output, meta.command_line);
   return with_contact_law(p.contact, [&](auto law) {
     auto md = restore_dynamics(c, law);

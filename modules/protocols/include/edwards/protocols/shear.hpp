@@ -94,4 +94,16 @@ void write_shear_summary(const std::string& path, const shear_summary& s, const 
 // The parameters a shear restart must repeat (checked against the checkpoint's, both backends).
 restart_parameters shear_restart_key(const shear_parameters& p);
 
+// Where a shear run starts and ends: fixed at the start, carried by the checkpoint (both backends).
+struct shear_plan {
+  double dt = 0.0;
+  std::uint64_t steps = 0, every = 1, first = 0, last = 0;
+  double start_time = 0.0, start_strain = 0.0, energy_scale = 0.0;
+};
+// The plan of a run of p from `start` (dt chosen, steps, sampling); energy_scale is the caller's
+// to set, from its dynamics' first evaluation.
+shear_plan make_shear_plan(const shear_parameters& p, const io::loaded_packing& start);
+void save_shear_plan(const shear_plan& q, archive& a);
+[[nodiscard]] shear_plan load_shear_plan(const archive& a);
+
 }  // namespace edwards

@@ -49,6 +49,10 @@ std::vector<typename Law::history> histories_from(const Eigen::MatrixXd& m, std:
 }
 
 // Force totals and the perturbing force, as small matrices.
+// A state's kinematics under key (key.x, .v, .w, .f, .torque, .image: 3 x N each, doubles as
+// they are), and back onto a state of the same grains.
+void save_kinematics(const particle_state& s, archive& a, const std::string& key);
+void restore_kinematics(particle_state& s, const archive& a, const std::string& key);
 Eigen::MatrixXd totals_matrix(const force_totals& t);
 force_totals totals_from(const Eigen::MatrixXd& m, const std::string& key);
 void save_perturbation(const perturbation_force& f, archive& a, const std::string& key);
@@ -97,13 +101,7 @@ sheared_dynamics<Law> restore_dynamics(const io::checkpoint& c, const Law& law, 
 // A second dynamics of the same grains (fdt's perturbed branch): what differs, under key.
 template <contact_law Law>
 void save_dynamics(const sheared_dynamics<Law>& md, archive& a, const std::string& key) {
-  const auto& s = md.state();
-  a.put(key + ".x", Eigen::MatrixXd(s.x));
-  a.put(key + ".v", Eigen::MatrixXd(s.v));
-  a.put(key + ".w", Eigen::MatrixXd(s.w));
-  a.put(key + ".f", Eigen::MatrixXd(s.f));
-  a.put(key + ".torque", Eigen::MatrixXd(s.torque));
-  a.put(key + ".image", Eigen::MatrixXd(s.image.template cast<double>()));
+  save_kinematics(md.state(), a, key);
   Eigen::MatrixXd scalars(1, 6);
   scalars << md.box().length(), md.box().shear_rate(), md.box().strain(), md.time(), md.dt(),
       contacts_of(md).list().save().skin;
@@ -125,14 +123,8 @@ void save_dynamics(const sheared_dynamics<Law>& md, archive& a, const std::strin
 // Into `md`, a dynamics of the same grains and law (a copy of the primary).
 template <contact_law Law>
 void restore_dynamics(sheared_dynamics<Law>& md, const archive& a, const std::string& key) {
-  auto& s = md.state();
-  const auto n = s.n();
-  s.x = a.matrix(key + ".x", 3, n);
-  s.v = a.matrix(key + ".v", 3, n);
-  s.w = a.matrix(key + ".w", 3, n);
-  s.f = a.matrix(key + ".f", 3, n);
-  s.torque = a.matrix(key + ".torque", 3, n);
-  s.image = a.matrix(key + ".image", 3, n).template cast<int>();
+  restore_kinematics(md.state(), a, key);
+  const auto n = md.state().n();
   const auto& scalars = a.matrix(key + ".scalars", 1, 6);
   md.box() = lees_edwards_box(scalars(0, 0), scalars(0, 1), scalars(0, 2));
   const auto step = a.get_integers(key + ".step");
